@@ -1,0 +1,50 @@
+// The base class of an Aura application (the master).
+#pragma once
+
+#include <memory>
+
+#include "aura/Event.h"
+#include "aura/Scene.h"
+
+namespace CLI {
+class App;
+}
+
+namespace aura {
+
+class Environment;
+
+// Run<App>(argc, argv) parses the common options (--config, --frames,
+// --size, --out, --set), plus the ones the app adds in Options(), reads
+// aura.cfg, creates the Environment, calls Build() once and then, per
+// frame, Step() and the viewport chain. Errors in input are printed and
+// give exit code 1.
+class Application {
+ public:
+  virtual ~Application();
+
+  virtual void Options(CLI::App& cli) { (void)cli; }
+  virtual void Build(Scene& scene) = 0;
+  virtual void Step(double dt) { (void)dt; }
+  virtual void React(const InputEvent& event) { (void)event; }
+
+  Scene& GetScene() { return scene_; }
+  Environment& GetEnvironment() { return *environment_; }
+  unsigned FrameCount() const { return frames_; }  // 0 = until the window closes
+
+ private:
+  friend int RunApplication(Application& app, int argc, char** argv);
+  Scene scene_;
+  std::unique_ptr<Environment> environment_;
+  unsigned frames_ = 0;
+};
+
+int RunApplication(Application& app, int argc, char** argv);
+
+template <class App>
+int Run(int argc, char** argv) {
+  App app;
+  return RunApplication(app, argc, argv);
+}
+
+}  // namespace aura

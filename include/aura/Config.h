@@ -1,0 +1,79 @@
+// aura.cfg: the XML file that sets up an Aura process.
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+namespace aura {
+
+// One <Processor name="..." key="value"/> of a Viewport chain. The extra
+// attributes are the processor's parameters; it rejects unknown ones.
+struct ProcessorConfig {
+  std::string name;
+  std::map<std::string, std::string> params;
+  std::string file;  // where it was written, for error messages
+  int line = 0;
+};
+
+struct ViewportConfig {
+  std::string type = "default";  // default | remote | slave
+  std::vector<ProcessorConfig> processors;
+  int line = 0;
+};
+
+// Every field has the default that config/aura.cfg documents.
+struct Config {
+  struct Display {
+    unsigned width = 512;
+    unsigned height = 512;
+    std::string mode = "headless";               // headless | window
+    std::string output = "frames/frame_%04d.png";  // printf pattern of the frame number
+    std::string title = "Aura";
+  } display;
+  struct Server {
+    std::string mode = "local";           // local | remote
+    std::string ars = "127.0.0.1:7700";   // host:port of the ARS
+    std::string bind = "127.0.0.1";       // address services listen on
+    std::string token;                    // session token (AURA_TOKEN wins)
+    unsigned framesInFlight = 2;
+    unsigned timeoutMs = 5000;            // every blocking network wait
+    unsigned maxMessageBytes = 512u << 20;
+    std::string forward = "tree";         // chain | tree
+  } server;
+  struct Renderer {
+    std::string context = "osmesa";       // osmesa | egl | glfw
+    std::string framebuffer = "rgba8";    // rgba8 | rgba16f | rgba32f
+    unsigned slices = 256;
+    float background[4] = {0, 0, 0, 0};
+  } renderer;
+  struct SortLast {
+    std::string mode = "binaryswap";      // normal | binaryswap | stencil | directsend | pipeline
+    bool premultiplied = true;
+    std::string order = "bsp";            // bsp | centroid
+    std::string compose = "cpu";          // cpu | gl
+  } sortLast;
+  std::vector<ViewportConfig> viewports;  // at most one per type
+  std::vector<std::string> plugins;       // shared libraries, resolved against the config's folder
+  struct Performance {
+    bool enabled = false;
+    unsigned interval = 1;                // frames between CSV rows
+    std::string output = "aura-perf-%s.csv";  // %s: the process role and rank
+  } performance;
+
+  std::string file;  // the file it was read from ("" for defaults)
+
+  const ViewportConfig* FindViewport(const std::string& type) const;  // null if absent
+};
+
+// Parses aura.cfg. Every error is a ConfigError naming the file, the line, the
+// tag or attribute, the bad value and the allowed values; unknown tags and
+// attributes are errors.
+Config LoadConfig(const std::string& path);
+Config ParseConfig(const std::string& text, const std::string& fileName);
+
+// Applies "Tag.attribute=value" overrides (as given with --set on the command
+// line), with the same validation as the file.
+void ApplyOverride(Config& config, const std::string& assignment);
+
+}  // namespace aura

@@ -1,0 +1,45 @@
+// The set-up of an Aura process: config, rendering context, viewport.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "aura/Config.h"
+#include "aura/Event.h"
+
+namespace aura {
+
+class PluginLibraries;
+class ProcessorRegistry;
+class RenderContext;
+class RenderTarget;
+class Viewport;
+
+// Loads the <Plugin> libraries, creates the RenderContext named by
+// <Renderer context>, its render target (Display width x height, Renderer
+// framebuffer) and the Viewport of the given type with the processor chain
+// from aura.cfg.
+class Environment {
+ public:
+  Environment(Config config, const std::string& viewportType);
+  ~Environment();
+
+  const Config& GetConfig() const { return config_; }
+  Viewport& GetViewport() { return *viewport_; }
+  RenderTarget& Target();
+  RenderContext& Context() { return *context_; }
+  ProcessorRegistry& Registry() { return *registry_; }
+
+  std::vector<InputEvent> PollEvents();  // window input; empty when headless
+  bool ShouldClose() const;              // the window was closed
+
+ private:
+  Config config_;
+  std::unique_ptr<PluginLibraries> plugins_;  // outlives everything made from its code
+  std::unique_ptr<ProcessorRegistry> registry_;
+  std::unique_ptr<RenderContext> context_;
+  std::unique_ptr<Viewport> viewport_;
+};
+
+}  // namespace aura

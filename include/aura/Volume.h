@@ -1,0 +1,38 @@
+// Volume file loaders: MetaImage, NRRD, NIfTI-1 and headerless raw.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+
+#include <glm/glm.hpp>
+
+namespace aura {
+
+class Texture;
+
+// How the voxels of a file become texels.
+struct VolumeOptions {
+  // Window/level in data units (e.g. Hounsfield): center and width. Values
+  // center - width/2 .. center + width/2 map to texel 0 .. 1, clamped. When
+  // unset: 8-bit data is kept as is; 16-bit and float data map their type's
+  // natural range (int16 -32768..32767, uint16 0..65535, float data min..max).
+  std::optional<glm::vec2> window;
+
+  // For headerless raw files (".raw" or any file given with raw = true).
+  bool raw = false;
+  glm::uvec3 rawSize{0};
+  std::string rawType = "uint8";  // int8 uint8 int16 uint16 float32
+  bool rawBigEndian = false;
+  std::size_t rawHeaderBytes = 0;
+  glm::vec3 rawSpacing{1.0f};
+};
+
+// Loads a volume as a 3D texture: 8-bit data as Texture::Format::R8,
+// 16-bit as R16, float as R32F; the spacing is kept and ValueRange() says
+// which data values texel 0 and 1 stand for. The format follows from the
+// extension: .mhd/.mha, .nrrd/.nhdr, .nii/.nii.gz, .raw (needs options).
+// Throws FileError naming the file, the field and what was expected.
+std::shared_ptr<Texture> LoadTexture(const std::string& path, const VolumeOptions& options = {});
+
+}  // namespace aura

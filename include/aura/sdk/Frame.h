@@ -1,0 +1,29 @@
+// What a processor chain works on for one frame.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "aura/Event.h"
+#include "aura/Image.h"
+
+namespace aura {
+
+class Environment;
+class RenderTarget;
+class Scene;
+
+struct Frame {
+  Frame(Scene& s, Environment& e, RenderTarget& t) : scene(s), environment(e), target(t) {}
+
+  Scene& scene;
+  Environment& environment;
+  RenderTarget& target;         // the renderer draws here
+  std::uint64_t number = 0;     // 0 for the first frame
+  double dt = 0.0;              // seconds since the previous frame
+  std::vector<InputEvent> events;  // input of this frame
+  std::optional<Image> image;   // the read-back colour buffer, once a processor has read it
+};
+
+}  // namespace aura

@@ -1,0 +1,87 @@
+#!/usr/bin/env bash
+# Installs Aura's build dependencies and the demo/test scans from Debian's
+# packages (only what is missing), then prepares data/ from the scans.
+# Idempotent and quiet when everything is present.
+set -euo pipefail
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+
+packages=(
+  build-essential cmake pkg-config
+  libosmesa6-dev libegl-dev libegl1-mesa-dev libgl-dev libglfw3-dev libglm-dev
+  libtinyxml2-dev libboost-dev libpng-dev zlib1g-dev libcli11-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+  invesalius-examples mricron-data libvolpack1-dev
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  echo "setup: installing ${missing[*]}"
+  sudo=""
+  [ "$(id -u)" -eq 0 ] || sudo="sudo"
+  $sudo apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi
+
+data="$root/data"
+mkdir -p "$data"
+
+# CT head: Cranium.inv3 is a gzip tar whose main.plist gives shape (z, y, x),
+# dtype and spacing; matrix.dat is the raw int16 array. We keep the voxels
+# as they are and write a MetaImage and a detached NRRD header beside them.
+ct_src=/usr/share/doc/invesalius-examples/examples/Cranium.inv3
+if [ ! -f "$data/ct-head.mhd" ] || [ "$ct_src" -nt "$data/ct-head.mhd" ]; then
+  tmp=$(mktemp -d)
+  tar -xzf "$ct_src" -C "$tmp" --wildcards '*/main.plist' '*/matrix.dat'
+  plist=$(tr -d ' \t\n\r' < "$tmp"/*/main.plist)
+  shape=$(sed -n 's|.*<key>shape</key><array><integer>\([0-9]*\)</integer><integer>\([0-9]*\)</integer><integer>\([0-9]*\)</integer>.*|\1 \2 \3|p' <<<"$plist")
+  read -r nz ny nx <<<"$shape"
+  [ -n "${nx:-}" ] || { echo "setup: $ct_src: main.plist has no matrix shape" >&2; exit 1; }
+  spacing=$(sed -n 's|.*<key>spacing</key><array><real>\([^<]*\)</real><real>\([^<]*\)</real><real>\([^<]*\)</real>.*|\1 \2 \3|p' <<<"$plist")
+  read -r sx sy sz <<<"$spacing"
+  [ -n "${sz:-}" ] || { echo "setup: $ct_src: main.plist has no spacing" >&2; exit 1; }
+  grep -q '<key>dtype</key><string>int16</string>' <<<"$plist" || { echo "setup: $ct_src: expected dtype int16" >&2; exit 1; }
+  expected=$((nx * ny * nz * 2))
+  actual=$(stat -c %s "$tmp"/*/matrix.dat)
+  [ "$actual" -eq "$expected" ] || { echo "setup: $ct_src: matrix.dat has $actual bytes, expected $expected" >&2; exit 1; }
+  mv "$tmp"/*/matrix.dat "$data/ct-head.raw"
+  gzip -c -1 "$data/ct-head.raw" > "$data/ct-head.raw.gz"
+  cat > "$data/ct-head.mhd" <<MHD
+ObjectType = Image
+NDims = 3
+DimSize = $nx $ny $nz
+ElementType = MET_SHORT
+ElementSpacing = $sx $sy $sz
+ElementByteOrderMSB = False
+ElementDataFile = ct-head.raw
+MHD
+  cat > "$data/ct-head.nhdr" <<NRRD
+NRRD0004
+type: int16
+dimension: 3
+sizes: $nx $ny $nz
+spacings: $sx $sy $sz
+endian: little
+encoding: raw
+data file: ct-head.raw
+NRRD
+  cat > "$data/ct-head-gz.nhdr" <<NRRD
+NRRD0004
+type: int16
+dimension: 3
+sizes: $nx $ny $nz
+spacings: $sx $sy $sz
+endian: little
+encoding: gzip
+data file: ct-head.raw.gz
+NRRD
+  rm -rf "$tmp"
+  echo "setup: data/ct-head.{mhd,nhdr,raw} ($nx x $ny x $nz int16, spacing $sx $sy $sz)"
+fi
+
+# MRI heads (NIfTI-1, gzip) are read directly; link them for stable paths.
+ln -sf /usr/share/mricron/templates/ch2.nii.gz "$data/mri-head.nii.gz"
+ln -sf /usr/share/mricron/templates/ch2better.nii.gz "$data/mri-head-hires.nii.gz"
+# Small MRI brain: 128 x 128 x 84 uint8 after a 62-byte header (raw).
+ln -sf /usr/share/doc/libvolpack1-dev/examples/brainsmall.den "$data/brainsmall.den"

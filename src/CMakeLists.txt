@@ -1,0 +1,12 @@
+# libaura: the scene graph, file loaders, config, rendering and processors.
+add_library(aura SHARED)
+add_subdirectory(core)
+add_subdirectory(processors)
+target_include_directories(aura
+  PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_compile_definitions(aura PRIVATE AURA_DEFAULT_CONFIG="${PROJECT_SOURCE_DIR}/config/aura.cfg")
+target_link_libraries(aura
+  PUBLIC glm::glm
+  PRIVATE aura_warnings PkgConfig::OSMESA PkgConfig::EGL PkgConfig::GLFW PkgConfig::TINYXML2
+          PNG::PNG ZLIB::ZLIB Boost::headers CLI11::CLI11 Threads::Threads ${CMAKE_DL_LIBS})

@@ -1,0 +1,11 @@
+target_sources(aura PRIVATE
+  # scene graph
+  Error.cpp Node.cpp Graph.cpp Scene.cpp Transform.cpp Camera.cpp Geometry.cpp
+  Appearance.cpp Shape.cpp Texture.cpp TransferFunction.cpp Image.cpp
+  # files
+  VolumeIO.cpp MetaImage.cpp Nrrd.cpp Nifti.cpp TransferFunctionIO.cpp
+  # set-up
+  Config.cpp Processor.cpp Viewport.cpp Environment.cpp Application.cpp
+  # rendering
+  RenderContext.cpp OSMesaContext.cpp EGLContext.cpp GlfwContext.cpp
+  gl/GL.cpp gl/GLRenderTarget.cpp VolumeSlicer.cpp PluginLibraries.cpp)

@@ -1,0 +1,135 @@
+#include "aura/Texture.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstring>
+#include <limits>
+
+#include "aura/Error.h"
+
+namespace aura {
+namespace {
+
+template <class T>
+T load(const std::byte* p) {
+  T v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+
+template <class T>
+void store(std::byte* p, T v) {
+  std::memcpy(p, &v, sizeof v);
+}
+
+template <class T>
+T quantize(float v) {
+  constexpr float kMax = float(std::numeric_limits<T>::max());
+  return T(std::lround(std::clamp(v, 0.0f, 1.0f) * kMax));
+}
+
+std::atomic<std::uint64_t> nextId{1};
+
+}  // namespace
+
+Texture::Texture(Format format, unsigned x, unsigned y, unsigned z)
+    : format_(format), x_(x), y_(y), z_(z), id_(nextId.fetch_add(1)) {
+  AURA_ASSERT(x > 0, "aura::Texture::Texture(): size x must be positive");
+  AURA_ASSERT(z == 0 || y > 0, "aura::Texture::Texture(): a 3D texture needs a y size");
+  const glm::uvec3 s = Size();
+  data_.resize(std::size_t(s.x) * s.y * s.z * BytesPerPixel(format));
+}
+
+unsigned Texture::Dimension() const { return z_ > 0 ? 3 : (y_ > 0 ? 2 : 1); }
+
+glm::uvec3 Texture::Size() const { return {x_, std::max(y_, 1u), std::max(z_, 1u)}; }
+
+std::size_t Texture::BytesPerPixel(Format format) {
+  switch (format) {
+    case Format::R8: return 1;
+    case Format::R16: return 2;
+    case Format::R32F: return 4;
+    case Format::RGBA8: return 4;
+    case Format::RGBA32F: return 16;
+  }
+  return 0;
+}
+
+std::size_t Texture::BytesPerPixel() const { return BytesPerPixel(format_); }
+
+std::size_t Texture::offset(unsigned x, unsigned y, unsigned z) const {
+  const glm::uvec3 s = Size();
+  AURA_ASSERT(x < s.x && y < s.y && z < s.z, "aura::Texture::Pixel(): coordinates out of range");
+  return ((std::size_t(z) * s.y + y) * s.x + x) * BytesPerPixel();
+}
+
+Color Texture::Pixel(unsigned x, unsigned y, unsigned z) const {
+  const std::byte* p = data_.data() + offset(x, y, z);
+  switch (format_) {
+    case Format::R8: {
+      const float v = float(load<std::uint8_t>(p)) / 255.0f;
+      return {v, v, v, 1.0f};
+    }
+    case Format::R16: {
+      const float v = float(load<std::uint16_t>(p)) / 65535.0f;
+      return {v, v, v, 1.0f};
+    }
+    case Format::R32F: {
+      const float v = load<float>(p);
+      return {v, v, v, 1.0f};
+    }
+    case Format::RGBA8:
+      return {float(load<std::uint8_t>(p)) / 255.0f, float(load<std::uint8_t>(p + 1)) / 255.0f,
+              float(load<std::uint8_t>(p + 2)) / 255.0f, float(load<std::uint8_t>(p + 3)) / 255.0f};
+    case Format::RGBA32F:
+      return {load<float>(p), load<float>(p + 4), load<float>(p + 8), load<float>(p + 12)};
+  }
+  return {};
+}
+
+void Texture::Pixel(const Color& c, unsigned x, unsigned y, unsigned z) {
+  std::byte* p = data_.data() + offset(x, y, z);
+  switch (format_) {
+    case Format::R8: store(p, quantize<std::uint8_t>(c.r)); break;
+    case Format::R16: store(p, quantize<std::uint16_t>(c.r)); break;
+    case Format::R32F: store(p, c.r); break;
+    case Format::RGBA8:
+      for (int i = 0; i < 4; ++i) store(p + i, quantize<std::uint8_t>(c[i]));
+      break;
+    case Format::RGBA32F:
+      for (int i = 0; i < 4; ++i) store(p + 4 * i, c[i]);
+      break;
+  }
+  ++revision_;
+}
+
+void Texture::AssignId(std::uint64_t id) {
+  AURA_ASSERT(id != 0, "aura::Texture::AssignId(): id 0 is reserved");
+  id_ = id;
+  std::uint64_t seen = nextId.load();
+  while (seen <= id && !nextId.compare_exchange_weak(seen, id + 1)) {
+  }
+}
+
+std::vector<std::byte>& Texture::MutableData() {
+  ++revision_;
+  return data_;
+}
+
+Texture Texture::Crop(const glm::uvec3& lo, const glm::uvec3& hi) const {
+  AURA_ASSERT(Dimension() == 3, "aura::Texture::Crop(): only 3D textures can be cropped");
+  AURA_ASSERT(glm::all(glm::lessThan(lo, hi)) && glm::all(glm::lessThanEqual(hi, Size())),
+              "aura::Texture::Crop(): need lo < hi <= size");
+  const glm::uvec3 n = hi - lo;
+  Texture out(format_, n.x, n.y, n.z);
+  out.spacing_ = spacing_;
+  out.valueRange_ = valueRange_;
+  const std::size_t row = std::size_t(n.x) * BytesPerPixel();
+  for (unsigned z = 0; z < n.z; ++z)
+    for (unsigned y = 0; y < n.y; ++y)
+      std::memcpy(out.data_.data() + out.offset(0, y, z), data_.data() + offset(lo.x, lo.y + y, lo.z + z), row);
+  return out;
+}
+
+}  // namespace aura

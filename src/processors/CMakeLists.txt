@@ -1,0 +1,4 @@
+target_sources(aura PRIVATE
+  registration.cpp
+  OpenGLProcessor.cpp
+  PresentProcessor.cpp)

@@ -1,0 +1,73 @@
+#include "processors/PresentProcessor.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <string_view>
+#include <system_error>
+
+#include "aura/Environment.h"
+#include "aura/Error.h"
+#include "aura/sdk/Frame.h"
+#include "aura/sdk/RenderTarget.h"
+#include "core/RenderContext.h"
+
+namespace aura {
+namespace {
+
+// The pattern goes straight to snprintf, so it may hold exactly one integer
+// conversion with flags and a width of at most two digits, and %% (as the
+// config checks it; a Config built in code has not been checked).
+bool framePattern(std::string_view pattern) {
+  constexpr std::string_view kFlags = "-+ #0", kConversions = "diuxXo";
+  int count = 0;
+  for (std::size_t i = 0; i < pattern.size(); ++i) {
+    if (pattern[i] != '%') continue;
+    if (++i < pattern.size() && pattern[i] == '%') continue;
+    while (i < pattern.size() && kFlags.find(pattern[i]) != kFlags.npos) ++i;
+    const std::size_t digits = i;
+    while (i < pattern.size() && pattern[i] >= '0' && pattern[i] <= '9') ++i;
+    if (i - digits > 2 || i >= pattern.size() || kConversions.find(pattern[i]) == kConversions.npos)
+      return false;
+    ++count;
+  }
+  return count == 1;
+}
+
+std::string framePath(const std::string& pattern, std::uint64_t number) {
+  const int n = int(number);
+  const int length = std::snprintf(nullptr, 0, pattern.c_str(), n);
+  std::string path(std::size_t(length) + 1, '\0');
+  std::snprintf(path.data(), path.size(), pattern.c_str(), n);
+  path.resize(std::size_t(length));
+  return path;
+}
+
+}  // namespace
+
+void PresentProcessor::doConfigure(ProcessorParams&, Environment& environment) {
+  const Config& config = environment.GetConfig();
+  window_ = config.display.mode == "window";
+  pattern_ = config.display.output;
+  if (!window_ && !framePattern(pattern_))
+    throw ConfigError(config.file.empty() ? "aura.cfg" : config.file, 0, "Display.output", pattern_,
+                      "a file pattern with exactly one integer conversion such as %04d");
+}
+
+void PresentProcessor::doProcess(Frame& frame) {
+  if (!frame.image) frame.image = frame.target.ReadColor();
+  if (window_) {
+    frame.environment.Context().Present(*frame.image);
+    return;
+  }
+  const std::filesystem::path path = framePath(pattern_, frame.number);
+  if (path.has_parent_path()) {
+    std::error_code error;
+    std::filesystem::create_directories(path.parent_path(), error);
+    if (error)
+      throw FileError(path.parent_path().string() +
+                      ": cannot create the folder for frames: " + error.message());
+  }
+  frame.image->WritePng(path.string());
+}
+
+}  // namespace aura
