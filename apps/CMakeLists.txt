@@ -1,2 +1,10 @@
 add_executable(aura-volume aura-volume.cpp)
 target_link_libraries(aura-volume PRIVATE aura aura_warnings CLI11::CLI11)
+
+add_executable(aura-ars aura-ars.cpp)
+target_link_libraries(aura-ars PRIVATE aura aura_warnings CLI11::CLI11 Boost::headers)
+target_include_directories(aura-ars PRIVATE ${PROJECT_SOURCE_DIR}/src)
+
+add_executable(aura-launch aura-launch.cpp)
+target_link_libraries(aura-launch PRIVATE aura aura_warnings CLI11::CLI11)
+target_include_directories(aura-launch PRIVATE ${PROJECT_SOURCE_DIR}/src)

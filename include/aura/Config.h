@@ -72,6 +72,10 @@ struct Config {
 Config LoadConfig(const std::string& path);
 Config ParseConfig(const std::string& text, const std::string& fileName);
 
+// The config a process reads when none is named: $AURA_CONFIG, else
+// ./config/aura.cfg, else the default of the source tree Aura was built from.
+std::string DefaultConfigPath();
+
 // Applies "Tag.attribute=value" overrides (as given with --set on the command
 // line), with the same validation as the file.
 void ApplyOverride(Config& config, const std::string& assignment);

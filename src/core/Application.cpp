@@ -17,13 +17,6 @@
 namespace aura {
 namespace {
 
-// --config, else $AURA_CONFIG, else ./config/aura.cfg, else the source tree's.
-std::string defaultConfigPath() {
-  if (const char* env = std::getenv("AURA_CONFIG")) return env;
-  if (std::filesystem::exists("config/aura.cfg")) return "config/aura.cfg";
-  return AURA_DEFAULT_CONFIG;
-}
-
 double median(std::vector<double> v) {
   if (v.empty()) return 0.0;
   std::sort(v.begin(), v.end());
@@ -60,7 +53,7 @@ int RunApplication(Application& app, int argc, char** argv) {
   }
 
   try {
-    Config config = LoadConfig(configPath.empty() ? defaultConfigPath() : configPath);
+    Config config = LoadConfig(configPath.empty() ? DefaultConfigPath() : configPath);
     for (const auto& o : overrides) ApplyOverride(config, o);
     if (!size.empty()) {
       const auto x = size.find('x');

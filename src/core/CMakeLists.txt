@@ -8,4 +8,8 @@ target_sources(aura PRIVATE
   Config.cpp Processor.cpp Viewport.cpp Environment.cpp Application.cpp
   # rendering
   RenderContext.cpp OSMesaContext.cpp EGLContext.cpp GlfwContext.cpp
-  gl/GL.cpp gl/GLRenderTarget.cpp VolumeSlicer.cpp PluginLibraries.cpp)
+  gl/GL.cpp gl/GLRenderTarget.cpp VolumeSlicer.cpp
+  # cluster runtime
+  PluginLibraries.cpp SceneCodec.cpp net/Message.cpp net/Connection.cpp net/Server.cpp
+  ars/ArsService.cpp ars/ArsClient.cpp
+  launch/Launcher.cpp)

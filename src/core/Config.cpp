@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <charconv>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -483,6 +484,12 @@ void ApplyOverride(Config& config, const std::string& assignment) {
   }
   setAttribute(config, tag, assignment.substr(dot + 1, equals - dot - 1),
                assignment.substr(equals + 1), origin);
+}
+
+std::string DefaultConfigPath() {
+  if (const char* env = std::getenv("AURA_CONFIG")) return env;
+  if (std::filesystem::exists("config/aura.cfg")) return "config/aura.cfg";
+  return AURA_DEFAULT_CONFIG;
 }
 
 }  // namespace aura

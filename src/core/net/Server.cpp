@@ -1,0 +1,494 @@
+#include "core/net/Server.h"
+
+#include <array>
+#include <atomic>
+#include <cstdio>
+#include <deque>
+#include <map>
+#include <optional>
+#include <utility>  // before Asio: Boost 1.74's awaitable.hpp uses std::exchange without it
+
+#include <boost/asio.hpp>
+
+namespace aura::net {
+namespace {
+
+namespace asio = boost::asio;
+using tcp = asio::ip::tcp;
+using Ms = std::chrono::milliseconds;
+
+constexpr std::size_t kReadChunk = 64 * 1024;
+// After our last message (a Refuse or an Error) we read and drop what the
+// peer still sends, so the close is a FIN and not a reset that could destroy
+// that message before the peer reads it; this long at most.
+constexpr Ms kLinger{1000};
+
+std::string ms(Ms t) { return std::to_string(t.count()) + " ms"; }
+
+}  // namespace
+
+class SessionImpl;
+
+struct Server::Impl {
+  Impl(ServerOptions o, ServerHandlers h) : options(std::move(o)), handlers(std::move(h)) {}
+
+  asio::io_context io;
+  tcp::acceptor acceptor{io};
+  asio::steady_timer acceptRetry{io};
+  std::optional<asio::signal_set> signals;
+  ServerOptions options;
+  ServerHandlers handlers;
+  std::map<std::uint64_t, std::shared_ptr<SessionImpl>> sessions;
+  std::uint64_t nextId = 1;
+  bool stopping = false;
+  std::string address;
+
+  void log(const std::string& line) const {
+    const std::string text = options.logPrefix + line + "\n";
+    std::fwrite(text.data(), 1, text.size(), stderr);
+    std::fflush(stderr);
+  }
+  void startAccept();
+  void stopNow(bool callHandlers);
+};
+
+// States: Hello (waiting for the peer's Hello), Open, Closing (writing our
+// last messages, then lingering), Closed.
+class SessionImpl : public Session, public std::enable_shared_from_this<SessionImpl> {
+ public:
+  SessionImpl(Server::Impl& server, tcp::socket socket, std::uint64_t id)
+      : server_(server),
+        socket_(std::move(socket)),
+        readTimer_(server.io),
+        writeTimer_(server.io),
+        decoder_(kMaxHandshakeBytes),
+        buffer_(kReadChunk),
+        id_(id) {}
+
+  void start() {
+    boost::system::error_code ec;
+    socket_.set_option(tcp::no_delay(true), ec);
+    const auto remote = socket_.remote_endpoint(ec);
+    peer_ = ec ? std::string("unknown peer") : remote.address().to_string() + ":" + std::to_string(remote.port());
+    // The whole hello must arrive within the timeout, however it trickles in.
+    armRead(server_.options.timeout, "no Hello within " + ms(server_.options.timeout));
+    doRead();
+  }
+
+  bool Send(Message message) override {
+    const std::size_t size = kHeaderSize + message.payload.size();
+    if (closed_.load() || closing_.load()) return false;
+    const std::size_t queued = queuedBytes_.fetch_add(size) + size;
+    if (queued > server_.options.maxQueuedBytes) {
+      queuedBytes_.fetch_sub(size);
+      const std::string why = "send queue over its limit (" + std::to_string(queued) + " bytes with a " +
+                              TypeName(message.type) + " message, limit " +
+                              std::to_string(server_.options.maxQueuedBytes) + ")";
+      asio::post(server_.io, [self = shared_from_this(), why] { self->guard([&] { self->fail(why); }); });
+      return false;
+    }
+    asio::post(server_.io, [self = shared_from_this(), m = std::move(message)]() mutable {
+      self->guard([&] { self->enqueue(std::move(m), true); });
+    });
+    return true;
+  }
+
+  void Refuse(const std::string& reason) override {
+    asio::post(server_.io, [self = shared_from_this(), reason] {
+      self->guard([&] {
+        self->enqueue(PackText(MessageType::Refuse, reason), false);
+        self->closeAfterFlush("closed by us");
+      });
+    });
+  }
+
+  void Close() override {
+    asio::post(server_.io, [self = shared_from_this()] { self->guard([&] { self->closeAfterFlush("closed by us"); }); });
+  }
+
+  bool IsOpen() const override { return !closed_.load() && !closing_.load(); }
+  std::uint64_t Id() const override { return id_; }
+  std::string Peer() const override { return peer_; }
+  std::string Describe() const override {
+    return peerHello_.name.empty() ? peer_ : peer_ + " (" + peerHello_.name + ")";
+  }
+  const Hello& PeerHello() const override { return peerHello_; }
+  std::uint64_t BytesSent() const override { return sent_.load(); }
+  std::uint64_t BytesReceived() const override { return received_.load(); }
+
+  // Closes at once, without logging; `callHandler` is false when the server
+  // is being destroyed.
+  void closeNow(const std::string& reason, bool callHandler = true) {
+    if (closed_.exchange(true)) return;
+    boost::system::error_code ignored;
+    readTimer_.cancel();
+    writeTimer_.cancel();
+    socket_.shutdown(tcp::socket::shutdown_both, ignored);
+    socket_.close(ignored);
+    queue_.clear();
+    auto self = shared_from_this();
+    server_.sessions.erase(id_);
+    if (callHandler && opened_ && server_.handlers.closed) {
+      try {
+        server_.handlers.closed(self, reason);
+      } catch (const std::exception& e) {
+        server_.log(Describe() + ": closed handler failed: " + e.what());
+      } catch (...) {
+        server_.log(Describe() + ": closed handler failed");
+      }
+    }
+  }
+
+ private:
+  struct Outgoing {
+    std::array<std::byte, kHeaderSize> header;
+    Message message;
+    std::size_t written = 0;
+    bool counted;  // part of queuedBytes_ (user messages are, our own replies not)
+    std::size_t size() const { return kHeaderSize + message.payload.size(); }
+  };
+
+  // Every completion handler runs inside guard(): no exception leaves an
+  // Asio handler; it closes this session only.
+  template <class F>
+  void guard(F&& f) {
+    try {
+      f();
+    } catch (const std::exception& e) {
+      fail(std::string("internal error: ") + e.what());
+    } catch (...) {
+      fail("internal error");
+    }
+  }
+
+  // Logs "<peer>: <why>; closing the session" and closes at once.
+  void fail(const std::string& why) {
+    if (closed_.load()) return;
+    server_.log(Describe() + ": " + why + "; closing the session");
+    closeNow(why);
+  }
+
+  void armRead(Ms after, std::string why) { arm(readTimer_, readGeneration_, after, std::move(why)); }
+
+  void arm(asio::steady_timer& timer, std::uint64_t& generation, Ms after, std::string why) {
+    // The generation tells a stale expiry (one already queued when the timer
+    // was re-armed) from the current one.
+    const std::uint64_t g = ++generation;
+    timer.expires_after(after);
+    timer.async_wait([self = shared_from_this(), &generation, g, why = std::move(why)](const boost::system::error_code& ec) {
+      self->guard([&] {
+        if (ec || g != generation || self->closed_.load()) return;
+        if (self->closing_.load())
+          self->closeNow(self->closeReason_);  // the linger or the last write ran out: nothing to report
+        else
+          self->fail(why);
+      });
+    });
+  }
+
+  void disarm(asio::steady_timer& timer, std::uint64_t& generation) {
+    ++generation;
+    timer.cancel();
+  }
+
+  void doRead() {
+    socket_.async_read_some(asio::buffer(buffer_), [self = shared_from_this()](const boost::system::error_code& ec,
+                                                                               std::size_t n) {
+      self->guard([&] { self->onRead(ec, n); });
+    });
+  }
+
+  void onRead(const boost::system::error_code& ec, std::size_t n) {
+    if (closed_.load() || ec == asio::error::operation_aborted) return;
+    received_ += n;
+    if (closing_.load()) {  // lingering: drop what arrives until the peer closes
+      if (ec) return closeNow(closeReason_);
+      return doRead();
+    }
+    if (n > 0) decoder_.Feed(std::span(buffer_.data(), n));
+    for (;;) {
+      Message m;
+      const DecodeStatus status = decoder_.Next(m);
+      if (status == DecodeStatus::NeedMore) break;
+      if (status == DecodeStatus::Malformed) {
+        malformed();
+        return doRead();  // linger: keep reading until the peer closes
+      }
+      if (!opened_)
+        hello(m);
+      else
+        deliver(std::move(m));
+      if (closed_.load() || closing_.load()) {
+        if (!closed_.load()) doRead();
+        return;
+      }
+    }
+    if (ec) {
+      if (decoder_.InProgress()) return fail("connection closed in the middle of " + inProgressText());
+      return closeNow(ec == asio::error::eof ? "disconnected" : ec.message());
+    }
+    if (opened_) {
+      // Between messages a session may idle; inside one it must keep moving.
+      if (decoder_.InProgress())
+        armRead(server_.options.timeout, "timed out after " + ms(server_.options.timeout) + " in the middle of " +
+                                             inProgressText());
+      else if (server_.options.idleTimeout.count() > 0)
+        armRead(server_.options.idleTimeout, "idle for " + ms(server_.options.idleTimeout));
+      else
+        disarm(readTimer_, readGeneration_);
+    }
+    doRead();
+  }
+
+  std::string inProgressText() const {
+    const std::string type = decoder_.PartialTypeName();
+    const std::size_t total = decoder_.PartialTotal();
+    return (type.empty() ? std::string("a message header") : "a " + type + " message") + " (" +
+           std::to_string(decoder_.PartialBytes()) + " of " + std::to_string(total ? total : kHeaderSize) +
+           (total ? "" : " header") + " bytes received)";
+  }
+
+  void malformed() {
+    const std::string type = decoder_.PartialTypeName();
+    const std::string what = "malformed " + (type.empty() ? "" : type + " ") + "message: " + decoder_.Error();
+    server_.log(Describe() + ": " + what + "; closing the session");
+    enqueue(PackText(opened_ ? MessageType::Error : MessageType::Refuse, what), false);
+    closeAfterFlush(what);
+  }
+
+  void hello(const Message& first) {
+    Hello peer;
+    const auto reason = CheckHello(first, server_.options.self.token, server_.options.accepts, peer);
+    peerHello_ = std::move(peer);
+    if (reason) {
+      server_.log("refused " + Describe() + ": " + *reason);
+      enqueue(PackText(MessageType::Refuse, *reason), false);
+      return closeAfterFlush(*reason);
+    }
+    opened_ = true;
+    disarm(readTimer_, readGeneration_);
+    decoder_.SetMaxPayload(server_.options.maxPayload);
+    const Hello& self = server_.options.self;
+    enqueue(Pack(Welcome{kProtocolVersion, self.role, self.name}), false);
+    if (server_.handlers.opened) callHandler("opened handler", [&] { server_.handlers.opened(shared_from_this()); });
+  }
+
+  void deliver(Message m) {
+    if (m.type == MessageType::Bye) return closeNow("bye");
+    if (m.type == MessageType::Error || m.type == MessageType::Refuse) {
+      std::string text;
+      try {
+        text = UnpackText(m);
+      } catch (const DecodeError& e) {
+        text = std::string("(unreadable: ") + e.what() + ")";
+      }
+      return fail("peer reported an error: " + text);
+    }
+    if (!server_.handlers.message) return;
+    const std::string type = TypeName(m.type);
+    callHandler(type + " handler", [&] { server_.handlers.message(shared_from_this(), std::move(m)); });
+  }
+
+  template <class F>
+  void callHandler(const std::string& what, F&& f) {
+    try {
+      f();
+    } catch (const std::exception& e) {
+      fail(what + " failed: " + e.what());
+    } catch (...) {
+      fail(what + " failed");
+    }
+  }
+
+  void enqueue(Message m, bool counted) {
+    if (closed_.load() || closing_.load()) {
+      if (counted) queuedBytes_.fetch_sub(kHeaderSize + m.payload.size());
+      return;
+    }
+    Outgoing out{EncodeHeader(m), std::move(m), 0, counted};
+    queue_.push_back(std::move(out));
+    if (!writing_) doWrite();
+  }
+
+  void doWrite() {
+    writing_ = true;
+    Outgoing& out = queue_.front();
+    std::array<asio::const_buffer, 2> bufs;
+    if (out.written < kHeaderSize)
+      bufs = {asio::buffer(out.header.data() + out.written, kHeaderSize - out.written), asio::buffer(out.message.payload)};
+    else
+      bufs = {asio::buffer(out.message.payload.data() + (out.written - kHeaderSize), out.size() - out.written),
+              asio::const_buffer()};
+    // The limit is on progress: a stalled reader is dropped, a slow one is not.
+    arm(writeTimer_, writeGeneration_, server_.options.timeout,
+        "send of a " + TypeName(out.message.type) + " message timed out after " + ms(server_.options.timeout) + " (" +
+            std::to_string(out.written) + " of " + std::to_string(out.size()) + " bytes sent)");
+    socket_.async_write_some(bufs, [self = shared_from_this()](const boost::system::error_code& ec, std::size_t n) {
+      self->guard([&] { self->onWrite(ec, n); });
+    });
+  }
+
+  void onWrite(const boost::system::error_code& ec, std::size_t n) {
+    if (closed_.load() || ec == asio::error::operation_aborted) return;
+    sent_ += n;
+    if (ec) {
+      writing_ = false;
+      if (closing_.load()) return closeNow(closeReason_);
+      return fail("send failed: " + ec.message());
+    }
+    Outgoing& out = queue_.front();
+    out.written += n;
+    if (out.written == out.size()) {
+      if (out.counted) queuedBytes_.fetch_sub(out.size());
+      queue_.pop_front();
+    }
+    if (!queue_.empty()) return doWrite();
+    writing_ = false;
+    disarm(writeTimer_, writeGeneration_);
+    if (closing_.load()) linger();
+  }
+
+  void closeAfterFlush(const std::string& reason) {
+    if (closed_.load() || closing_.load()) return;
+    closing_ = true;
+    closeReason_ = reason;
+    if (!writing_) linger();
+  }
+
+  // Our side is done: send FIN, then drop incoming bytes until the peer
+  // closes or kLinger passes (a read is always pending).
+  void linger() {
+    boost::system::error_code ignored;
+    socket_.shutdown(tcp::socket::shutdown_send, ignored);
+    armRead(std::min(kLinger, server_.options.timeout), closeReason_);
+  }
+
+  Server::Impl& server_;
+  tcp::socket socket_;
+  asio::steady_timer readTimer_;
+  asio::steady_timer writeTimer_;
+  std::uint64_t readGeneration_ = 0;
+  std::uint64_t writeGeneration_ = 0;
+  Decoder decoder_;
+  std::vector<std::byte> buffer_;
+  std::deque<Outgoing> queue_;
+  bool writing_ = false;
+  bool opened_ = false;
+  std::atomic<bool> closing_{false};
+  std::atomic<bool> closed_{false};
+  std::atomic<std::size_t> queuedBytes_{0};
+  std::atomic<std::uint64_t> sent_{0};
+  std::atomic<std::uint64_t> received_{0};
+  std::string closeReason_;
+  std::uint64_t id_;
+  std::string peer_;
+  Hello peerHello_;
+};
+
+void Server::Impl::startAccept() {
+  // Handlers hold a raw pointer: the Server owns the Impl and outlives every
+  // handler that runs (~Server drops the others uninvoked).
+  acceptor.async_accept([self = this](const boost::system::error_code& ec, tcp::socket socket) {
+    try {
+      if (ec == asio::error::operation_aborted || self->stopping) return;
+      if (ec) {
+        // Out of descriptors or the like: try again shortly instead of spinning.
+        self->log("accept failed: " + ec.message());
+        self->acceptRetry.expires_after(Ms(100));
+        self->acceptRetry.async_wait([self](const boost::system::error_code& e) {
+          if (!e && !self->stopping) self->startAccept();
+        });
+        return;
+      }
+      const std::uint64_t id = self->nextId++;
+      auto session = std::make_shared<SessionImpl>(*self, std::move(socket), id);
+      self->sessions.emplace(id, session);
+      session->start();
+    } catch (const std::exception& e) {
+      self->log(std::string("accept failed: ") + e.what());
+    } catch (...) {
+      self->log("accept failed");
+    }
+    if (!self->stopping) self->startAccept();
+  });
+}
+
+void Server::Impl::stopNow(bool callHandlers) {
+  stopping = true;
+  boost::system::error_code ignored;
+  acceptor.close(ignored);
+  acceptRetry.cancel();
+  if (signals) signals->cancel(ignored);
+  auto all = sessions;  // closeNow erases from `sessions`
+  for (auto& [id, session] : all) session->closeNow("server stopping", callHandlers);
+  sessions.clear();
+}
+
+Server::Server(ServerOptions options, ServerHandlers handlers)
+    : impl_(std::make_unique<Impl>(std::move(options), std::move(handlers))) {
+  const ServerOptions& o = impl_->options;
+  const std::string where = "listen on " + o.address + ":" + std::to_string(o.port) + ": ";
+  boost::system::error_code ec;
+  const auto ip = asio::ip::make_address(o.address, ec);
+  if (ec) throw NetError(where + "not an IP address");
+  const tcp::endpoint endpoint(ip, o.port);
+  auto& a = impl_->acceptor;
+  a.open(endpoint.protocol(), ec);
+  if (!ec) a.set_option(tcp::acceptor::reuse_address(true), ec);
+  if (!ec) a.bind(endpoint, ec);
+  if (!ec) a.listen(asio::socket_base::max_listen_connections, ec);
+  if (ec) throw NetError(where + ec.message());
+  impl_->address = o.address + ":" + std::to_string(a.local_endpoint().port());
+  impl_->startAccept();
+}
+
+Server::~Server() {
+  impl_->stopNow(false);
+  impl_->io.stop();
+}
+
+std::uint16_t Server::Port() const {
+  boost::system::error_code ec;
+  return impl_->acceptor.local_endpoint(ec).port();
+}
+
+std::string Server::Address() const { return impl_->address; }
+
+void Server::Run() {
+  impl_->io.restart();
+  impl_->io.run();
+}
+
+void Server::Stop() {
+  asio::post(impl_->io, [impl = impl_.get()] { impl->stopNow(true); });
+}
+
+void Server::StopOnSignals(const std::vector<int>& signals, std::function<void(int)> onSignal) {
+  auto& set = impl_->signals.emplace(impl_->io);
+  for (int s : signals) set.add(s);
+  set.async_wait([impl = impl_.get(), onSignal = std::move(onSignal)](const boost::system::error_code& ec, int signal) {
+    if (ec) return;
+    try {
+      if (onSignal) onSignal(signal);
+    } catch (...) {
+      impl->log("signal handler failed");
+    }
+    impl->stopNow(true);
+  });
+}
+
+void Server::Post(std::function<void()> task) {
+  asio::post(impl_->io, [impl = impl_.get(), task = std::move(task)] {
+    try {
+      task();
+    } catch (const std::exception& e) {
+      impl->log(std::string("posted task failed: ") + e.what());
+    } catch (...) {
+      impl->log("posted task failed");
+    }
+  });
+}
+
+void Server::Log(const std::string& line) const { impl_->log(line); }
+
+}  // namespace aura::net

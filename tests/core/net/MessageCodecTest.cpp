@@ -1,0 +1,339 @@
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <random>
+
+#include "aura/Config.h"
+#include "core/net/Message.h"
+
+namespace aura::net {
+
+// Readable Endpoints in failure messages (found by argument-dependent lookup).
+static void PrintTo(const Endpoint& e, std::ostream* os) { *os << e.ToString(); }
+
+namespace {
+
+std::vector<std::byte> bytesOf(const std::string& s) {
+  std::vector<std::byte> b(s.size());
+  std::memcpy(b.data(), s.data(), s.size());
+  return b;
+}
+
+std::vector<std::byte> pattern(std::size_t n, unsigned seed) {
+  std::vector<std::byte> b(n);
+  std::mt19937 rng(seed);
+  for (auto& x : b) x = std::byte(rng() & 0xFF);
+  return b;
+}
+
+// One message of every type, with typed payloads where the type has one.
+std::vector<Message> oneOfEach() {
+  return {
+      Pack(Hello{kProtocolVersion, Role::Slave, "secret", "slave 2"}),
+      Pack(Welcome{kProtocolVersion, Role::Ars, "aura-ars"}),
+      PackText(MessageType::Refuse, "wrong session token"),
+      PackText(MessageType::Error, "out of memory"),
+      Message{MessageType::Bye, 0, {}},
+      Pack(Register{"10.0.0.7", 7801, 3}),
+      Pack(Registered{2, 4}),
+      Pack(SessionTable{{{"a", 1}, {"bb", 2}, {"ccc", 65535}}}),
+      Message{MessageType::QueryAccessPoint, 0, {}},
+      Pack(AccessPoint{{"127.0.0.1", 7800}, 4}),
+      Message{MessageType::SceneUpdate, 7, pattern(100000, 1)},
+      Message{MessageType::Events, 8, pattern(13, 2)},
+      Message{MessageType::FrameDone, 0xFFFFFFFFFFFFull, {}},
+  };
+}
+
+std::vector<std::byte> concat(const std::vector<Message>& messages) {
+  std::vector<std::byte> all;
+  for (const auto& m : messages) {
+    const auto b = Encode(m);
+    all.insert(all.end(), b.begin(), b.end());
+  }
+  return all;
+}
+
+// Feeds `bytes` in chunks of the sizes `chunk()` returns; collects messages
+// until the end or a malformed message.
+template <class Chunk>
+std::vector<Message> decodeInChunks(Decoder& d, const std::vector<std::byte>& bytes, Chunk chunk) {
+  std::vector<Message> out;
+  std::size_t pos = 0;
+  while (pos < bytes.size()) {
+    const std::size_t n = std::min(bytes.size() - pos, chunk());
+    d.Feed(std::span(bytes.data() + pos, n));
+    pos += n;
+    Message m;
+    DecodeStatus s;
+    while ((s = d.Next(m)) == DecodeStatus::Complete) out.push_back(std::move(m));
+    if (s == DecodeStatus::Malformed) break;
+  }
+  return out;
+}
+
+void expectSame(const std::vector<Message>& a, const std::vector<Message>& b) {
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].type, b[i].type) << i;
+    EXPECT_EQ(a[i].frame, b[i].frame) << i;
+    EXPECT_EQ(a[i].payload, b[i].payload) << i;
+  }
+}
+
+TEST(MessageCodec, headerIsTwentyFourLittleEndianBytes) {
+  const auto b = Encode(Message{MessageType::SceneUpdate, 0x0102030405060708ull, bytesOf("xyz")});
+  const std::vector<std::byte> expected = bytesOf(std::string("AURA") + std::string("\x01\x00\x14\x00\x03\x00\x00\x00", 8) +
+                                                  std::string("\x08\x07\x06\x05\x04\x03\x02\x01", 8) +
+                                                  std::string("\x00\x00\x00\x00", 4) + "xyz");
+  EXPECT_EQ(b, expected);
+}
+
+TEST(MessageCodec, everyMessageTypeRoundTrips) {
+  const auto messages = oneOfEach();
+  Decoder d(1 << 20);
+  const auto all = concat(messages);
+  d.Feed(all);
+  std::vector<Message> out;
+  Message m;
+  while (d.Next(m) == DecodeStatus::Complete) out.push_back(m);
+  expectSame(out, messages);
+  ASSERT_EQ(out.size(), 13u);
+
+  const Hello h = Unpack<Hello>(out[0]);
+  EXPECT_EQ(h.version, kProtocolVersion);
+  EXPECT_EQ(h.role, Role::Slave);
+  EXPECT_EQ(h.token, "secret");
+  EXPECT_EQ(h.name, "slave 2");
+  const Welcome w = Unpack<Welcome>(out[1]);
+  EXPECT_EQ(w.role, Role::Ars);
+  EXPECT_EQ(w.name, "aura-ars");
+  EXPECT_EQ(UnpackText(out[2]), "wrong session token");
+  EXPECT_EQ(UnpackText(out[3]), "out of memory");
+  const Register r = Unpack<Register>(out[5]);
+  EXPECT_EQ(r.host, "10.0.0.7");
+  EXPECT_EQ(r.port, 7801);
+  EXPECT_EQ(r.rankHint, 3);
+  const Registered reg = Unpack<Registered>(out[6]);
+  EXPECT_EQ(reg.rank, 2u);
+  EXPECT_EQ(reg.worldSize, 4u);
+  const SessionTable t = Unpack<SessionTable>(out[7]);
+  EXPECT_EQ(t.slaves, (std::vector<Endpoint>{{"a", 1}, {"bb", 2}, {"ccc", 65535}}));
+  const AccessPoint ap = Unpack<AccessPoint>(out[9]);
+  EXPECT_EQ(ap.endpoint, (Endpoint{"127.0.0.1", 7800}));
+  EXPECT_EQ(ap.worldSize, 4u);
+  EXPECT_EQ(out[12].frame, 0xFFFFFFFFFFFFull);
+}
+
+TEST(MessageCodec, byteAtATimeAndRandomChunksDecodeTheSame) {
+  const auto messages = oneOfEach();
+  const auto all = concat(messages);
+  Decoder whole(1 << 20);
+  const auto reference = decodeInChunks(whole, all, [&] { return all.size(); });
+  expectSame(reference, messages);
+
+  Decoder single(1 << 20);
+  expectSame(decodeInChunks(single, all, [] { return std::size_t(1); }), reference);
+  for (unsigned seed : {1u, 2u, 3u, 17u, 4242u}) {
+    std::mt19937 rng(seed);
+    std::uniform_int_distribution<std::size_t> size(1, 40000);
+    Decoder d(1 << 20);
+    expectSame(decodeInChunks(d, all, [&] { return size(rng); }), reference);
+    EXPECT_FALSE(d.InProgress()) << seed;
+  }
+}
+
+TEST(MessageCodec, truncatedInputStaysNeedMore) {
+  const Message m{MessageType::SceneUpdate, 3, pattern(50, 3)};
+  const auto b = Encode(m);
+  for (std::size_t n = 0; n < b.size(); ++n) {
+    Decoder d(1024);
+    d.Feed(std::span(b.data(), n));
+    Message out;
+    EXPECT_EQ(d.Next(out), DecodeStatus::NeedMore) << n;
+    EXPECT_EQ(d.PartialBytes(), n);
+    EXPECT_EQ(d.PartialTotal(), n >= kHeaderSize ? b.size() : 0u) << n;
+    EXPECT_EQ(d.PartialTypeName(), n >= 8 ? "SceneUpdate" : "") << n;
+  }
+}
+
+struct BadHeader {
+  const char* name;
+  std::size_t offset;  // header byte to overwrite
+  std::string bytes;
+  MalformedReason reason;
+  const char* error;
+  const char* typeName;
+};
+
+TEST(MessageCodec, malformedHeadersAreRejectedWithTheReason) {
+  const BadHeader cases[] = {
+      {"magic", 0, "GET ", MalformedReason::BadMagic, "bad magic 0x20544547 (expected 0x41525541, \"AURA\")", ""},
+      {"version", 4, std::string("\x02\x00", 2), MalformedReason::BadVersion,
+       "unsupported protocol version 2 (this side speaks 1)", ""},
+      {"type", 6, std::string("\x39\x00", 2), MalformedReason::UnknownType, "unknown message type 57", ""},
+      {"zero type", 6, std::string("\x00\x00", 2), MalformedReason::UnknownType, "unknown message type 0", ""},
+      {"size", 8, std::string("\xD0\x07\x00\x00", 4), MalformedReason::Oversized,
+       "payload of 2000 bytes exceeds the limit of 1024 bytes", "SceneUpdate"},
+      {"reserved", 20, std::string("\x01\x00\x00\x00", 4), MalformedReason::BadReserved,
+       "reserved header field is 0x00000001 (expected 0)", "SceneUpdate"},
+  };
+  for (const auto& c : cases) {
+    auto b = Encode(Message{MessageType::SceneUpdate, 0, pattern(10, 4)});
+    std::memcpy(b.data() + c.offset, c.bytes.data(), c.bytes.size());
+    // The whole buffer at once, and byte by byte: the same verdict, reached
+    // as soon as the bad field is complete.
+    for (bool oneByOne : {false, true}) {
+      Decoder d(1024);
+      Message m;
+      DecodeStatus s = DecodeStatus::NeedMore;
+      std::size_t fed = 0;
+      while (fed < b.size() && s == DecodeStatus::NeedMore) {
+        const std::size_t n = oneByOne ? 1 : b.size();
+        d.Feed(std::span(b.data() + fed, n));
+        fed += n;
+        s = d.Next(m);
+      }
+      EXPECT_EQ(s, DecodeStatus::Malformed) << c.name;
+      EXPECT_EQ(d.Reason(), c.reason) << c.name;
+      EXPECT_EQ(d.Error(), c.error) << c.name;
+      EXPECT_EQ(d.PartialTypeName(), c.typeName) << c.name;
+      if (oneByOne) {
+        EXPECT_EQ(fed, c.offset + c.bytes.size()) << c.name;
+      }
+    }
+  }
+}
+
+TEST(MessageCodec, malformedIsFinal) {
+  Decoder d(1024);
+  d.Feed(bytesOf("AURB"));
+  Message m;
+  EXPECT_EQ(d.Next(m), DecodeStatus::Malformed);
+  d.Feed(Encode(Message{MessageType::Bye, 0, {}}));
+  EXPECT_EQ(d.Next(m), DecodeStatus::Malformed);
+  EXPECT_EQ(d.Error(), "bad magic 0x42525541 (expected 0x41525541, \"AURA\")");
+}
+
+TEST(MessageCodec, aRaisedLimitAppliesToBytesAlreadyBuffered) {
+  // After the hello the limit grows; the next message may already be buffered.
+  auto all = Encode(Pack(Hello{}));
+  const auto big = Encode(Message{MessageType::SceneUpdate, 1, pattern(kMaxHandshakeBytes + 1, 5)});
+  all.insert(all.end(), big.begin(), big.end());
+  Decoder d(kMaxHandshakeBytes);
+  d.Feed(all);
+  Message m;
+  ASSERT_EQ(d.Next(m), DecodeStatus::Complete);
+  EXPECT_EQ(m.type, MessageType::Hello);
+  d.SetMaxPayload(1 << 20);
+  ASSERT_EQ(d.Next(m), DecodeStatus::Complete);
+  EXPECT_EQ(m.payload.size(), kMaxHandshakeBytes + 1);
+}
+
+TEST(MessageCodec, badPayloadsNameTheMessageAndField) {
+  Message truncated = Pack(Registered{1, 4});
+  truncated.payload.resize(6);
+  EXPECT_THROW(
+      {
+        try {
+          Unpack<Registered>(truncated);
+        } catch (const DecodeError& e) {
+          EXPECT_STREQ(e.what(), "Registered message: world size: truncated (need 4 bytes, 2 left)");
+          throw;
+        }
+      },
+      DecodeError);
+
+  const auto what = [](auto f) {
+    try {
+      f();
+    } catch (const DecodeError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(what([] { Unpack<Registered>(PackText(MessageType::Refuse, "no")); }), "expected Registered, got Refuse");
+  Message badRole = Pack(Hello{});
+  badRole.payload[2] = std::byte{9};
+  EXPECT_EQ(what([&] { Unpack<Hello>(badRole); }), "Hello message: role: unknown value 9");
+  Message trailing = Pack(Register{"h", 1, -1});
+  trailing.payload.push_back(std::byte{0});
+  trailing.payload.push_back(std::byte{0});
+  EXPECT_EQ(what([&] { Unpack<Register>(trailing); }), "Register message: 2 unexpected bytes at the end");
+  EXPECT_EQ(what([] { Unpack<Register>(Pack(Register{"h", 0, -1})); }), "Register message: port: 0 is not a port");
+  EXPECT_EQ(what([] { Unpack<Register>(Pack(Register{"h", 1, -2})); }),
+            "Register message: rank hint: -2 (expected -1 for none, or a rank)");
+  EXPECT_EQ(what([] { Unpack<Registered>(Pack(Registered{4, 4})); }),
+            "Registered message: rank 4 is not below the world size 4");
+  Message hugeTable = Pack(SessionTable{{{"a", 1}}});
+  hugeTable.payload[3] = std::byte{0x7F};
+  EXPECT_EQ(what([&] { Unpack<SessionTable>(hugeTable); }),
+            "SessionTable message: world size: 2130706433 does not match the payload");
+}
+
+TEST(MessageCodec, endpointsSplitAtTheLastColon) {
+  EXPECT_EQ(ParseEndpoint("127.0.0.1:7700"), (Endpoint{"127.0.0.1", 7700}));
+  EXPECT_EQ(ParseEndpoint("::1:80"), (Endpoint{"::1", 80}));
+  EXPECT_EQ(ParseEndpoint("node-3:7700").ToString(), "node-3:7700");
+  for (const char* bad : {"host", "host:", ":80", "host:0", "host:65536", "host:12a"}) {
+    try {
+      ParseEndpoint(bad);
+      ADD_FAILURE() << bad;
+    } catch (const NetError& e) {
+      EXPECT_EQ(e.what(), "bad address \"" + std::string(bad) + "\" (expected host:port with port in [1, 65535])");
+    }
+  }
+}
+
+TEST(MessageCodec, helloCheckNamesTheReason) {
+  const Role masterOnly[] = {Role::Master};
+  const Role two[] = {Role::Master, Role::Slave};
+  Hello peer;
+  EXPECT_EQ(CheckHello(Pack(Hello{kProtocolVersion, Role::Master, "t", "m"}), "t", masterOnly, peer), std::nullopt);
+  EXPECT_EQ(peer.name, "m");
+  EXPECT_EQ(peer.token, "");
+  EXPECT_EQ(CheckHello(Pack(Hello{kProtocolVersion, Role::Master, "u", "m"}), "t", masterOnly, peer),
+            "wrong session token");
+  EXPECT_EQ(CheckHello(Pack(Hello{kProtocolVersion, Role::Master, "", "m"}), "t", masterOnly, peer),
+            "wrong session token");
+  EXPECT_EQ(CheckHello(Pack(Hello{kProtocolVersion, Role::Display, "t", "d"}), "t", two, peer),
+            "role display is not accepted here (accepted: master, slave)");
+  EXPECT_EQ(CheckHello(Pack(Hello{2, Role::Master, "t", "m"}), "t", two, peer),
+            "unsupported protocol version 2 (this side speaks 1)");
+  EXPECT_EQ(CheckHello(Pack(Register{"h", 1, -1}), "t", two, peer), "expected Hello, got Register");
+  EXPECT_EQ(CheckHello(Message{MessageType::Hello, 0, bytesOf("x")}, "t", two, peer),
+            "malformed Hello message: version: truncated (need 2 bytes, 1 left)");
+}
+
+TEST(MessageCodec, tokensCompareByContentAndLength) {
+  EXPECT_TRUE(TokensEqual("", ""));
+  EXPECT_TRUE(TokensEqual("abc", "abc"));
+  EXPECT_FALSE(TokensEqual("abc", "abd"));
+  EXPECT_FALSE(TokensEqual("abc", "ab"));
+  EXPECT_FALSE(TokensEqual("abc", "abcd"));
+  EXPECT_FALSE(TokensEqual("", "a"));
+  EXPECT_FALSE(TokensEqual(std::string("a\0", 2), "a"));
+}
+
+TEST(MessageCodec, environmentTokenWinsOverTheConfig) {
+  Config config;
+  config.server.token = "from-config";
+  ::unsetenv("AURA_TOKEN");
+  EXPECT_EQ(SessionToken(config), "from-config");
+  ::setenv("AURA_TOKEN", "from-env", 1);
+  EXPECT_EQ(SessionToken(config), "from-env");
+  ::setenv("AURA_TOKEN", "", 1);
+  EXPECT_EQ(SessionToken(config), "");
+  ::unsetenv("AURA_TOKEN");
+}
+
+TEST(MessageCodec, typeNamesCoverKnownAndUnknownTypes) {
+  EXPECT_EQ(TypeName(MessageType::SessionTable), "SessionTable");
+  EXPECT_EQ(TypeName(std::uint16_t(150)), "type 150");
+  EXPECT_TRUE(IsKnownType(22));
+  EXPECT_FALSE(IsKnownType(100));
+  EXPECT_EQ(RoleName(Role::Display), "display");
+}
+
+}  // namespace
+}  // namespace aura::net
