@@ -34,6 +34,7 @@ find_package(Threads REQUIRED)
 
 add_subdirectory(src)
 add_subdirectory(apps)
+add_subdirectory(plugins)
 
 if(AURA_BUILD_TESTS)
   enable_testing()

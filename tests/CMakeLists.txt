@@ -28,6 +28,11 @@ aura_add_test(core/VolumeSlicerTest.cpp)
 aura_add_test(core/RenderContextTest.cpp)
 aura_add_test(processors/OpenGLProcessorTest.cpp)
 aura_add_test(core/SceneCodecTest.cpp)
+aura_add_test(core/PluginTest.cpp)
+target_compile_definitions(PluginTest PRIVATE
+  AURA_TINT_PLUGIN="$<TARGET_FILE:aura_tint>" AURA_TINT_WRONG_API_PLUGIN="$<TARGET_FILE:aura_tint_wrong_api>"
+  AURA_LIBRARY="$<TARGET_FILE:aura>")
+add_dependencies(PluginTest aura_tint aura_tint_wrong_api)
 aura_add_test(core/net/MessageCodecTest.cpp)
 aura_add_test(core/net/ConnectionTest.cpp)
 aura_add_test(core/ars/ArsTest.cpp)
