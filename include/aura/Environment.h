@@ -10,6 +10,7 @@
 
 namespace aura {
 
+class ClusterSession;
 class PluginLibraries;
 class ProcessorRegistry;
 class RenderContext;
@@ -19,10 +20,11 @@ class Viewport;
 // Loads the <Plugin> libraries, creates the RenderContext named by
 // <Renderer context>, its render target (Display width x height, Renderer
 // framebuffer) and the Viewport of the given type with the processor chain
-// from aura.cfg.
+// from aura.cfg. Slaves pass their ClusterSession (rank, peers), which the
+// cluster processors use.
 class Environment {
  public:
-  Environment(Config config, const std::string& viewportType);
+  Environment(Config config, const std::string& viewportType, ClusterSession* cluster = nullptr);
   ~Environment();
 
   const Config& GetConfig() const { return config_; }
@@ -30,12 +32,14 @@ class Environment {
   RenderTarget& Target();
   RenderContext& Context() { return *context_; }
   ProcessorRegistry& Registry() { return *registry_; }
+  ClusterSession* Cluster() const { return cluster_; }  // null outside aura-slave
 
   std::vector<InputEvent> PollEvents();  // window input; empty when headless
   bool ShouldClose() const;              // the window was closed
 
  private:
   Config config_;
+  ClusterSession* cluster_;
   std::unique_ptr<PluginLibraries> plugins_;  // outlives everything made from its code
   std::unique_ptr<ProcessorRegistry> registry_;
   std::unique_ptr<RenderContext> context_;

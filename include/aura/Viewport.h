@@ -17,7 +17,7 @@ class Viewport {
 
   const std::string& Type() const { return type_; }  // default | remote | slave
   const std::vector<std::unique_ptr<Processor>>& Processors() const { return processors_; }
-  void Run(Frame& frame);  // runs every processor in order
+  void Run(Frame& frame);  // runs the processors in order, until one ends the session
   void Finish();           // after the last frame, every processor in order
 
  private:

@@ -10,6 +10,6 @@ target_sources(aura PRIVATE
   RenderContext.cpp OSMesaContext.cpp EGLContext.cpp GlfwContext.cpp
   gl/GL.cpp gl/GLRenderTarget.cpp VolumeSlicer.cpp
   # cluster runtime
-  PluginLibraries.cpp SceneCodec.cpp net/Message.cpp net/Connection.cpp net/Server.cpp
+  PluginLibraries.cpp SceneCodec.cpp FramePackets.cpp ClusterSession.cpp net/Message.cpp net/Connection.cpp net/Server.cpp
   ars/ArsService.cpp ars/ArsClient.cpp
   launch/Launcher.cpp)

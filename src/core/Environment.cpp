@@ -21,8 +21,9 @@ ViewportConfig defaultViewport() {
 
 }  // namespace
 
-Environment::Environment(Config config, const std::string& viewportType)
+Environment::Environment(Config config, const std::string& viewportType, ClusterSession* cluster)
     : config_(std::move(config)),
+      cluster_(cluster),
       plugins_(std::make_unique<PluginLibraries>()),
       registry_(std::make_unique<ProcessorRegistry>()) {
   RegisterBuiltinProcessors(*registry_);

@@ -1,5 +1,6 @@
 #include "aura/Viewport.h"
 
+#include "aura/sdk/Frame.h"
 #include "aura/sdk/Processor.h"
 
 namespace aura {
@@ -10,7 +11,10 @@ Viewport::Viewport(std::string type, std::vector<std::unique_ptr<Processor>> pro
 Viewport::~Viewport() = default;
 
 void Viewport::Run(Frame& frame) {
-  for (auto& p : processors_) p->Process(frame);
+  for (auto& p : processors_) {
+    if (frame.endSession) return;
+    p->Process(frame);
+  }
 }
 
 void Viewport::Finish() {

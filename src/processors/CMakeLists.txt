@@ -1,4 +1,7 @@
 target_sources(aura PRIVATE
   registration.cpp
   OpenGLProcessor.cpp
-  PresentProcessor.cpp)
+  PresentProcessor.cpp
+  TransmitProcessor.cpp
+  ReceiveProcessor.cpp
+  ForwardProcessor.cpp)

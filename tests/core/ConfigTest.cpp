@@ -107,7 +107,7 @@ TEST(ConfigTest, defaultConfigFileHasTheDocumentedValues) {
             (std::vector<std::string>{"opengl", "present"}));
   EXPECT_EQ(processorNames(*config.FindViewport("remote")), (std::vector<std::string>{"transmit"}));
   EXPECT_EQ(processorNames(*config.FindViewport("slave")),
-            (std::vector<std::string>{"receive", "forward", "sort_last", "opengl", "send_buffer"}));
+            (std::vector<std::string>{"receive", "forward", "opengl"}));
   for (const auto& viewport : config.viewports) {
     EXPECT_GT(viewport.line, 0) << viewport.type;
     for (const auto& processor : viewport.processors) {

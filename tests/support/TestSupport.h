@@ -2,6 +2,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "aura/Image.h"
 
@@ -18,6 +19,35 @@ ImageDiff Compare(const Image& a, const Image& b);  // sizes must match
 
 // A fresh empty directory under the build tree for a test's outputs.
 std::string TempDir(const std::string& name);
+
+// The path of one of the project's programs in the build tree (apps/NAME).
+std::string Program(const std::string& name);
+
+// A child process whose stdout and stderr go to a log file. The destructor
+// kills it (SIGKILL) if it still runs, so a failing test leaves nothing behind.
+class Process {
+ public:
+  Process(const std::vector<std::string>& argv, const std::string& logFile,
+          const std::vector<std::string>& env = {});  // env: extra NAME=value entries
+  ~Process();
+  Process(const Process&) = delete;
+  Process& operator=(const Process&) = delete;
+
+  int Pid() const { return pid_; }
+  // Waits up to `seconds`; the exit status (128 + signal if killed), or -1 on timeout.
+  int Wait(double seconds);
+  void Kill(int signal);
+  std::string Log() const;  // what it wrote so far
+  // Waits up to `seconds` until the log contains text; false on timeout.
+  bool WaitForLog(const std::string& text, double seconds) const;
+
+ private:
+  int pid_ = -1;
+  int status_ = -1;
+  std::string logFile_;
+};
+
+std::string ReadFile(const std::string& path);
 
 }  // namespace aura::test
 

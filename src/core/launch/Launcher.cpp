@@ -555,9 +555,12 @@ void Supervisor::reap() {
     if (stopping_) continue;
     if (c.spec.master) {
       Fail(status == 0 ? "" : "master " + describeStatus(status), statusCode(status));
-    } else {
+    } else if (status != 0) {
       Fail(c.spec.label + " " + describeStatus(status), 1);
     }
+    // A service that exits 0 has finished its session: slaves and the
+    // display leave once the master said goodbye, often just before the
+    // master itself exits.
   }
 }
 

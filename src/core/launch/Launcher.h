@@ -122,7 +122,7 @@ std::string ExecutableDirectory();
 // process group with stdin from /dev/null and SIGKILL as its parent-death
 // signal; its stdout and stderr lines go to out and err behind "[label] ".
 // The run ends when the master exits (status 0: result 0; otherwise its status,
-// or 128 + signal), when any other process exits (reported, result 1), or on
+// or 128 + signal), when any other process fails (non-zero or a signal: reported, result 1; exit 0 is a finished session), or on
 // SIGINT/SIGTERM to this process (result 130/143; a second signal skips the
 // grace period). Then every process group gets SIGTERM, and SIGKILL after the
 // grace period. One Supervisor at a time: it owns the SIGINT, SIGTERM and

@@ -455,16 +455,16 @@ TEST(LaunchSupervisor, serviceKilledBySignalIsReportedWithTheSignal) {
   EXPECT_EQ(err.str(), "aura-launch: slave 2 killed by signal 9\n");
 }
 
-TEST(LaunchSupervisor, serviceExitingWithZeroBeforeTheMasterIsAFailure) {
+TEST(LaunchSupervisor, serviceFinishingWithZeroBeforeTheMasterIsNoFailure) {
   const std::string dir = test::TempDir("SupervisorServiceZero");
   const auto quits = writeScript(dir, "quits", "exit 0");
-  const auto m = writeScript(dir, "m", "exec sleep 30");
+  const auto m = writeScript(dir, "m", "sleep 0.5; exit 0");
   std::ostringstream out, err;
   Supervisor sup(out, err, milliseconds(2000));
-  sup.Start(service("display", quits));
+  sup.Start(service("slave 1", quits));
   sup.Start(master(m));
-  EXPECT_EQ(sup.Run(), 1);
-  EXPECT_EQ(err.str(), "aura-launch: display exited with status 0\n");
+  EXPECT_EQ(sup.Run(), 0);
+  EXPECT_EQ(err.str(), "");
 }
 
 TEST(LaunchSupervisor, failingMasterGivesItsStatus) {

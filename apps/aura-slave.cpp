@@ -1,0 +1,79 @@
+// aura-slave: a render node. Registers with the ARS, joins the forwarding
+// tree, and runs the <Viewport type="slave"> chain on its replica of the
+// master's scene until the master says goodbye.
+#include <CLI/CLI.hpp>
+
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+
+#include "aura/Config.h"
+#include "aura/Environment.h"
+#include "aura/Scene.h"
+#include "aura/Viewport.h"
+#include "aura/sdk/Frame.h"
+#include "core/ClusterSession.h"
+
+namespace {
+
+// mpirun and srun tell each process its rank; use it as the rank hint.
+int launcherRank() {
+  for (const char* var : {"OMPI_COMM_WORLD_RANK", "PMI_RANK", "SLURM_PROCID"})
+    if (const char* v = std::getenv(var)) return std::atoi(v);
+  return -1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App cli{"Aura render node: registers with the ARS and renders its replica of the master's scene.",
+               "aura-slave"};
+  std::string configPath;
+  std::vector<std::string> overrides;
+  int rankHint = -1;
+  std::string dumpDir;
+  cli.add_option("--config", configPath, "aura.cfg to read (default: $AURA_CONFIG, else ./config/aura.cfg)");
+  cli.add_option("--set", overrides, "override a config value: Tag.attribute=value (repeatable)");
+  cli.add_option("--rank-hint", rankHint,
+                 "ask the ARS for this rank (default: $OMPI_COMM_WORLD_RANK, $PMI_RANK or $SLURM_PROCID, else any)");
+  cli.add_option("--dump", dumpDir, "also write every frame this rank renders to DIR/rank<R>-frame_NNNN.png");
+  CLI11_PARSE(cli, argc, argv);
+  if (rankHint < 0) rankHint = launcherRank();
+
+  std::unique_ptr<aura::ClusterSession> session;
+  try {
+    aura::Config config = aura::LoadConfig(configPath.empty() ? aura::DefaultConfigPath() : configPath);
+    for (const auto& o : overrides) aura::ApplyOverride(config, o);
+    session = aura::ClusterSession::Join(config, rankHint);
+    const unsigned rank = session->Rank();
+    if (!dumpDir.empty()) {
+      std::filesystem::create_directories(dumpDir);
+      aura::ApplyOverride(config, "Display.output=" + (std::filesystem::path(dumpDir) /
+                                                        ("rank" + std::to_string(rank) + "-frame_%04d.png")).string());
+      for (auto& v : config.viewports)
+        if (v.type == "slave") v.processors.push_back(aura::ProcessorConfig{"present", {}, "--dump", 0});
+    }
+    if (rank == 0)
+      std::cerr << "aura-slave: rank 0 of " << session->WorldSize() << ": session wired, forwarding by "
+                << config.server.forward << "\n";
+
+    aura::Environment env(std::move(config), "slave", session.get());
+    aura::Scene replica;
+    std::uint64_t frames = 0;
+    for (;;) {
+      aura::Frame frame(replica, env, env.Target());
+      env.GetViewport().Run(frame);
+      if (frame.endSession) break;
+      session->FinishFrame(frame.number);
+      ++frames;
+    }
+    env.GetViewport().Finish();
+    if (rank == 0) std::cerr << "aura-slave: rank 0: session over after " << frames << " frames\n";
+  } catch (const std::exception& e) {
+    const std::string who = session ? "slave " + std::to_string(session->Rank()) : std::string("slave");
+    std::cerr << "aura-slave: " << who << ": error: " << e.what() << "\n";
+    if (session) session->ReportError(who + ": " + e.what());
+    return 1;
+  }
+  return 0;
+}

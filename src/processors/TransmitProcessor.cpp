@@ -1,0 +1,97 @@
+#include "processors/TransmitProcessor.h"
+
+#include <algorithm>
+#include <iostream>
+#include <set>
+
+#include "aura/Environment.h"
+#include "aura/sdk/Frame.h"
+#include "core/FramePackets.h"
+#include "core/ars/ArsClient.h"
+#include "core/net/Connection.h"
+
+namespace aura {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double msSince(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
+
+}  // namespace
+
+TransmitProcessor::TransmitProcessor() = default;
+TransmitProcessor::~TransmitProcessor() = default;
+
+void TransmitProcessor::doConfigure(ProcessorParams& params, Environment& environment) {
+  verify_ = params.Bool("verify", false);
+  const Config& config = environment.GetConfig();
+  framesInFlight_ = config.server.framesInFlight;
+  const ArsAccessPoint ap = ArsClient::QueryAccessPoint(config);
+  worldSize_ = ap.worldSize;
+  net::Hello self;
+  self.role = net::Role::Master;
+  self.token = net::SessionToken(config);
+  self.name = "master";
+  connection_ = net::Connection::Connect(ap.endpoint.host, ap.endpoint.port, self,
+                                         std::chrono::milliseconds(config.server.timeoutMs),
+                                         config.server.maxMessageBytes);
+}
+
+void TransmitProcessor::doProcess(Frame& frame) {
+  SceneUpdateStats stats;
+  FrameUpdate update;
+  update.verify = verify_;
+  update.events = frame.events;
+  update.scene = encoder_.Encode(frame.scene, &stats);
+  const net::Message message = PackFrameUpdate(update, frame.number);
+  const auto start = Clock::now();
+  connection_->Send(message);
+  if (updateBytes_.empty()) {
+    initialSendMs_ = msSince(start);
+    initialTextureBytes_ = stats.textureBytes;
+  }
+  updateBytes_.push_back(message.payload.size());
+  inFlight_.push_back({frame.number, verify_ ? SceneHash(frame.scene) : 0, start});
+  while (inFlight_.size() >= framesInFlight_) awaitAck();
+}
+
+void TransmitProcessor::awaitAck() {
+  const InFlight expected = inFlight_.front();
+  const net::Message m = connection_->Receive();  // an Error from a slave arrives as a NetError
+  if (m.type != net::MessageType::FrameDone || m.frame != expected.frame)
+    throw net::NetError(connection_->Describe() + ": expected FrameDone of frame " + std::to_string(expected.frame) +
+                        ", got " + net::TypeName(m.type) + " of frame " + std::to_string(m.frame));
+  if (acked_ == 0) initialAckMs_ = msSince(expected.sent);
+  std::set<std::uint32_t> ranks;
+  for (const ReplicaReport& r : UnpackFrameDone(m)) {
+    if (r.rank >= worldSize_ || !ranks.insert(r.rank).second)
+      throw net::NetError("frame " + std::to_string(expected.frame) + ": bad or duplicate report of rank " +
+                          std::to_string(r.rank));
+    if (verify_ && r.sceneHash != expected.hash)
+      throw net::NetError("frame " + std::to_string(expected.frame) + ": the replica of slave " +
+                          std::to_string(r.rank) + " differs from the master's scene");
+  }
+  if (ranks.size() != worldSize_)
+    throw net::NetError("frame " + std::to_string(expected.frame) + ": " + std::to_string(ranks.size()) + " of " +
+                        std::to_string(worldSize_) + " slaves reported");
+  ++acked_;
+  inFlight_.pop_front();
+}
+
+void TransmitProcessor::doFinish() {
+  while (!inFlight_.empty()) awaitAck();
+  connection_->Close();
+  if (updateBytes_.empty()) return;
+  std::vector<std::size_t> deltas(updateBytes_.begin() + 1, updateBytes_.end());
+  std::sort(deltas.begin(), deltas.end());
+  std::cout << "transmit: " << worldSize_ << " slaves; initial scene " << updateBytes_.front() << " bytes ("
+            << initialTextureBytes_ << " of texture), sent in " << initialSendMs_ << " ms, done on every slave after "
+            << initialAckMs_ << " ms";
+  if (!deltas.empty())
+    std::cout << "; per-frame delta: median " << deltas[deltas.size() / 2] << " bytes, max " << deltas.back()
+              << " bytes over " << deltas.size() << " frames";
+  if (verify_) std::cout << "; " << acked_ << " frames verified: every replica equals the master";
+  std::cout << "\n";
+}
+
+}  // namespace aura

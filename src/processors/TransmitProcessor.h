@@ -1,0 +1,57 @@
+// Master chain: sends the scene to the cluster's access point (rank 0).
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <deque>
+#include <map>
+#include <memory>
+#include <vector>
+
+#include "aura/sdk/Processor.h"
+#include "core/SceneCodec.h"
+
+namespace aura {
+
+namespace net {
+class Connection;
+}
+
+// Asks the ARS for the access point, then per frame sends the scene delta
+// (the full scene on the first frame) with the frame's input events. At
+// most Server framesInFlight frames are unacknowledged: beyond that it
+// waits (Server timeoutMs) for the FrameDone that comes back up the
+// forwarding tree once every slave is done. With verify="on" every slave
+// reports its replica's hash and a replica that differs from the master is
+// an error. docs/processors/transmit.md.
+class TransmitProcessor : public Processor {
+ public:
+  TransmitProcessor();
+  ~TransmitProcessor() override;
+
+ private:
+  void doConfigure(ProcessorParams& params, Environment& environment) override;
+  void doProcess(Frame& frame) override;
+  void doFinish() override;
+  void awaitAck();
+
+  struct InFlight {
+    std::uint64_t frame;
+    std::uint64_t hash;
+    std::chrono::steady_clock::time_point sent;
+  };
+
+  std::unique_ptr<net::Connection> connection_;
+  SceneEncoder encoder_;
+  bool verify_ = false;
+  unsigned framesInFlight_ = 2;
+  unsigned worldSize_ = 0;
+  std::deque<InFlight> inFlight_;
+  // For the summary: bytes of each update, and frame 0's timings.
+  std::vector<std::size_t> updateBytes_;
+  std::size_t initialTextureBytes_ = 0;
+  double initialSendMs_ = 0, initialAckMs_ = 0;
+  std::uint64_t acked_ = 0;
+};
+
+}  // namespace aura
