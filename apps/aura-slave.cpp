@@ -13,6 +13,8 @@
 #include "aura/Viewport.h"
 #include "aura/sdk/Frame.h"
 #include "core/ClusterSession.h"
+#include "core/RenderContext.h"
+#include "core/gl/GL.h"
 
 namespace {
 
@@ -64,6 +66,8 @@ int main(int argc, char** argv) {
       aura::Frame frame(replica, env, env.Target());
       env.GetViewport().Run(frame);
       if (frame.endSession) break;
+      // GL queues the work: the frame is done when its pixels are.
+      env.Context().gl().Finish();
       session->FinishFrame(frame.number);
       ++frames;
     }
