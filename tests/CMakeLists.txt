@@ -27,6 +27,7 @@ aura_add_test(core/ProcessorRegistryTest.cpp)
 aura_add_test(core/VolumeSlicerTest.cpp)
 aura_add_test(core/RenderContextTest.cpp)
 aura_add_test(processors/OpenGLProcessorTest.cpp)
+aura_add_test(processors/PresentProcessorTest.cpp)
 aura_add_test(core/SceneCodecTest.cpp)
 aura_add_test(core/PluginTest.cpp)
 target_compile_definitions(PluginTest PRIVATE
