@@ -56,26 +56,13 @@ ElementSpacing = $sx $sy $sz
 ElementByteOrderMSB = False
 ElementDataFile = ct-head.raw
 MHD
-  cat > "$data/ct-head.nhdr" <<NRRD
-NRRD0004
-type: int16
-dimension: 3
-sizes: $nx $ny $nz
-spacings: $sx $sy $sz
-endian: little
-encoding: raw
-data file: ct-head.raw
-NRRD
-  cat > "$data/ct-head-gz.nhdr" <<NRRD
-NRRD0004
-type: int16
-dimension: 3
-sizes: $nx $ny $nz
-spacings: $sx $sy $sz
-endian: little
-encoding: gzip
-data file: ct-head.raw.gz
-NRRD
+  # A detached NRRD header: encoding, data file.
+  nrrd_header() {
+    printf 'NRRD0004\ntype: int16\ndimension: 3\nsizes: %s %s %s\nspacings: %s %s %s\nendian: little\nencoding: %s\ndata file: %s\n' \
+      "$nx" "$ny" "$nz" "$sx" "$sy" "$sz" "$1" "$2"
+  }
+  nrrd_header raw ct-head.raw > "$data/ct-head.nhdr"
+  nrrd_header gzip ct-head.raw.gz > "$data/ct-head-gz.nhdr"
   rm -rf "$tmp"
   echo "setup: data/ct-head.{mhd,nhdr,raw} ($nx x $ny x $nz int16, spacing $sx $sy $sz)"
 fi

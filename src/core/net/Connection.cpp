@@ -1,11 +1,10 @@
 #include "core/net/Connection.h"
 
+#include "core/net/Asio.h"
+
 #include <algorithm>
 #include <array>
 #include <functional>
-#include <utility>  // before Asio: Boost 1.74's awaitable.hpp uses std::exchange without it
-
-#include <boost/asio.hpp>
 
 namespace aura::net {
 namespace {
@@ -337,18 +336,7 @@ Listener::Listener(const std::string& address, std::uint16_t port, Hello self, s
   impl_->accepts = std::move(accepts);
   impl_->timeout = timeout;
   impl_->maxPayload = maxPayload;
-  const std::string where = "listen on " + address + ":" + std::to_string(port) + ": ";
-  boost::system::error_code ec;
-  const auto ip = asio::ip::make_address(address, ec);
-  if (ec) throw NetError(where + "not an IP address");
-  const tcp::endpoint endpoint(ip, port);
-  auto& a = impl_->acceptor;
-  a.open(endpoint.protocol(), ec);
-  if (!ec) a.set_option(tcp::acceptor::reuse_address(true), ec);
-  if (!ec) a.bind(endpoint, ec);
-  if (!ec) a.listen(asio::socket_base::max_listen_connections, ec);
-  if (ec) throw NetError(where + ec.message());
-  impl_->address = address + ":" + std::to_string(a.local_endpoint().port());
+  impl_->address = OpenAcceptor(impl_->acceptor, address, port);
 }
 
 Listener::~Listener() = default;

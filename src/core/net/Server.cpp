@@ -1,14 +1,13 @@
 #include "core/net/Server.h"
 
+#include "core/net/Asio.h"
+
 #include <array>
 #include <atomic>
 #include <cstdio>
 #include <deque>
 #include <map>
 #include <optional>
-#include <utility>  // before Asio: Boost 1.74's awaitable.hpp uses std::exchange without it
-
-#include <boost/asio.hpp>
 
 namespace aura::net {
 namespace {
@@ -427,18 +426,7 @@ void Server::Impl::stopNow(bool callHandlers) {
 Server::Server(ServerOptions options, ServerHandlers handlers)
     : impl_(std::make_unique<Impl>(std::move(options), std::move(handlers))) {
   const ServerOptions& o = impl_->options;
-  const std::string where = "listen on " + o.address + ":" + std::to_string(o.port) + ": ";
-  boost::system::error_code ec;
-  const auto ip = asio::ip::make_address(o.address, ec);
-  if (ec) throw NetError(where + "not an IP address");
-  const tcp::endpoint endpoint(ip, o.port);
-  auto& a = impl_->acceptor;
-  a.open(endpoint.protocol(), ec);
-  if (!ec) a.set_option(tcp::acceptor::reuse_address(true), ec);
-  if (!ec) a.bind(endpoint, ec);
-  if (!ec) a.listen(asio::socket_base::max_listen_connections, ec);
-  if (ec) throw NetError(where + ec.message());
-  impl_->address = o.address + ":" + std::to_string(a.local_endpoint().port());
+  impl_->address = OpenAcceptor(impl_->acceptor, o.address, o.port);
   impl_->startAccept();
 }
 
