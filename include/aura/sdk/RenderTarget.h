@@ -16,7 +16,8 @@ class RenderTarget {
   virtual unsigned Width() const = 0;
   virtual unsigned Height() const = 0;
   virtual Format GetFormat() const = 0;
-  // glReadPixels of the colour buffer: RGBA8 for rgba8, RGBA32F otherwise.
+  // glReadPixels of the colour buffer: RGBA8 for rgba8 (which renders in
+  // float and rounds here, once), RGBA32F otherwise.
   virtual Image ReadColor() const = 0;
   // Window depth in [0, 1], bottom row first.
   virtual std::vector<float> ReadDepth() const = 0;

@@ -7,16 +7,19 @@
 namespace aura {
 namespace {
 
+// rgba8 accumulates in float and is rounded once, when read back: blending
+// hundreds of slices into 8 bits rounds every slice (up to 19/255 off the
+// exact image for the CT head) and makes bricks drift from the whole render.
 GLenum internalFormat(RenderTarget::Format f) {
   switch (f) {
     case RenderTarget::Format::RGBA8:
-      return GL_RGBA8;
+      return GL_RGBA32F;
     case RenderTarget::Format::RGBA16F:
       return GL_RGBA16F;
     case RenderTarget::Format::RGBA32F:
       return GL_RGBA32F;
   }
-  return GL_RGBA8;
+  return GL_RGBA32F;
 }
 
 // Binds framebuffer for reading with pack alignment 1 and puts both back afterwards.
@@ -58,7 +61,7 @@ GLRenderTarget::GLRenderTarget(const GL& gl, unsigned width, unsigned height, Fo
   gl_.GenTextures(1, &color_);
   gl_.BindTexture(GL_TEXTURE_2D, color_);
   gl_.TexImage2D(GL_TEXTURE_2D, 0, GLint(internalFormat(format)), GLsizei(width), GLsizei(height), 0, GL_RGBA,
-                 format == Format::RGBA8 ? GL_UNSIGNED_BYTE : GL_FLOAT, nullptr);
+                 GL_FLOAT, nullptr);
   gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
   gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
   gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, 0);
