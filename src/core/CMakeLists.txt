@@ -12,4 +12,6 @@ target_sources(aura PRIVATE
   # cluster runtime
   PluginLibraries.cpp SceneCodec.cpp FramePackets.cpp ClusterSession.cpp net/Message.cpp net/Connection.cpp net/Server.cpp
   ars/ArsService.cpp ars/ArsClient.cpp
-  launch/Launcher.cpp)
+  launch/Launcher.cpp
+  # sort-last
+  sortlast/Decomposition.cpp sortlast/VisibilityOrder.cpp sortlast/BrickCrop.cpp)

@@ -270,14 +270,15 @@ void SceneReplica::Apply(std::span<const std::byte> update) {
         t->SetSpacing(spacing);
         t->SetValueRange(range);
         std::copy(bytes.begin(), bytes.end(), t->MutableData().begin());
-        // Geometries that use this texture pick the new object up below or
-        // keep pointing at it by id: swap it in where it is referenced.
-        if (auto old = textures_.find(id); old != textures_.end())
+        // A new revision replaces the texture wherever an appearance holds
+        // one with its id: the old object, or a brick cropped from it by
+        // sort-last (crops keep the id), which then crops the new one.
+        if (textures_.count(id))
           for (auto& [nid, node] : nodes_)
             if (node->Type() == NodeType::Geometry)
               if (const auto& a = static_cast<Geometry&>(*node).GetAppearance())
                 for (std::size_t i = 0; i < a->Textures().size(); ++i)
-                  if (a->Textures()[i] == old->second) a->SetTexture(i, t);
+                  if (a->Textures()[i]->Id() == id) a->SetTexture(i, t);
         textures_[id] = std::move(t);
         break;
       }
