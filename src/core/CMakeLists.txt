@@ -14,4 +14,7 @@ target_sources(aura PRIVATE
   ars/ArsService.cpp ars/ArsClient.cpp
   launch/Launcher.cpp
   # sort-last
-  sortlast/Decomposition.cpp sortlast/VisibilityOrder.cpp sortlast/BrickCrop.cpp)
+  sortlast/Decomposition.cpp sortlast/VisibilityOrder.cpp sortlast/BrickCrop.cpp
+  compositing/Common.cpp compositing/Communicator.cpp compositing/CompositingStrategy.cpp
+  compositing/NormalStrategy.cpp compositing/BinarySwapStrategy.cpp
+  compositing/DirectSendStrategy.cpp compositing/PipelineStrategy.cpp)

@@ -56,8 +56,8 @@ bool IsKnownType(std::uint16_t type) {
     case MessageType::QueryAccessPoint:
     case MessageType::AccessPoint:
     case MessageType::SceneUpdate:
-    case MessageType::Events:
     case MessageType::FrameDone:
+    case MessageType::Pixels:
       return true;
   }
   return false;
@@ -76,8 +76,8 @@ std::string TypeName(MessageType type) {
     case MessageType::QueryAccessPoint: return "QueryAccessPoint";
     case MessageType::AccessPoint: return "AccessPoint";
     case MessageType::SceneUpdate: return "SceneUpdate";
-    case MessageType::Events: return "Events";
     case MessageType::FrameDone: return "FrameDone";
+    case MessageType::Pixels: return "Pixels";
   }
   return "type " + std::to_string(unsigned(type));
 }

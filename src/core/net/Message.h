@@ -53,8 +53,8 @@ enum class MessageType : std::uint16_t {
   QueryAccessPoint = 13, // empty: master -> ARS
   AccessPoint = 14,      // AccessPoint: ARS -> master, once the session is complete
   SceneUpdate = 20,      // opaque scene bytes (full graph or delta)
-  Events = 21,           // opaque input events
   FrameDone = 22,        // frame number in the header; empty payload (pacing ack)
+  Pixels = 100,          // compositing data between ranks: bytes, then u32 source rank, u32 tag
 };
 
 bool IsKnownType(std::uint16_t type);

@@ -169,7 +169,7 @@ TEST(Connection, receiveTimesOutWhenThePeerSendsNothing) {
   EXPECT_LT(since(start), Ms(1500));
   // A timeout between messages leaves the connection usable.
   EXPECT_TRUE(p.client->IsOpen());
-  p.server->Send(Message{MessageType::Events, 5, payload(10)});
+  p.server->Send(Message{MessageType::SceneUpdate, 5, payload(10)});
   EXPECT_EQ(p.client->Receive().payload, payload(10));
 }
 
@@ -179,7 +179,7 @@ TEST(Connection, pollReturnsNothingUntilAMessageStarts) {
   const auto start = Clock::now();
   EXPECT_EQ(p.client->Poll(Ms(50)), std::nullopt);
   EXPECT_GE(since(start), Ms(45));
-  p.server->Send(Message{MessageType::Events, 6, payload(3)});
+  p.server->Send(Message{MessageType::SceneUpdate, 6, payload(3)});
   const auto m = p.client->Poll(Ms(2000));
   ASSERT_TRUE(m.has_value());
   EXPECT_EQ(m->frame, 6u);
@@ -312,7 +312,7 @@ struct EchoServer {
       : server(std::move(o), ServerHandlers{
                                  nullptr,
                                  [](const SessionPtr& s, Message m) {
-                                   if (m.type == MessageType::Events) throw std::runtime_error("no events here");
+                                   if (m.type == MessageType::Register) throw std::runtime_error("no registrations here");
                                    s->Send(std::move(m));
                                  },
                                  [this](const SessionPtr& s, const std::string& why) {
@@ -443,7 +443,7 @@ TEST(ConnectionServer, aThrowingHandlerClosesOnlyItsSession) {
   {
     EchoServer echo(echoOptions());
     auto c = Connection::Connect("127.0.0.1", echo.server.Port(), kMaster, Ms(5000), kMax);
-    c->Send(Message{MessageType::Events, 1, {}});
+    c->Send(Message{MessageType::Register, 1, {}});
     EXPECT_TRUE(netError([&] { c->Receive(); }).find("connection closed by the peer") != std::string::npos);
     auto d = Connection::Connect("127.0.0.1", echo.server.Port(), kMaster, Ms(5000), kMax);
     d->Send(Message{MessageType::FrameDone, 3, {}});
@@ -454,10 +454,10 @@ TEST(ConnectionServer, aThrowingHandlerClosesOnlyItsSession) {
     closed = echo.closed;
   }
   const std::string log = testing::internal::GetCapturedStderr();
-  EXPECT_NE(log.find(" (master): Events handler failed: no events here; closing the session\n"),
+  EXPECT_NE(log.find(" (master): Register handler failed: no registrations here; closing the session\n"),
             std::string::npos)
       << log;
-  EXPECT_EQ(closed, (std::vector<std::string>{"master: Events handler failed: no events here", "master: bye"}));
+  EXPECT_EQ(closed, (std::vector<std::string>{"master: Register handler failed: no registrations here", "master: bye"}));
 }
 
 TEST(ConnectionServer, aSendBeyondTheQueueLimitIsRefused) {

@@ -40,7 +40,7 @@ std::vector<Message> oneOfEach() {
       Message{MessageType::QueryAccessPoint, 0, {}},
       Pack(AccessPoint{{"127.0.0.1", 7800}, 4}),
       Message{MessageType::SceneUpdate, 7, pattern(100000, 1)},
-      Message{MessageType::Events, 8, pattern(13, 2)},
+      Message{MessageType::Pixels, 8, pattern(13, 2)},
       Message{MessageType::FrameDone, 0xFFFFFFFFFFFFull, {}},
   };
 }
@@ -331,7 +331,10 @@ TEST(MessageCodec, typeNamesCoverKnownAndUnknownTypes) {
   EXPECT_EQ(TypeName(MessageType::SessionTable), "SessionTable");
   EXPECT_EQ(TypeName(std::uint16_t(150)), "type 150");
   EXPECT_TRUE(IsKnownType(22));
-  EXPECT_FALSE(IsKnownType(100));
+  EXPECT_TRUE(IsKnownType(100));
+  EXPECT_EQ(TypeName(MessageType::Pixels), "Pixels");
+  EXPECT_FALSE(IsKnownType(21));
+  EXPECT_FALSE(IsKnownType(101));
   EXPECT_EQ(RoleName(Role::Display), "display");
 }
 

@@ -1,0 +1,265 @@
+// Binary swap (Ma et al., "Parallel volume rendering using binary-swap
+// compositing", 1994; thesis 4.3.4), with the folding of IceT's bswap for
+// rank counts that are not powers of two.
+//
+// With p the largest power of two <= n, the n - p extra ranks first send
+// their whole image to a partner next to them in the visibility order,
+// which composites it on the right side, and then drop out. The p survivors
+// run log2(p) rounds: each splits its current region in two, keeps one half,
+// sends the other to its partner and composites the partner's half of the
+// kept one, in front or behind. Partners always hold adjacent runs of the
+// order (ValidateSwapPlan checks it), so every `over` is in order, and after
+// the last round each survivor holds one tile of the final image. A survivor
+// sends xy/2 + xy/4 + ... + xy/p = xy(1 - 1/p) pixels.
+#include <algorithm>
+#include <cstdlib>
+
+#include "aura/Error.h"
+#include "core/compositing/CompositingStrategy.h"
+
+namespace aura {
+namespace {
+
+constexpr std::uint32_t kFoldTag = 0;
+constexpr std::uint32_t kRoundTag = 1;  // + round
+
+std::string rank(int r) { return "rank " + std::to_string(r); }
+
+[[noreturn]] void invalid(const std::string& why) { throw UsageError("aura::ValidateSwapPlan(): " + why); }
+
+unsigned largestPowerOfTwo(unsigned n) {
+  unsigned p = 1;
+  while (p * 2 <= n) p *= 2;
+  return p;
+}
+
+unsigned log2Of(unsigned p) {
+  unsigned d = 0;
+  while ((1u << d) < p) ++d;
+  return d;
+}
+
+std::vector<int> positions(std::span<const int> order) {
+  std::vector<int> pos(order.size());
+  for (std::size_t q = 0; q < order.size(); ++q) pos[std::size_t(order[q])] = int(q);
+  return pos;
+}
+
+// Rounds for survivors listed so that blocks of 2^j neighbours in the list
+// are what round j has composited so far: the partner flips bit j.
+void addRounds(SwapPlan& plan, const std::vector<int>& survivors, const std::vector<int>& pos) {
+  const unsigned rounds = log2Of(unsigned(survivors.size()));
+  for (std::size_t s = 0; s < survivors.size(); ++s) {
+    auto& entry = plan.ranks[std::size_t(survivors[s])];
+    for (unsigned j = 0; j < rounds; ++j) {
+      const int partner = survivors[s ^ (std::size_t(1) << j)];
+      entry.rounds.push_back(
+          SwapPlan::Exchange{partner, pos[std::size_t(partner)] > pos[std::size_t(survivors[s])], ((s >> j) & 1) == 0});
+    }
+  }
+}
+
+void fold(SwapPlan& plan, int extra, int into, const std::vector<int>& pos) {
+  plan.ranks[std::size_t(extra)].foldTo = into;
+  plan.ranks[std::size_t(into)].foldFrom = extra;
+  plan.ranks[std::size_t(into)].foldFromInFront = pos[std::size_t(extra)] > pos[std::size_t(into)];
+}
+
+// The balanced tree of SwapPlanFromTree: nodes at depth `target` hold one or
+// two ranks; a pair folds its second rank into its first.
+void collect(SwapPlan& plan, int lo, int hi, unsigned depth, unsigned target, const std::vector<int>& pos,
+             std::vector<int>& survivors) {
+  if (depth == target) {
+    AURA_ASSERT(hi - lo == 1 || hi - lo == 2, "aura::SwapPlanFromTree(): unbalanced tree");
+    if (hi - lo == 2) fold(plan, lo + 1, lo, pos);
+    survivors.push_back(lo);
+    return;
+  }
+  const int split = lo + (hi - lo) / 2;
+  collect(plan, lo, split, depth + 1, target, pos, survivors);
+  collect(plan, split, hi, depth + 1, target, pos, survivors);
+}
+
+class BinarySwapStrategy final : public CompositingStrategy {
+  CompositeResult doComposite(Image& image, const CompositeContext& ctx, const Compositor& compositor) const override {
+    Communicator& comm = ctx.comm;
+    const int me = comm.Rank();
+    SwapPlan derived;
+    if (!ctx.swapPlan) derived = SwapPlanFromOrder(ctx.order);
+    const SwapPlan& plan = ctx.swapPlan ? *ctx.swapPlan : derived;
+    ValidateSwapPlan(plan, ctx.order);
+
+    const SwapPlan::Entry& entry = plan.ranks[std::size_t(me)];
+    const Region whole = FullRegion(image);
+    CompositeResult result;
+    if (entry.foldTo >= 0) {
+      comm.Send(entry.foldTo, kFoldTag, PackRegion(image, whole, kSendSpare));
+      return result;
+    }
+    if (entry.foldFrom >= 0)
+      compositor.Over(image, whole, ReceiveRegion(comm, entry.foldFrom, kFoldTag, whole, image.GetFormat()),
+                      entry.foldFromInFront ? Side::Front : Side::Behind);
+
+    const SwapSchedule schedule = BinarySwapSchedule(plan, me, image.Width(), image.Height());
+    for (std::size_t j = 0; j < schedule.rounds.size(); ++j) {
+      const SwapPlan::Exchange& x = entry.rounds[j];
+      const SwapRound& round = schedule.rounds[j];
+      const auto tag = kRoundTag + std::uint32_t(j);
+      comm.Send(x.partner, tag, PackRegion(image, round.send, kSendSpare));
+      compositor.Over(image, round.keep, ReceiveRegion(comm, x.partner, tag, round.keep, image.GetFormat()),
+                      x.partnerInFront ? Side::Front : Side::Behind);
+    }
+    if (!schedule.tile.Empty()) result.tiles.push_back(Tile{schedule.tile, CopyRegion(image, schedule.tile)});
+    return result;
+  }
+};
+
+}  // namespace
+
+std::unique_ptr<CompositingStrategy> MakeBinarySwapStrategy() { return std::make_unique<BinarySwapStrategy>(); }
+
+SwapPlan SwapPlanFromOrder(std::span<const int> order) {
+  const auto n = unsigned(order.size());
+  AURA_ASSERT(n >= 1, "aura::SwapPlanFromOrder(): empty order");
+  const std::vector<int> pos = positions(order);
+  SwapPlan plan;
+  plan.ranks.resize(n);
+  const unsigned extras = n - largestPowerOfTwo(n);
+  std::vector<int> survivors;
+  for (unsigned q = 0; q < n; ++q) {
+    if (q < 2 * extras && q % 2 == 1) {
+      fold(plan, order[q], order[q - 1], pos);
+      continue;
+    }
+    survivors.push_back(order[q]);
+  }
+  addRounds(plan, survivors, pos);
+  return plan;
+}
+
+SwapPlan SwapPlanFromTree(std::span<const int> order) {
+  const auto n = unsigned(order.size());
+  AURA_ASSERT(n >= 1, "aura::SwapPlanFromTree(): empty order");
+  const std::vector<int> pos = positions(order);
+  SwapPlan plan;
+  plan.ranks.resize(n);
+  std::vector<int> survivors;
+  collect(plan, 0, int(n), 0, log2Of(largestPowerOfTwo(n)), pos, survivors);
+  addRounds(plan, survivors, pos);
+  ValidateSwapPlan(plan, order);
+  return plan;
+}
+
+void ValidateSwapPlan(const SwapPlan& plan, std::span<const int> order) {
+  const int n = int(order.size());
+  if (n == 0) invalid("empty order");
+  if (int(plan.ranks.size()) != n)
+    invalid("the plan has " + std::to_string(plan.ranks.size()) + " entries for " + std::to_string(n) + " ranks");
+  const std::vector<int> pos = positions(order);
+  const auto valid = [n](int r) { return r >= 0 && r < n; };
+  const auto at = [&](int r) -> const SwapPlan::Entry& { return plan.ranks[std::size_t(r)]; };
+
+  // Each rank's composite covers the run [lo, hi] of positions so far.
+  std::vector<int> lo(pos), hi(pos);
+  std::vector<int> survivors;
+  for (int r = 0; r < n; ++r) {
+    const SwapPlan::Entry& e = at(r);
+    if (e.foldTo >= 0) {
+      if (!valid(e.foldTo) || e.foldTo == r) invalid(rank(r) + " folds into " + rank(e.foldTo));
+      if (at(e.foldTo).foldFrom != r)
+        invalid(rank(r) + " folds into " + rank(e.foldTo) + ", which does not expect it");
+      if (at(e.foldTo).foldTo >= 0)
+        invalid(rank(r) + " folds into " + rank(e.foldTo) + ", which folds itself");
+      if (e.foldFrom >= 0 || !e.rounds.empty())
+        invalid(rank(r) + " folds into " + rank(e.foldTo) + " but also receives or swaps");
+      continue;
+    }
+    if (e.foldFrom >= 0) {
+      if (!valid(e.foldFrom) || at(e.foldFrom).foldTo != r)
+        invalid(rank(r) + " expects a fold from " + rank(e.foldFrom) + ", which does not send it");
+      const int a = pos[std::size_t(r)], b = pos[std::size_t(e.foldFrom)];
+      if (std::abs(a - b) != 1)
+        invalid(rank(e.foldFrom) + " folds into " + rank(r) + ", which is not next to it in the order");
+      if (e.foldFromInFront != (b > a))
+        invalid(rank(r) + " has the fold from " + rank(e.foldFrom) + " on the wrong side");
+      lo[std::size_t(r)] = std::min(a, b);
+      hi[std::size_t(r)] = std::max(a, b);
+    }
+    survivors.push_back(r);
+  }
+
+  const std::size_t rounds = at(survivors.front()).rounds.size();
+  if (rounds >= 31 || survivors.size() != (std::size_t(1) << rounds))
+    invalid(std::to_string(survivors.size()) + " ranks swap, in " + std::to_string(rounds) +
+            " rounds (needs a power of two: 2^rounds)");
+  for (const int r : survivors)
+    if (at(r).rounds.size() != rounds)
+      invalid(rank(r) + " has " + std::to_string(at(r).rounds.size()) + " rounds, " + rank(survivors.front()) +
+              " has " + std::to_string(rounds));
+
+  // The keepLow choices so far name the region a rank holds.
+  std::vector<std::uint32_t> history(std::size_t(n), 0);
+  for (std::size_t j = 0; j < rounds; ++j) {
+    const std::string where = "round " + std::to_string(j) + ": ";
+    std::vector<int> newLo(lo), newHi(hi);
+    for (const int r : survivors) {
+      const SwapPlan::Exchange& x = at(r).rounds[j];
+      const int p = x.partner;
+      if (!valid(p) || p == r || at(p).foldTo >= 0) invalid(where + rank(r) + " swaps with " + rank(p));
+      const SwapPlan::Exchange& y = at(p).rounds[j];
+      if (y.partner != r) invalid(where + rank(r) + " swaps with " + rank(p) + ", which swaps with " + rank(y.partner));
+      if (x.keepLow == y.keepLow) invalid(where + rank(r) + " and " + rank(p) + " keep the same half");
+      if (history[std::size_t(r)] != history[std::size_t(p)])
+        invalid(where + rank(r) + " and " + rank(p) + " hold different regions");
+      const bool adjacent = x.partnerInFront ? lo[std::size_t(p)] == hi[std::size_t(r)] + 1
+                                             : hi[std::size_t(p)] == lo[std::size_t(r)] - 1;
+      if (!adjacent || x.partnerInFront == y.partnerInFront)
+        invalid(where + rank(r) + " and " + rank(p) + " are not adjacent in the order on the sides they claim");
+      newLo[std::size_t(r)] = std::min(lo[std::size_t(r)], lo[std::size_t(p)]);
+      newHi[std::size_t(r)] = std::max(hi[std::size_t(r)], hi[std::size_t(p)]);
+    }
+    for (const int r : survivors) history[std::size_t(r)] |= std::uint32_t(at(r).rounds[j].keepLow) << j;
+    lo = std::move(newLo);
+    hi = std::move(newHi);
+  }
+  // Mutual, region-preserving rounds leave every survivor a distinct region;
+  // adjacency leaves each composite a run, so it covers the whole order.
+  for (const int r : survivors)
+    if (lo[std::size_t(r)] != 0 || hi[std::size_t(r)] != n - 1)
+      invalid(rank(r) + " ends with positions " + std::to_string(lo[std::size_t(r)]) + ".." +
+              std::to_string(hi[std::size_t(r)]) + " of 0.." + std::to_string(n - 1));
+}
+
+SwapSchedule BinarySwapSchedule(const SwapPlan& plan, int r, unsigned width, unsigned height) {
+  AURA_ASSERT(r >= 0 && std::size_t(r) < plan.ranks.size(),
+              "aura::BinarySwapSchedule(): " + rank(r) + " is not in the plan");
+  const SwapPlan::Entry& entry = plan.ranks[std::size_t(r)];
+  SwapSchedule schedule;
+  if (entry.foldTo >= 0) {
+    schedule.extra = true;
+    return schedule;
+  }
+  Region current{0, 0, width, height};
+  for (std::size_t j = 0; j < entry.rounds.size(); ++j) {
+    bool splitX = j % 2 == 0;
+    if (splitX && current.w < 2 && current.h >= 2) splitX = false;
+    if (!splitX && current.h < 2 && current.w >= 2) splitX = true;
+    Region low = current, high = current;
+    if (splitX) {
+      low.w = current.w / 2;
+      high.x = current.x + low.w;
+      high.w = current.w - low.w;
+    } else {
+      low.h = current.h / 2;
+      high.y = current.y + low.h;
+      high.h = current.h - low.h;
+    }
+    const bool keepLow = entry.rounds[j].keepLow;
+    schedule.rounds.push_back(SwapRound{keepLow ? low : high, keepLow ? high : low});
+    current = schedule.rounds.back().keep;
+  }
+  schedule.tile = current;
+  return schedule;
+}
+
+}  // namespace aura

@@ -1,0 +1,133 @@
+// How compositing strategies reach the other ranks: tagged byte messages
+// between ranks, blocking receives with a timeout. Two implementations: an
+// in-process group (n ranks as threads, for tests) and TCP over
+// aura::net::Connection. docs/compositing/common.md describes the wire format.
+#pragma once
+
+#include <chrono>
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/net/Message.h"
+
+namespace aura {
+
+// Spare capacity a send buffer should have (PackRegion's spareCapacity) so
+// that the TCP communicator appends its trailer without copying the pixels.
+inline constexpr std::size_t kSendSpare = 8;
+
+// One rank's end. Not thread-safe: one thread at a time calls Send and
+// Receive (the TCP implementation's own threads only fill its mailbox).
+// Every message carries the current frame (SetFrame): a receive takes only
+// messages of the current frame, and messages of older frames (left behind
+// by a failed frame) are dropped. Every failure is a net::NetError whose
+// text starts with this rank and names the peer rank, e.g.
+// "rank 0: receive from rank 2 timed out after 200 ms (tag 1)".
+class Communicator {
+ public:
+  virtual ~Communicator();
+  Communicator(const Communicator&) = delete;
+  Communicator& operator=(const Communicator&) = delete;
+
+  int Rank() const { return rank_; }
+  int Size() const { return size_; }
+
+  // Queues `bytes` for `rank` (not this one) under `tag`; returns without
+  // waiting for the receiver. Tags below kMaxTag.
+  void Send(int rank, std::uint32_t tag, std::vector<std::byte> bytes);
+  // The oldest message from `rank` with `tag` in the current frame; waits up
+  // to Timeout() for it.
+  std::vector<std::byte> Receive(int rank, std::uint32_t tag);
+
+  void SetFrame(std::uint64_t frame);
+  std::uint64_t Frame() const { return frame_; }
+  void SetTimeout(std::chrono::milliseconds timeout) { timeout_ = timeout; }
+  std::chrono::milliseconds Timeout() const { return timeout_; }
+
+  // Payload bytes given to Send / returned by Receive (no framing), since
+  // construction or ResetCounters().
+  std::uint64_t BytesSent() const { return bytesSent_; }
+  std::uint64_t BytesReceived() const { return bytesReceived_; }
+  std::uint64_t MessagesSent() const { return messagesSent_; }
+  std::uint64_t MessagesReceived() const { return messagesReceived_; }
+  void ResetCounters();
+
+  static constexpr std::uint32_t kMaxTag = 0xFFFFFFF0u;  // tags above are the communicators' own
+
+ protected:
+  Communicator(int rank, int size, std::chrono::milliseconds timeout);
+  std::string Who() const;  // "rank 3"
+
+ private:
+  virtual void doSend(int rank, std::uint32_t tag, std::vector<std::byte> bytes) = 0;
+  // Nothing if no message came within the timeout; throws NetError if the
+  // link to `rank` failed.
+  virtual bool doReceive(int rank, std::uint32_t tag, std::chrono::milliseconds timeout,
+                         std::vector<std::byte>& out) = 0;
+  virtual void doSetFrame(std::uint64_t frame) = 0;
+
+  int rank_;
+  int size_;
+  std::uint64_t frame_ = 0;
+  std::chrono::milliseconds timeout_;
+  std::uint64_t bytesSent_ = 0, bytesReceived_ = 0, messagesSent_ = 0, messagesReceived_ = 0;
+};
+
+// n ranks in one process (one thread per rank), sharing queues: a send moves
+// the bytes into the receiver's queue, no copy.
+class InProcessGroup {
+ public:
+  explicit InProcessGroup(int size, std::chrono::milliseconds timeout = std::chrono::milliseconds(5000));
+  ~InProcessGroup();
+  InProcessGroup(const InProcessGroup&) = delete;
+  InProcessGroup& operator=(const InProcessGroup&) = delete;
+
+  int Size() const { return int(ranks_.size()); }
+  Communicator& At(int rank);
+
+ private:
+  struct Shared;
+  std::shared_ptr<Shared> shared_;
+  std::vector<std::unique_ptr<Communicator>> ranks_;
+};
+
+// TCP between ranks. Each rank listens (Port() is known once constructed,
+// so it can be published) and connects lazily to a peer on the first Send
+// to it; each direction of a pair has its own connection. Incoming
+// connections are read by one thread each into a mailbox, so sends never
+// wait for the peer's strategy to reach its receive (no deadlock when
+// partners send to each other at once). Messages are net::MessageType::Pixels.
+class TcpCommunicator final : public Communicator {
+ public:
+  struct Options {
+    std::string listenAddress = "127.0.0.1";  // the address to bind
+    std::uint16_t port = 0;                   // 0: an ephemeral port
+    std::string token;                        // the session token every Hello carries
+    std::chrono::milliseconds timeout{5000};  // connect, send progress and receive
+    std::size_t maxMessageBytes = 512u << 20;  // largest incoming payload
+  };
+
+  // Binds and starts accepting; NetError if the address cannot be bound.
+  TcpCommunicator(int rank, int size, Options options);
+  ~TcpCommunicator() override;
+
+  std::uint16_t Port() const;
+  // Where each rank listens, indexed by rank (this rank's entry is unused);
+  // before the first Send. UsageError if there are not Size() entries.
+  void SetPeers(std::vector<net::Endpoint> peers);
+
+  struct Impl;  // internal
+
+ private:
+  void doSend(int rank, std::uint32_t tag, std::vector<std::byte> bytes) override;
+  bool doReceive(int rank, std::uint32_t tag, std::chrono::milliseconds timeout,
+                 std::vector<std::byte>& out) override;
+  void doSetFrame(std::uint64_t frame) override;
+
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace aura

@@ -1,0 +1,81 @@
+#include "core/compositing/CompositingStrategy.h"
+
+#include <array>
+
+#include "aura/Error.h"
+
+namespace aura {
+namespace {
+
+// The one place that knows every strategy. Adding one: a file with its
+// Make*Strategy(), a declaration in the header and a row here.
+constexpr std::array kStrategies{
+    //          name          ordered tiles  depth  swapPlan
+    StrategyInfo{"normal",     true,   false, false, false, &MakeNormalStrategy},
+    StrategyInfo{"binaryswap", true,   true,  false, true,  &MakeBinarySwapStrategy},
+    StrategyInfo{"directsend", true,   true,  false, false, &MakeDirectSendStrategy},
+    StrategyInfo{"pipeline",   true,   true,  false, false, &MakePipelineStrategy},
+};
+
+void checkOrder(std::span<const int> order, int size) {
+  const std::string where = "aura::CompositingStrategy::Composite(): ";
+  AURA_ASSERT(int(order.size()) == size, where + "the order has " + std::to_string(order.size()) +
+                                             " ranks, the world " + std::to_string(size));
+  std::vector<bool> seen(std::size_t(size), false);
+  for (const int r : order) {
+    AURA_ASSERT(r >= 0 && r < size, where + "the order names rank " + std::to_string(r) + " in a world of " +
+                                        std::to_string(size));
+    AURA_ASSERT(!seen[std::size_t(r)], where + "the order names rank " + std::to_string(r) + " twice");
+    seen[std::size_t(r)] = true;
+  }
+}
+
+}  // namespace
+
+CompositeResult CompositingStrategy::Composite(Image image, const CompositeContext& ctx) const {
+  checkOrder(ctx.order, ctx.comm.Size());
+  static const CpuCompositor premultiplied;
+  return doComposite(image, ctx, ctx.compositor ? *ctx.compositor : premultiplied);
+}
+
+std::vector<std::byte> ReceiveRegion(Communicator& comm, int from, std::uint32_t tag, const Region& region,
+                                     Image::Format format) {
+  std::vector<std::byte> bytes = comm.Receive(from, tag);
+  const std::size_t expected = RegionBytes(region, format);
+  if (bytes.size() != expected)
+    throw net::NetError("rank " + std::to_string(comm.Rank()) + ": rank " + std::to_string(from) + " sent " +
+                        std::to_string(bytes.size()) + " bytes for region " + region.ToString() + " (" +
+                        (format == Image::Format::RGBA8 ? "RGBA8" : "RGBA32F") + "), expected " +
+                        std::to_string(expected));
+  return bytes;
+}
+
+int PositionOf(std::span<const int> order, int rank) {
+  for (std::size_t q = 0; q < order.size(); ++q)
+    if (order[q] == rank) return int(q);
+  AURA_ASSERT(false, "aura::PositionOf(): rank " + std::to_string(rank) + " is not in the order");
+  return -1;
+}
+
+std::span<const StrategyInfo> Strategies() { return kStrategies; }
+
+const StrategyInfo* FindStrategy(std::string_view name) {
+  for (const StrategyInfo& s : kStrategies)
+    if (s.name == name) return &s;
+  return nullptr;
+}
+
+std::string StrategyNames() {
+  std::string names;
+  for (const StrategyInfo& s : kStrategies) names += (names.empty() ? "" : ", ") + std::string(s.name);
+  return names;
+}
+
+std::unique_ptr<CompositingStrategy> CreateStrategy(std::string_view name) {
+  const StrategyInfo* s = FindStrategy(name);
+  AURA_ASSERT(s, "aura::CreateStrategy(): unknown compositing strategy \"" + std::string(name) + "\" (known: " +
+                     StrategyNames() + ")");
+  return s->create();
+}
+
+}  // namespace aura

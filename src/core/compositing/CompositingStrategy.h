@@ -1,0 +1,136 @@
+// The sort-last compositing strategies behind one interface, and the one
+// table that lists them with their capabilities. A strategy runs on every
+// rank with that rank's partial image and ends with what the rank sends to
+// the display (tiles, see Common.h); AssembleFinalImage turns what the
+// display receives into the final image. docs/compositing/ has a page per
+// strategy.
+#pragma once
+
+#include <memory>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "core/compositing/Common.h"
+#include "core/compositing/Communicator.h"
+
+namespace aura {
+
+// Who binary swap pairs with, for one frame: the k-d tree's pairing (see
+// SwapPlanFromTree) or one derived from the visibility order alone
+// (SwapPlanFromOrder). ValidateSwapPlan says what a plan must satisfy.
+struct SwapPlan {
+  struct Exchange {
+    int partner = -1;
+    bool partnerInFront = false;  // the partner's composite is nearer the eye in this frame
+    bool keepLow = true;          // keep the low half (left of an x split, bottom of a y split)
+  };
+  struct Entry {
+    int foldTo = -1;                // >= 0: an extra rank: sends its whole image there, then has no tile
+    int foldFrom = -1;              // >= 0: composites that extra rank's whole image before the rounds
+    bool foldFromInFront = false;
+    std::vector<Exchange> rounds;   // bottom-up, one per round; empty for an extra rank
+  };
+  std::vector<Entry> ranks;  // indexed by rank
+};
+
+// Everything a strategy needs besides the image.
+struct CompositeContext {
+  Communicator& comm;
+  std::span<const int> order;            // back to front: order[0] farthest; a permutation of 0..Size()-1
+  const SwapPlan* swapPlan = nullptr;    // binary swap; null: SwapPlanFromOrder(order)
+  const Compositor* compositor = nullptr;  // null: the premultiplied CpuCompositor
+};
+
+// What one rank sends to the display (possibly nothing).
+struct CompositeResult {
+  std::vector<Tile> tiles;
+};
+
+class CompositingStrategy {
+ public:
+  virtual ~CompositingStrategy() = default;
+  // Runs this rank's part; every rank of ctx.comm must call it in the same
+  // frame with the same order and plan and images of one size and format.
+  // `image` is this rank's partial image (consumed: it is the working
+  // buffer). UsageError for a bad order or plan; NetError if a peer fails,
+  // times out or sends pixels of the wrong size (naming the rank).
+  CompositeResult Composite(Image image, const CompositeContext& ctx) const;
+
+ private:
+  virtual CompositeResult doComposite(Image& image, const CompositeContext& ctx, const Compositor& compositor) const = 0;
+};
+
+// The strategy table: one entry per strategy, capabilities as fields.
+struct StrategyInfo {
+  std::string_view name;   // the aura.cfg SortLast mode
+  bool orderedBlending;    // blends with `over` in visibility order (needs the order)
+  bool producesTiles;      // ends with tiles of the final image; false: whole images the display composites
+  bool needsDepth;         // needs each rank's depth buffer
+  bool usesSwapPlan;       // reads CompositeContext::swapPlan
+  std::unique_ptr<CompositingStrategy> (*create)();
+};
+
+std::span<const StrategyInfo> Strategies();
+const StrategyInfo* FindStrategy(std::string_view name);  // null if unknown
+std::string StrategyNames();                               // "normal, binaryswap, directsend, pipeline"
+// UsageError "aura::CreateStrategy(): unknown compositing strategy "x"
+// (known: ...)" for a name not in the table.
+std::unique_ptr<CompositingStrategy> CreateStrategy(std::string_view name);
+
+// The factories the table points to, one per strategy file.
+std::unique_ptr<CompositingStrategy> MakeNormalStrategy();
+std::unique_ptr<CompositingStrategy> MakeBinarySwapStrategy();
+std::unique_ptr<CompositingStrategy> MakeDirectSendStrategy();
+std::unique_ptr<CompositingStrategy> MakePipelineStrategy();
+
+// Helpers for the strategy files.
+// The message from `from` with `tag`, which must hold `region`'s pixels in
+// `format`: NetError "rank 0: rank 2 sent 100 bytes for region 8x8+0+0
+// (RGBA8), expected 256" otherwise.
+std::vector<std::byte> ReceiveRegion(Communicator& comm, int from, std::uint32_t tag, const Region& region,
+                                     Image::Format format);
+// The position of `rank` in `order` (a checked permutation).
+int PositionOf(std::span<const int> order, int rank);
+
+// --- binary swap plans ---------------------------------------------------
+
+// For the k-d tree of Decompose() (sortlast/Decomposition.h): the binary
+// tree over ranks 0..n-1 in index order (rank r is leaf r) whose node
+// holding ranks [lo, hi) has the children [lo, s) and [s, hi),
+// s = lo + (hi - lo) / 2 (the left side takes ranks/2). With p the largest
+// power of two <= n, its leaves lie at depth log2(p) or one deeper, and the
+// deeper ones are sibling pairs (r, r+1): r+1 folds into r. The p remaining
+// ranks swap bottom-up with the partners the tree gives, the same every
+// frame; only partnerInFront follows `order`. UsageError (from
+// ValidateSwapPlan) if `order` is not a back-to-front traversal of the tree
+// (the bsp order is; the centroid order may not be: use SwapPlanFromOrder).
+SwapPlan SwapPlanFromTree(std::span<const int> order);
+// From the order alone, right for any order (e.g. sorted by centroid):
+// positions 2i+1 fold into 2i for the first n - p pairs, then the survivors
+// swap with neighbours in the order. Partners change with the viewpoint.
+SwapPlan SwapPlanFromOrder(std::span<const int> order);
+// Checks that a plan composites every pixel of every rank exactly once and
+// in order: extra ranks fold into a survivor adjacent in the order; all
+// survivors (a power of two) have the same number of rounds; partners are
+// mutual, hold the same region and adjacent ranges of the order, disagree on
+// keepLow and partnerInFront and say truly who is in front. UsageError
+// naming the first violation.
+void ValidateSwapPlan(const SwapPlan& plan, std::span<const int> order);
+
+// The regions of one rank's rounds, as the strategy runs them. Round j
+// splits the current region on x if j is even, on y if odd (the other axis
+// if that side is under 2 pixels); the low half is the first floor(size/2).
+struct SwapRound {
+  Region keep;
+  Region send;
+};
+struct SwapSchedule {
+  std::vector<SwapRound> rounds;
+  Region tile;        // the final region (empty for an extra rank)
+  bool extra = false;  // folds into another rank and has no tile
+};
+SwapSchedule BinarySwapSchedule(const SwapPlan& plan, int rank, unsigned width, unsigned height);
+
+}  // namespace aura

@@ -1,0 +1,375 @@
+// The shared pixel code: over kernels against scalar references, regions,
+// packing, tiles and the display's assembly.
+#include "core/compositing/Common.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <random>
+
+#include "aura/Error.h"
+
+namespace aura {
+namespace {
+
+constexpr std::size_t kSpareForTest = 8;
+
+// Sizes that exercise the kernels' 16-pixel bulk and their tail.
+const std::vector<std::size_t> kSpanSizes{1, 2, 3, 5, 7, 13, 15, 16, 17, 31, 97, 1009};
+
+std::uint8_t refOver8(unsigned f, unsigned b, unsigned fa) {
+  const unsigned scaled = unsigned(std::lround(double(b) * (255 - fa) / 255.0));
+  return std::uint8_t(std::min(f + scaled, 255u));
+}
+
+// Valid premultiplied RGBA8 pixels (colour <= alpha), some fully transparent
+// or opaque.
+std::vector<std::uint8_t> randomPremultiplied8(std::size_t pixels, std::mt19937& rng) {
+  std::vector<std::uint8_t> p(pixels * 4);
+  for (std::size_t i = 0; i < pixels; ++i) {
+    const unsigned kind = rng() % 8;
+    const unsigned a = kind == 0 ? 0 : kind == 1 ? 255 : rng() % 256;
+    for (int c = 0; c < 3; ++c) p[4 * i + c] = std::uint8_t(a ? rng() % (a + 1) : 0);
+    p[4 * i + 3] = std::uint8_t(a);
+  }
+  return p;
+}
+
+std::vector<float> randomPremultipliedF(std::size_t pixels, std::mt19937& rng) {
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  std::vector<float> p(pixels * 4);
+  for (std::size_t i = 0; i < pixels; ++i) {
+    const float a = u(rng);
+    for (int c = 0; c < 3; ++c) p[4 * i + c] = a * u(rng);
+    p[4 * i + 3] = a;
+  }
+  return p;
+}
+
+TEST(CompositingCommon, mulDiv255RoundsToNearestForEveryPair) {
+  for (unsigned a = 0; a < 256; ++a)
+    for (unsigned b = 0; b < 256; ++b)
+      ASSERT_EQ(MulDiv255(a, b), std::lround(a * b / 255.0)) << a << " * " << b;
+}
+
+TEST(CompositingCommon, rgba8OverEqualsTheRoundedScalarReferenceForEveryValueTriple) {
+  // Every (front colour, front alpha, back value) triple, 256 pixels a span,
+  // so the vectorised bulk is what runs.
+  std::vector<std::uint8_t> dst(256 * 4), front(256 * 4);
+  for (unsigned fa = 0; fa < 256; ++fa)
+    for (unsigned f = 0; f < 256; ++f) {
+      for (unsigned b = 0; b < 256; ++b) {
+        for (int c = 0; c < 4; ++c) dst[4 * b + c] = std::uint8_t(b);
+        front[4 * b + 0] = front[4 * b + 1] = front[4 * b + 2] = std::uint8_t(f);
+        front[4 * b + 3] = std::uint8_t(fa);
+      }
+      OverFront(dst.data(), front.data(), 256);
+      for (unsigned b = 0; b < 256; ++b) {
+        ASSERT_EQ(dst[4 * b], refOver8(f, b, fa)) << "f " << f << " fa " << fa << " b " << b;
+        ASSERT_EQ(dst[4 * b + 3], refOver8(fa, b, fa)) << "alpha, fa " << fa << " b " << b;
+      }
+    }
+}
+
+TEST(CompositingCommon, rgba8OverIsWithinHalfAStepOfTheRealValue) {
+  std::mt19937 rng(1);
+  for (const std::size_t n : kSpanSizes) {
+    const auto front = randomPremultiplied8(n, rng), back = randomPremultiplied8(n, rng);
+    const auto front2 = front, back2 = back;
+    auto viaFront = back;
+    OverFront(viaFront.data(), front.data(), n);
+    auto viaBehind = front;
+    OverBehind(viaBehind.data(), back.data(), n);
+    for (std::size_t i = 0; i < 4 * n; ++i) {
+      const double fa = front[(i & ~std::size_t(3)) + 3];
+      const double exact = front[i] + back[i] * (255.0 - fa) / 255.0;
+      ASSERT_LE(std::abs(viaFront[i] - exact), 0.5) << "n " << n << " channel " << i;
+      ASSERT_EQ(viaFront[i], viaBehind[i]) << "n " << n << " channel " << i;
+    }
+    EXPECT_EQ(front, front2);  // the incoming side is left alone
+    EXPECT_EQ(back, back2);
+  }
+}
+
+TEST(CompositingCommon, rgba8OverSaturatesPixelsThatAreNotPremultiplied) {
+  std::uint8_t dst[4] = {255, 255, 255, 255};
+  const std::uint8_t front[4] = {200, 0, 0, 10};  // colour above alpha
+  OverFront(dst, front, 1);
+  EXPECT_EQ(dst[0], 255);  // 200 + 245: clamped, not wrapped
+  EXPECT_EQ(dst[1], 245);
+  EXPECT_EQ(dst[3], 255);
+}
+
+TEST(CompositingCommon, floatOverEqualsTheScalarReferenceExactly) {
+  std::mt19937 rng(2);
+  for (const std::size_t n : kSpanSizes) {
+    const auto front = randomPremultipliedF(n, rng), back = randomPremultipliedF(n, rng);
+    auto viaFront = back;
+    OverFront(viaFront.data(), front.data(), n);
+    auto viaBehind = front;
+    OverBehind(viaBehind.data(), back.data(), n);
+    for (std::size_t i = 0; i < 4 * n; ++i) {
+      const float t = 1.0f - front[(i & ~std::size_t(3)) + 3];
+      const float expected = front[i] + back[i] * t;
+      ASSERT_EQ(viaFront[i], expected) << "n " << n << " channel " << i;
+      ASSERT_EQ(viaBehind[i], expected) << "n " << n << " channel " << i;
+    }
+  }
+}
+
+// Thesis eq. 4.4 in double: the premultiplied result divided by its alpha.
+void refStraight(const double* f, const double* b, double* out) {
+  const double a = f[3] + b[3] * (1 - f[3]);
+  for (int c = 0; c < 3; ++c) out[c] = a > 0 ? (f[3] * f[c] + b[3] * b[c] * (1 - f[3])) / a : 0;
+  out[3] = a;
+}
+
+TEST(CompositingCommon, straightOverFollowsEquation44) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  for (const std::size_t n : kSpanSizes) {
+    std::vector<float> front(4 * n), back(4 * n);
+    for (auto& v : front) v = u(rng);
+    for (auto& v : back) v = u(rng);
+    front[3] = 0.0f;  // a transparent front pixel over ...
+    back[3] = 0.0f;   // ... a transparent back: colour 0
+    auto viaFront = back;
+    OverFrontStraight(viaFront.data(), front.data(), n);
+    auto viaBehind = front;
+    OverBehindStraight(viaBehind.data(), back.data(), n);
+    for (std::size_t i = 0; i < n; ++i) {
+      double f[4], b[4], ref[4];
+      for (int c = 0; c < 4; ++c) f[c] = front[4 * i + c], b[c] = back[4 * i + c];
+      refStraight(f, b, ref);
+      for (int c = 0; c < 4; ++c) {
+        ASSERT_NEAR(viaFront[4 * i + c], ref[c], 1e-6) << "n " << n << " pixel " << i << " channel " << c;
+        ASSERT_EQ(viaBehind[4 * i + c], viaFront[4 * i + c]);
+      }
+    }
+    EXPECT_EQ(viaFront[0], 0.0f);
+  }
+  // RGBA8: the double result rounded to nearest, within half a step.
+  for (const std::size_t n : kSpanSizes) {
+    std::vector<std::uint8_t> front(4 * n), back(4 * n);
+    for (auto& v : front) v = std::uint8_t(rng());
+    for (auto& v : back) v = std::uint8_t(rng());
+    auto dst = back;
+    OverFrontStraight(dst.data(), front.data(), n);
+    for (std::size_t i = 0; i < n; ++i) {
+      double f[4], b[4], ref[4];
+      for (int c = 0; c < 4; ++c) f[c] = front[4 * i + c] / 255.0, b[c] = back[4 * i + c] / 255.0;
+      refStraight(f, b, ref);
+      for (int c = 0; c < 4; ++c) ASSERT_LE(std::abs(dst[4 * i + c] - ref[c] * 255.0), 0.5 + 1e-3);
+    }
+  }
+}
+
+TEST(CompositingCommon, straightOverMatchesPremultipliedOverAfterConversion) {
+  // Straight (c, a) is premultiplied (c a, a): both paths give one colour.
+  const float front[4] = {0.8f, 0.4f, 0.2f, 0.5f}, back[4] = {0.1f, 0.6f, 1.0f, 0.25f};
+  float straight[4];
+  std::memcpy(straight, back, sizeof straight);
+  OverFrontStraight(straight, front, 1);
+  float pf[4] = {0.4f, 0.2f, 0.1f, 0.5f}, pb[4] = {0.025f, 0.15f, 0.25f, 0.25f};
+  OverFront(pb, pf, 1);
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(straight[c] * straight[3], pb[c], 1e-6) << c;
+  EXPECT_FLOAT_EQ(straight[3], 0.625f);
+  EXPECT_FLOAT_EQ(pb[3], 0.625f);
+}
+
+Image patterned(Image::Format format, unsigned w, unsigned h, unsigned seed) {
+  Image image(format, w, h);
+  for (unsigned y = 0; y < h; ++y)
+    for (unsigned x = 0; x < w; ++x) {
+      const float a = float((x * 7 + y * 13 + seed) % 256) / 255.0f;
+      image.Set(x, y, Color(a * float(x % 5) / 4.0f, a * float(y % 3) / 2.0f, a * 0.5f, a));
+    }
+  return image;
+}
+
+TEST(CompositingCommon, regionsPackAndUnpackToTheSamePixels) {
+  for (const auto format : {Image::Format::RGBA8, Image::Format::RGBA32F})
+    for (const Region r : {Region{0, 0, 7, 5}, Region{2, 1, 3, 3}, Region{0, 2, 7, 2}, Region{6, 4, 1, 1},
+                           Region{3, 0, 0, 5}}) {
+      const Image src = patterned(format, 7, 5, 1);
+      const auto bytes = PackRegion(src, r, kSpareForTest);
+      EXPECT_EQ(bytes.size(), RegionBytes(r, format));
+      EXPECT_GE(bytes.capacity(), bytes.size() + kSpareForTest);
+      Image dst(format, 7, 5);
+      UnpackRegion(bytes, r, dst);
+      const Image copy = CopyRegion(src, r);
+      ASSERT_EQ(copy.Width(), r.w);
+      ASSERT_EQ(copy.Height(), r.h);
+      for (unsigned y = 0; y < 5; ++y)
+        for (unsigned x = 0; x < 7; ++x) {
+          const bool inside = x >= r.x && x < r.x + r.w && y >= r.y && y < r.y + r.h;
+          EXPECT_EQ(dst.At(x, y), inside ? src.At(x, y) : Color(0.0f)) << r.ToString() << " at " << x << "," << y;
+          if (inside) {
+            EXPECT_EQ(copy.At(x - r.x, y - r.y), src.At(x, y));
+          }
+        }
+      Image pasted(format, 7, 5);
+      PasteRegion(copy, r, pasted);
+      EXPECT_EQ(std::memcmp(pasted.Data(), dst.Data(), dst.ByteSize()), 0) << r.ToString();
+    }
+}
+
+TEST(CompositingCommon, regionsOutsideTheImageAreRejected) {
+  Image image(Image::Format::RGBA8, 7, 5);
+  try {
+    PackRegion(image, Region{5, 0, 3, 1});
+    FAIL() << "no error";
+  } catch (const UsageError& e) {
+    EXPECT_STREQ(e.what(), "aura::PackRegion(): region 3x1+5+0 is outside the 7x5 image");
+  }
+  // A width that wraps around 32 bits is outside too.
+  EXPECT_FALSE(Contains(FullRegion(image), Region{2, 0, 0xFFFFFFFFu, 1}));
+  try {
+    UnpackRegion(std::vector<std::byte>(3), Region{0, 0, 1, 1}, image);
+    FAIL() << "no error";
+  } catch (const UsageError& e) {
+    EXPECT_STREQ(e.what(), "aura::UnpackRegion(): 3 bytes for region 1x1+0+0, expected 4");
+  }
+}
+
+TEST(CompositingCommon, stripsPartitionTheRows) {
+  for (unsigned n = 1; n <= 9; ++n)
+    for (unsigned h : {1u, 5u, 48u}) {
+      unsigned next = 0;
+      for (unsigned k = 0; k < n; ++k) {
+        const Region s = StripRegion(k, n, 7, h);
+        EXPECT_EQ(s.x, 0u);
+        EXPECT_EQ(s.w, 7u);
+        EXPECT_EQ(s.y, next);
+        EXPECT_LE(s.h, h / n + 1);
+        next = s.y + s.h;
+      }
+      EXPECT_EQ(next, h) << n << " strips of " << h;
+    }
+}
+
+TEST(CompositingCommon, compositorBlendsOnlyInsideTheRegionOnTheRequestedSide) {
+  for (const auto format : {Image::Format::RGBA8, Image::Format::RGBA32F})
+    for (const auto& size : {std::pair{1u, 1u}, std::pair{7u, 5u}, std::pair{13u, 11u}}) {
+      const auto [w, h] = size;
+      const Image base = patterned(format, w, h, 3);
+      const Image other = patterned(format, w, h, 200);
+      const Region r{w / 3, h / 2, w - w / 3, h - h / 2};
+      const auto incoming = PackRegion(other, r);
+      const CpuCompositor compositor;
+      Image front = base, behind = base;
+      compositor.Over(front, r, incoming, Side::Front);
+      compositor.Over(behind, r, incoming, Side::Behind);
+      for (unsigned y = 0; y < h; ++y)
+        for (unsigned x = 0; x < w; ++x) {
+          const bool inside = x >= r.x && y >= r.y;
+          if (!inside) {
+            EXPECT_EQ(front.At(x, y), base.At(x, y));
+            EXPECT_EQ(behind.At(x, y), base.At(x, y));
+            continue;
+          }
+          const Color o = other.At(x, y), b = base.At(x, y);
+          const Color expectFront = o + b * (1.0f - o.a), expectBehind = b + o * (1.0f - b.a);
+          const float tolerance = format == Image::Format::RGBA8 ? 0.5f / 255.0f + 1e-6f : 1e-7f;
+          for (int c = 0; c < 4; ++c) {
+            EXPECT_NEAR(front.At(x, y)[c], expectFront[c], tolerance) << w << "x" << h << " " << x << "," << y;
+            EXPECT_NEAR(behind.At(x, y)[c], expectBehind[c], tolerance) << w << "x" << h << " " << x << "," << y;
+          }
+        }
+    }
+}
+
+TEST(CompositingCommon, compositorRejectsIncomingOfTheWrongSize) {
+  Image image(Image::Format::RGBA32F, 4, 4);
+  try {
+    CpuCompositor().Over(image, Region{0, 0, 2, 2}, std::vector<std::byte>(16), Side::Front);
+    FAIL() << "no error";
+  } catch (const UsageError& e) {
+    EXPECT_STREQ(e.what(), "aura::Compositor::Over(): 16 bytes for region 2x2+0+0, expected 64");
+  }
+}
+
+TEST(CompositingCommon, assemblerPastesFinishedTilesAndCompositesLayersBackToFront) {
+  const auto f = Image::Format::RGBA32F;
+  std::vector<Tile> tiles;
+  Image farther(f, 2, 1), nearer(f, 2, 1), finished(f, 1, 1);
+  farther.Set(0, 0, Color(0.0f, 0.0f, 1.0f, 1.0f));
+  farther.Set(1, 0, Color(0.0f, 0.0f, 1.0f, 1.0f));
+  nearer.Set(0, 0, Color(0.5f, 0.0f, 0.0f, 0.5f));
+  finished.Set(0, 0, Color(0.25f, 0.25f, 0.25f, 0.25f));
+  tiles.push_back(Tile{Region{0, 1, 2, 1}, nearer, 1});  // sent first, composited last
+  tiles.push_back(Tile{Region{0, 1, 2, 1}, farther, 0});
+  tiles.push_back(Tile{Region{1, 0, 1, 1}, finished, Tile::kFinalLayer});
+  const Image out = AssembleFinalImage(2, 2, f, tiles, CpuCompositor());
+  EXPECT_EQ(out.At(0, 0), Color(0.0f));
+  EXPECT_EQ(out.At(1, 0), Color(0.25f));
+  EXPECT_EQ(out.At(0, 1), Color(0.5f, 0.0f, 0.5f, 1.0f));
+  EXPECT_EQ(out.At(1, 1), Color(0.0f, 0.0f, 1.0f, 1.0f));
+}
+
+std::string assembleError(const Tile& tile) {
+  try {
+    AssembleFinalImage(4, 4, Image::Format::RGBA8, std::span(&tile, 1), CpuCompositor());
+  } catch (const DecodeError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(CompositingCommon, assemblerRejectsTilesThatDoNotFit) {
+  EXPECT_EQ(assembleError(Tile{Region{0, 0, 1, 1}, Image(Image::Format::RGBA32F, 1, 1)}),
+            "tile 0: format RGBA32F, the frame is RGBA8");
+  EXPECT_EQ(assembleError(Tile{Region{0, 0, 2, 1}, Image(Image::Format::RGBA8, 1, 1)}),
+            "tile 0: 1x1 pixels for region 2x1+0+0");
+  EXPECT_EQ(assembleError(Tile{Region{3, 3, 2, 1}, Image(Image::Format::RGBA8, 2, 1)}),
+            "tile 0: region 2x1+3+3 is outside the 4x4 image");
+  EXPECT_EQ(assembleError(Tile{Region{0, 0, 1, 1}, Image(Image::Format::RGBA8, 1, 1), -2}),
+            "tile 0: layer -2 (expected -1 or a position >= 0)");
+}
+
+TEST(CompositingCommon, tilesRoundTripThroughBytes) {
+  const Tile tile{Region{3, 2, 7, 5}, patterned(Image::Format::RGBA32F, 7, 5, 9), 4};
+  ByteWriter w;
+  WriteTile(w, tile);
+  EXPECT_EQ(w.Size(), 21u + 7 * 5 * 16);
+  const auto bytes = w.Take();
+  ByteReader r(bytes, "tile");
+  const Tile back = ReadTile(r);
+  r.ExpectEnd();
+  EXPECT_EQ(back.region, tile.region);
+  EXPECT_EQ(back.layer, 4);
+  ASSERT_EQ(back.pixels.GetFormat(), Image::Format::RGBA32F);
+  EXPECT_EQ(std::memcmp(back.pixels.Data(), tile.pixels.Data(), tile.pixels.ByteSize()), 0);
+}
+
+TEST(CompositingCommon, tileReadingRejectsSizesBeyondTheBytes) {
+  ByteWriter w;
+  w.Put(std::int32_t(-1));
+  for (std::uint32_t v : {0u, 0u, 100000u, 100000u}) w.Put(v);
+  w.Put(std::uint8_t(0));
+  w.PutBytes(std::vector<std::byte>(12));
+  const auto bytes = w.Take();
+  ByteReader r(bytes, "tile");
+  try {
+    ReadTile(r);
+    FAIL() << "no error";
+  } catch (const DecodeError& e) {
+    EXPECT_STREQ(e.what(), "tile: pixels: 100000x100000 RGBA8 pixels need more than the 12 bytes left");
+  }
+  ByteWriter bad;
+  bad.Put(std::int32_t(0));
+  for (std::uint32_t v : {0u, 0u, 1u, 1u}) bad.Put(v);
+  bad.Put(std::uint8_t(7));
+  const auto badBytes = bad.Take();
+  ByteReader r2(badBytes, "tile");
+  try {
+    ReadTile(r2);
+    FAIL() << "no error";
+  } catch (const DecodeError& e) {
+    EXPECT_STREQ(e.what(), "tile: format: unknown value 7");
+  }
+}
+
+}  // namespace
+}  // namespace aura
