@@ -4,7 +4,9 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdlib>
+#include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 
 #include "aura/Config.h"
@@ -25,6 +27,15 @@ int launcherRank() {
   return -1;
 }
 
+// With --dump, rank 0 also writes each frame's visibility order (ranks
+// back to front), so the dumped bricks can be composited by hand.
+void writeOrder(const std::string& dir, std::uint64_t frame, const aura::ClusterSession& session) {
+  char name[64];
+  std::snprintf(name, sizeof name, "order-frame_%04llu.txt", static_cast<unsigned long long>(frame));
+  std::ofstream out(std::filesystem::path(dir) / name);
+  for (unsigned r : session.Visibility()) out << r << "\n";
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -38,7 +49,9 @@ int main(int argc, char** argv) {
   cli.add_option("--set", overrides, "override a config value: Tag.attribute=value (repeatable)");
   cli.add_option("--rank-hint", rankHint,
                  "ask the ARS for this rank (default: $OMPI_COMM_WORLD_RANK, $PMI_RANK or $SLURM_PROCID, else any)");
-  cli.add_option("--dump", dumpDir, "also write every frame this rank renders to DIR/rank<R>-frame_NNNN.png");
+  cli.add_option("--dump", dumpDir,
+                 "also write every frame this rank renders to DIR/rank<R>-frame_NNNN.png (and, with sort_last, rank 0 "
+                 "the visibility order to DIR/order-frame_NNNN.txt)");
   CLI11_PARSE(cli, argc, argv);
   if (rankHint < 0) rankHint = launcherRank();
 
@@ -68,6 +81,7 @@ int main(int argc, char** argv) {
       if (frame.endSession) break;
       // GL queues the work: the frame is done when its pixels are.
       env.Context().gl().Finish();
+      if (!dumpDir.empty() && rank == 0 && !session->Visibility().empty()) writeOrder(dumpDir, frame.number, *session);
       session->FinishFrame(frame.number);
       ++frames;
     }

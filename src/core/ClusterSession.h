@@ -50,6 +50,10 @@ class ClusterSession {
 
   // What this rank's replica hashed to after applying the current update.
   void SetReplicaHash(std::uint64_t hash) { replicaHash_ = hash; }
+  // This frame's visibility order of the bricks, ranks back to front, as
+  // sort_last computed it from the camera (identical on every rank).
+  void SetVisibility(std::vector<unsigned> order) { visibility_ = std::move(order); }
+  const std::vector<unsigned>& Visibility() const { return visibility_; }
   // Waits for every child's FrameDone of `frame`, then sends this subtree's
   // reports upstream. A child that closed or failed is a NetError naming its rank.
   void FinishFrame(std::uint64_t frame);
@@ -72,6 +76,7 @@ class ClusterSession {
   std::vector<Child> children_;
   net::Message current_;
   std::uint64_t replicaHash_ = 0;
+  std::vector<unsigned> visibility_;
 };
 
 }  // namespace aura

@@ -4,4 +4,5 @@ target_sources(aura PRIVATE
   PresentProcessor.cpp
   TransmitProcessor.cpp
   ReceiveProcessor.cpp
-  ForwardProcessor.cpp)
+  ForwardProcessor.cpp
+  SortLastProcessor.cpp)

@@ -5,6 +5,7 @@
 #include "processors/OpenGLProcessor.h"
 #include "processors/PresentProcessor.h"
 #include "processors/ReceiveProcessor.h"
+#include "processors/SortLastProcessor.h"
 #include "processors/TransmitProcessor.h"
 
 namespace aura {
@@ -15,6 +16,7 @@ void RegisterBuiltinProcessors(ProcessorRegistry& registry) {
   registry.add<TransmitProcessor>("transmit");
   registry.add<ReceiveProcessor>("receive");
   registry.add<ForwardProcessor>("forward");
+  registry.add<SortLastProcessor>("sort_last");
 }
 
 }  // namespace aura

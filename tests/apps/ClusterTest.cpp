@@ -29,16 +29,17 @@ std::string writeVolume(const std::string& dir) {
   return dir + "/vol.mhd";
 }
 
-std::string writeConfig(const std::string& dir, const std::string& forward) {
+std::string writeConfig(const std::string& dir, const std::string& forward, bool sortLast = false) {
   std::ofstream cfg(dir + "/aura.cfg");
   cfg << "<Aura>\n"
          "  <Display width=\"40\" height=\"32\"/>\n"
          "  <Server timeoutMs=\"4000\" forward=\"" << forward << "\"/>\n"
          "  <Renderer slices=\"48\"/>\n"
-         "  <Viewport type=\"remote\"><Processor name=\"transmit\" verify=\"on\"/></Viewport>\n"
+      << "  <Viewport type=\"remote\"><Processor name=\"transmit\" verify=\"" << (sortLast ? "off" : "on")
+      << "\"/></Viewport>\n"
          "  <Viewport type=\"slave\"><Processor name=\"receive\"/><Processor name=\"forward\"/>"
-         "<Processor name=\"opengl\"/></Viewport>\n"
-         "</Aura>\n";
+      << (sortLast ? "<Processor name=\"sort_last\"/>" : "") << "<Processor name=\"opengl\"/></Viewport>\n"
+      << "</Aura>\n";
   return dir + "/aura.cfg";
 }
 
@@ -73,6 +74,54 @@ TEST_P(Replication, everySlaveReplicaEqualsTheMasterAfterCameraMotion) {
     EXPECT_EQ(test::Compare(first, Image::ReadPng(dir + "/dump/rank" + std::to_string(r) + "-frame_0007.png")).max, 0.0)
         << "rank " << r;
 }
+
+// sort_last on real slaves: each rank dumps its brick's image; composited
+// in the order rank 0 dumped (premultiplied over, back to front) they equal
+// the frame one slave renders from the whole volume.
+class SortLastBricks : public ::testing::TestWithParam<int> {};
+
+TEST_P(SortLastBricks, dumpedBricksCompositeToTheOneSlaveImage) {
+  const int n = GetParam();
+  const std::string dir = test::TempDir("ClusterSortLast-" + std::to_string(n));
+  const std::string cfg = writeConfig(dir, "tree", true);
+  const std::string vol = writeVolume(dir);
+  auto run = [&](int slaves, const std::string& dump) {
+    test::Process launch({test::Program("aura-launch"), "-n", std::to_string(slaves), "--config", cfg, "--dump", dump,
+                          "--", "aura-volume", "--volume", vol, "--tf", "grayscale", "--frames", "3"},
+                         dump + ".log");
+    ASSERT_EQ(launch.Wait(90), 0) << launch.Log();
+  };
+  run(1, dir + "/whole");
+  run(n, dir + "/bricks");
+  for (int f = 0; f < 3; ++f) {
+    char name[32];
+    std::snprintf(name, sizeof name, "frame_%04d", f);
+    const Image whole = Image::ReadPng(dir + "/whole/rank0-" + name + ".png");
+    std::ifstream orderFile(dir + "/bricks/order-" + name + ".txt");
+    std::vector<int> order;
+    for (int r; orderFile >> r;) order.push_back(r);
+    ASSERT_EQ(int(order.size()), n) << name;
+    Image result(Image::Format::RGBA32F, whole.Width(), whole.Height());
+    for (int r : order) {
+      const Image brick = Image::ReadPng(dir + "/bricks/rank" + std::to_string(r) + "-" + name + ".png");
+      for (unsigned y = 0; y < brick.Height(); ++y)
+        for (unsigned x = 0; x < brick.Width(); ++x) {
+          const Color front = brick.At(x, y);
+          result.Set(x, y, front + result.At(x, y) * (1.0f - front.a));
+        }
+    }
+    const test::ImageDiff d = test::Compare(result, whole);
+    EXPECT_LE(d.max, 4.0 / 255) << name;
+    EXPECT_LE(d.mean, 0.5 / 255) << name;
+    // Every brick drew something, and none drew the whole volume.
+    for (int r = 0; r < n; ++r)
+      EXPECT_GT(test::Compare(Image::ReadPng(dir + "/bricks/rank" + std::to_string(r) + "-" + name + ".png"), whole).max,
+                0.05)
+          << "rank " << r << " " << name;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(RankCounts, SortLastBricks, ::testing::Values(2, 3, 4));
 
 INSTANTIATE_TEST_SUITE_P(ChainAndTree, Replication, ::testing::Values("chain", "tree"),
                          [](const auto& info) { return std::string(info.param); });

@@ -1,0 +1,27 @@
+// Slave chain, before opengl: crops the replica to this rank's brick and
+// orders the bricks by visibility from the current viewpoint.
+#pragma once
+
+#include "aura/sdk/Processor.h"
+#include "core/sortlast/VisibilityOrder.h"
+
+namespace aura {
+
+class ClusterSession;
+
+// Every frame (cheap when nothing changed): CropSceneToBrick(scene, rank,
+// world size) cuts each volume down to the k-d brick of this rank, once per
+// texture revision; then the visibility order of all bricks from this
+// frame's camera (<SortLast order>: bsp, exact, or the thesis' centroid) goes
+// to the ClusterSession for send_buffer. Every slave computes the same
+// order locally, with no messages. docs/processors/sort_last.md.
+class SortLastProcessor : public Processor {
+ private:
+  void doConfigure(ProcessorParams& params, Environment& environment) override;
+  void doProcess(Frame& frame) override;
+
+  ClusterSession* session_ = nullptr;
+  Order order_ = Order::Bsp;
+};
+
+}  // namespace aura
