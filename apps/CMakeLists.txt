@@ -12,3 +12,7 @@ target_include_directories(aura-launch PRIVATE ${PROJECT_SOURCE_DIR}/src)
 add_executable(aura-slave aura-slave.cpp)
 target_link_libraries(aura-slave PRIVATE aura aura_warnings CLI11::CLI11 Boost::headers)
 target_include_directories(aura-slave PRIVATE ${PROJECT_SOURCE_DIR}/src)
+
+add_executable(aura-display aura-display.cpp)
+target_link_libraries(aura-display PRIVATE aura aura_warnings CLI11::CLI11 Boost::headers)
+target_include_directories(aura-display PRIVATE ${PROJECT_SOURCE_DIR}/src)

@@ -2,6 +2,7 @@
 add_library(aura SHARED)
 add_subdirectory(core)
 add_subdirectory(processors)
+add_subdirectory(displayserver)
 target_include_directories(aura
   PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   PRIVATE ${PROJECT_SOURCE_DIR}/src)

@@ -58,6 +58,7 @@ bool IsKnownType(std::uint16_t type) {
     case MessageType::SceneUpdate:
     case MessageType::FrameDone:
     case MessageType::Pixels:
+    case MessageType::DisplayTiles:
       return true;
   }
   return false;
@@ -78,6 +79,7 @@ std::string TypeName(MessageType type) {
     case MessageType::SceneUpdate: return "SceneUpdate";
     case MessageType::FrameDone: return "FrameDone";
     case MessageType::Pixels: return "Pixels";
+    case MessageType::DisplayTiles: return "DisplayTiles";
   }
   return "type " + std::to_string(unsigned(type));
 }

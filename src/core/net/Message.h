@@ -53,8 +53,9 @@ enum class MessageType : std::uint16_t {
   QueryAccessPoint = 13, // empty: master -> ARS
   AccessPoint = 14,      // AccessPoint: ARS -> master, once the session is complete
   SceneUpdate = 20,      // opaque scene bytes (full graph or delta)
-  FrameDone = 22,        // frame number in the header; empty payload (pacing ack)
+  FrameDone = 22,        // frame number in the header; replica reports (FramePackets.h), pacing ack
   Pixels = 100,          // compositing data between ranks: bytes, then u32 source rank, u32 tag
+  DisplayTiles = 200,    // slave -> display: one per rank and frame, the rank's tiles (docs/displayserver.md)
 };
 
 bool IsKnownType(std::uint16_t type);

@@ -1,0 +1,56 @@
+// aura-display: the display server at the end of the sort-last pipeline.
+// Takes every rank's tiles of a frame, assembles and writes the frame, and
+// acknowledges it to the master. docs/displayserver.md.
+#include <CLI/CLI.hpp>
+
+#include <cstdlib>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "aura/Config.h"
+#include "displayserver/DisplayServer.h"
+
+int main(int argc, char** argv) {
+  CLI::App cli{"The Aura display server: assembles the ranks' tiles into frames and writes them.", "aura-display"};
+  std::string configPath;
+  std::string outDir;
+  unsigned port = 0;
+  unsigned expect = 0;
+  std::vector<std::string> overrides;
+  cli.add_option("--config", configPath, "aura.cfg to read (default: $AURA_CONFIG, else the built-in defaults)");
+  cli.add_option("--set", overrides, "override a config value: Tag.attribute=value (repeatable)");
+  cli.add_option("--port", port, "port to listen on (default 0: any free port)")->check(CLI::Range(0, 65535));
+  cli.add_option("--out", outDir, "write the frames to DIR/frame_%04d.png instead of Display output");
+  cli.add_option("--expect", expect, "world size every rank must announce (default: any)")
+      ->check(CLI::Range(1, 4096));
+  try {
+    cli.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return cli.exit(e);
+  }
+
+  try {
+    if (configPath.empty())
+      if (const char* env = std::getenv("AURA_CONFIG")) configPath = env;
+    aura::Config config = configPath.empty() ? aura::Config{} : aura::LoadConfig(configPath);
+    for (const auto& o : overrides) aura::ApplyOverride(config, o);
+    aura::DisplayServerOptions options;
+    options.port = std::uint16_t(port);
+    if (!outDir.empty()) {
+      std::string escaped;  // the folder goes into a printf pattern
+      for (const char c : outDir) escaped += c == '%' ? std::string("%%") : std::string(1, c);
+      options.output = escaped + "/frame_%04d.png";
+    }
+    options.expect = expect;
+    aura::DisplayServer display(config, options);
+    display.StopOnSignals();
+    // A launcher waits for this line to learn the port.
+    std::cout << "aura-display: listening on " << display.Address() << std::endl;
+    display.Run();
+  } catch (const std::exception& e) {
+    std::cerr << "aura-display: error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,3 @@
+target_sources(aura PRIVATE
+  DisplayServer.cpp
+  FrameAssembly.cpp)

@@ -1,0 +1,225 @@
+#include "displayserver/DisplayServer.h"
+
+#include <algorithm>
+#include <atomic>
+#include <condition_variable>
+#include <csignal>
+#include <cstdio>
+#include <deque>
+#include <filesystem>
+#include <mutex>
+#include <system_error>
+#include <thread>
+
+#include "aura/Config.h"
+#include "aura/Error.h"
+#include "core/FramePackets.h"
+#include "core/net/Server.h"
+#include "displayserver/FrameAssembly.h"
+
+namespace aura {
+namespace {
+
+using Ms = std::chrono::milliseconds;
+
+// Acknowledgements kept for a master that has not connected yet; beyond
+// this the oldest are dropped (a master that late has lost its pacing anyway).
+constexpr std::size_t kMaxQueuedAcks = 1024;
+// Frames in flight at once: the master keeps at most framesInFlight, and a
+// few more cover ranks that are a frame ahead of the others.
+constexpr std::size_t kMinFramesInFlight = 8;
+
+net::ServerOptions serverOptions(const Config& config, std::uint16_t port) {
+  net::ServerOptions o;
+  o.address = config.server.bind;
+  o.port = port;
+  o.self = net::Hello{net::kProtocolVersion, net::Role::Display, net::SessionToken(config), "aura-display"};
+  o.accepts = {net::Role::Slave, net::Role::Master};
+  o.timeout = Ms(config.server.timeoutMs);
+  o.maxPayload = config.server.maxMessageBytes;
+  o.logPrefix = "aura-display: ";
+  return o;
+}
+
+FrameAssembly::Options assemblyOptions(const Config& config, std::uint32_t expect) {
+  FrameAssembly::Options o;
+  o.timeout = Ms(config.server.timeoutMs);
+  o.maxInFlight = std::max<std::size_t>(kMinFramesInFlight, 2 * std::size_t(config.server.framesInFlight));
+  o.expectWorldSize = expect;
+  o.alpha = config.sortLast.premultiplied ? AlphaMode::Premultiplied : AlphaMode::Straight;
+  const float* bg = config.renderer.background;
+  o.background = Color(bg[0], bg[1], bg[2], bg[3]);
+  return o;
+}
+
+std::string framePath(const std::string& pattern, std::uint64_t number) {
+  const int n = int(number);
+  const int length = std::snprintf(nullptr, 0, pattern.c_str(), n);
+  std::string path(std::size_t(length) + 1, '\0');
+  std::snprintf(path.data(), path.size(), pattern.c_str(), n);
+  path.resize(std::size_t(length));
+  return path;
+}
+
+const Config& checked(const Config& config) {
+  if (config.display.mode == "window")
+    throw ConfigError(config.file.empty() ? "aura.cfg" : config.file, 0, "Display.mode", "",
+                      "window mode is not supported by aura-display yet");
+  return config;
+}
+
+}  // namespace
+
+struct DisplayServer::Impl {
+  Impl(const Config& config, DisplayServerOptions options)
+      : pattern(options.output.empty() ? checked(config).display.output : options.output),
+        assembly(assemblyOptions(checked(config), options.expect)),
+        tick(std::clamp(Ms(config.server.timeoutMs / 10), Ms(10), Ms(200))),
+        server(serverOptions(config, options.port),
+               net::ServerHandlers{
+                   [this](const net::SessionPtr& s) { onOpened(s); },
+                   [this](const net::SessionPtr& s, net::Message m) { onMessage(s, std::move(m)); },
+                   [this](const net::SessionPtr& s, const std::string&) { onClosed(s); },
+               }) {}
+
+  // Everything below runs on the server thread.
+  void onOpened(const net::SessionPtr& session) {
+    if (session->PeerHello().role != net::Role::Master) return;
+    if (master && master->IsOpen()) return reject(session, "a master is already connected");
+    master = session;
+    while (!pendingAcks.empty()) {
+      master->Send(PackFrameDone({}, pendingAcks.front()));
+      pendingAcks.pop_front();
+    }
+  }
+
+  void onMessage(const net::SessionPtr& session, net::Message m) {
+    if (m.type != net::MessageType::DisplayTiles || session->PeerHello().role != net::Role::Slave)
+      return reject(session, "unexpected " + net::TypeName(m.type) + " message from a " +
+                                 net::RoleName(session->PeerHello().role) +
+                                 " (the display takes DisplayTiles from slaves)");
+    FrameAssembly::Result result;
+    try {
+      result = assembly.Add(m.frame, UnpackDisplayTiles(m), FrameAssembly::Clock::now());
+    } catch (const DecodeError& e) {
+      return reject(session, e.what());
+    }
+    if (result.status == FrameAssembly::Status::Late)
+      server.Log(session->Describe() + ": frame " + std::to_string(m.frame) +
+                 " arrived after the frame was dropped; ignored");
+    if (result.status == FrameAssembly::Status::Complete) present(m.frame, result.image);
+  }
+
+  void onClosed(const net::SessionPtr& session) {
+    if (session != master) return;
+    master.reset();
+    masterGone = true;
+    stopIfDone();
+  }
+
+  void reject(const net::SessionPtr& session, const std::string& reason) {
+    server.Log(session->Describe() + ": " + reason + "; closing the session");
+    session->Refuse(reason);
+  }
+
+  void present(std::uint64_t frame, const Image& image) {
+    try {
+      const std::filesystem::path path = framePath(pattern, frame);
+      if (path.has_parent_path()) {
+        std::error_code error;
+        std::filesystem::create_directories(path.parent_path(), error);
+        if (error)
+          throw FileError(path.parent_path().string() + ": cannot create the folder for frames: " + error.message());
+      }
+      image.WritePng(path.string());
+    } catch (const std::exception& e) {
+      // Still acknowledged: a full disk must not stall the whole session.
+      server.Log("frame " + std::to_string(frame) + ": " + e.what());
+    }
+    ++presented;
+    if (master && master->IsOpen()) {
+      master->Send(PackFrameDone({}, frame));
+    } else {
+      pendingAcks.push_back(frame);
+      if (pendingAcks.size() > kMaxQueuedAcks) pendingAcks.pop_front();
+    }
+  }
+
+  void onTick() {
+    for (const FrameAssembly::Dropped& d : assembly.Expire(FrameAssembly::Clock::now())) {
+      server.Log(d.Describe());
+      ++dropped;
+    }
+    stopIfDone();
+  }
+
+  // Once the master has left, the session is over when nothing is in flight.
+  void stopIfDone() {
+    if (masterGone && assembly.InFlight() == 0) server.Stop();
+  }
+
+  // The server has no timer of its own: this thread posts a tick.
+  void runTicker() {
+    std::unique_lock lock(tickerMutex);
+    while (!tickerStop) {
+      if (tickerWake.wait_for(lock, tick, [this] { return tickerStop; })) break;
+      server.Post([this] { onTick(); });
+    }
+  }
+
+  std::string pattern;
+  FrameAssembly assembly;
+  Ms tick;
+  net::SessionPtr master;
+  bool masterGone = false;
+  std::deque<std::uint64_t> pendingAcks;
+  std::atomic<std::uint64_t> presented{0}, dropped{0};
+
+  std::mutex tickerMutex;
+  std::condition_variable tickerWake;
+  bool tickerStop = false;
+
+  net::Server server;  // last: destroyed first, so no handler outlives the state above
+};
+
+DisplayServer::DisplayServer(const Config& config, DisplayServerOptions options)
+    : impl_(std::make_unique<Impl>(config, std::move(options))) {}
+
+DisplayServer::~DisplayServer() = default;
+
+std::uint16_t DisplayServer::Port() const { return impl_->server.Port(); }
+std::string DisplayServer::Address() const { return impl_->server.Address(); }
+
+void DisplayServer::StopOnSignals() {
+  impl_->server.StopOnSignals({SIGINT, SIGTERM}, [impl = impl_.get()](int signal) {
+    impl->server.Log(std::string("stopping (") + (signal == SIGINT ? "SIGINT" : "SIGTERM") + ")");
+  });
+}
+
+void DisplayServer::Run() {
+  {
+    std::lock_guard lock(impl_->tickerMutex);
+    impl_->tickerStop = false;
+  }
+  // Joins the ticker however Run() ends, so no tick is posted after it.
+  struct Ticker {
+    Impl* impl;
+    std::thread thread{[this] { impl->runTicker(); }};
+    ~Ticker() {
+      {
+        std::lock_guard lock(impl->tickerMutex);
+        impl->tickerStop = true;
+      }
+      impl->tickerWake.notify_all();
+      thread.join();
+    }
+  } ticker{impl_.get()};
+  impl_->server.Run();
+}
+
+void DisplayServer::Stop() { impl_->server.Stop(); }
+
+std::uint64_t DisplayServer::FramesPresented() const { return impl_->presented.load(); }
+std::uint64_t DisplayServer::FramesDropped() const { return impl_->dropped.load(); }
+
+}  // namespace aura

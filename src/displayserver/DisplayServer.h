@@ -1,0 +1,51 @@
+// The display server (thesis 4.1.7): the light process at the end of the
+// sort-last pipeline. No scene graph: it takes one DisplayTiles message per
+// rank and frame, assembles each frame once every rank has delivered,
+// writes it as a PNG and acknowledges it to the master with a FrameDone.
+// docs/displayserver.md.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+
+namespace aura {
+
+struct Config;
+
+struct DisplayServerOptions {
+  std::uint16_t port = 0;      // 0: an ephemeral port
+  std::string output;          // frame file pattern; "" for Display output
+  std::uint32_t expect = 0;    // world size every piece must announce; 0: any
+};
+
+// Listens on Server.bind; slaves (the ranks) and one master may connect with
+// the session token. Headless only: Display mode="window" is a ConfigError.
+// A piece that is malformed or does not fit its frame closes that session
+// with a log line on stderr ("aura-display: ..."); the others go on.
+class DisplayServer {
+ public:
+  DisplayServer(const Config& config, DisplayServerOptions options);
+  ~DisplayServer();
+  DisplayServer(const DisplayServer&) = delete;
+  DisplayServer& operator=(const DisplayServer&) = delete;
+
+  std::uint16_t Port() const;
+  std::string Address() const;  // "127.0.0.1:PORT"
+  // SIGINT and SIGTERM log "aura-display: stopping (SIGTERM)" and end Run().
+  // Call before Run(), on the thread that runs it.
+  void StopOnSignals();
+  // Serves on the calling thread until Stop(), a signal, or the master's
+  // leaving (Bye or close) once no frame is in flight any more.
+  void Run();
+  void Stop();  // thread-safe
+
+  std::uint64_t FramesPresented() const;  // since construction
+  std::uint64_t FramesDropped() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace aura

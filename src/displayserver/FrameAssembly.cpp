@@ -1,0 +1,195 @@
+#include "displayserver/FrameAssembly.h"
+
+#include <algorithm>
+#include <cstring>
+#include <utility>
+
+#include "core/Bytes.h"
+
+namespace aura {
+namespace {
+
+constexpr const char* kWhat = "DisplayTiles message";
+// i32 layer, 4 x u32 region, u8 format: the bytes of a tile without pixels.
+constexpr std::size_t kTileHeaderBytes = 21;
+// How many finished frame numbers are remembered to recognise late pieces.
+constexpr std::size_t kRememberedFrames = 256;
+
+const char* formatName(Image::Format format) { return format == Image::Format::RGBA8 ? "RGBA8" : "RGBA32F"; }
+std::string sizeText(unsigned w, unsigned h) { return std::to_string(w) + "x" + std::to_string(h); }
+
+// The background as packed pixels of the whole image, in the image's format,
+// with the values stored as given (as glClear would write them).
+std::vector<std::byte> backgroundPixels(const Color& background, const Image& like) {
+  Image one(like.GetFormat(), 1, 1);
+  one.Set(0, 0, background);
+  const std::size_t bpp = one.ByteSize();
+  std::vector<std::byte> bytes(std::size_t(like.Width()) * like.Height() * bpp);
+  for (std::size_t at = 0; at < bytes.size(); at += bpp) std::memcpy(bytes.data() + at, one.Data(), bpp);
+  return bytes;
+}
+
+}  // namespace
+
+net::Message PackDisplayTiles(const DisplayPiece& piece, std::uint64_t frame) {
+  ByteWriter w;
+  w.Put(piece.rank);
+  w.Put(piece.worldSize);
+  w.Put(piece.width);
+  w.Put(piece.height);
+  w.Put(std::uint8_t(piece.format));
+  w.Put(std::uint32_t(piece.tiles.size()));
+  for (const Tile& tile : piece.tiles) WriteTile(w, tile);
+  return net::Message{net::MessageType::DisplayTiles, frame, w.Take()};
+}
+
+DisplayPiece UnpackDisplayTiles(const net::Message& message) {
+  net::ExpectType(message, net::MessageType::DisplayTiles);
+  ByteReader r(message.payload, kWhat);
+  DisplayPiece piece;
+  piece.rank = r.Get<std::uint32_t>("rank");
+  piece.worldSize = r.Get<std::uint32_t>("world size");
+  piece.width = r.Get<std::uint32_t>("width");
+  piece.height = r.Get<std::uint32_t>("height");
+  const auto format = r.Get<std::uint8_t>("format");
+  if (format > std::uint8_t(Image::Format::RGBA32F)) r.Fail("format: unknown value " + std::to_string(format));
+  piece.format = Image::Format(format);
+  const auto count = r.Get<std::uint32_t>("tile count");
+  // Checked before reserving, so a hostile count cannot make us allocate.
+  if (count > r.Remaining() / kTileHeaderBytes)
+    r.Fail("tile count: " + std::to_string(count) + " tiles need more than the " + std::to_string(r.Remaining()) +
+           " bytes left");
+  piece.tiles.reserve(count);
+  const std::string prefix = std::string(kWhat) + ": ";
+  for (std::uint32_t i = 0; i < count; ++i) {
+    try {
+      piece.tiles.push_back(ReadTile(r));
+    } catch (const DecodeError& e) {
+      // ReadTile names the field; put the tile's index in front of it.
+      std::string text = e.what();
+      if (text.starts_with(prefix)) text.erase(0, prefix.size());
+      throw DecodeError(prefix + "tile " + std::to_string(i) + ": " + text);
+    }
+  }
+  r.ExpectEnd();
+  return piece;
+}
+
+std::string FrameAssembly::Dropped::Describe() const {
+  std::string text = "frame " + std::to_string(frame) + " incomplete after " + std::to_string(age.count()) +
+                     " ms: missing ranks ";
+  for (std::size_t i = 0; i < missing.size(); ++i) text += (i ? ", " : "") + std::to_string(missing[i]);
+  return text;
+}
+
+FrameAssembly::FrameAssembly(Options options) : options_(options), compositor_(options.alpha) {}
+
+void FrameAssembly::check(std::uint64_t frame, const DisplayPiece& piece, const Pending* existing) const {
+  const std::string who = "frame " + std::to_string(frame) + ": rank " + std::to_string(piece.rank);
+  if (piece.rank >= piece.worldSize)
+    throw DecodeError(who + " is outside the world of " + std::to_string(piece.worldSize) + " ranks");
+  if (existing && existing->byRank.contains(piece.rank)) throw DecodeError(who + " sent its tiles twice");
+  if (options_.expectWorldSize != 0 && piece.worldSize != options_.expectWorldSize)
+    throw DecodeError(who + " says the world has " + std::to_string(piece.worldSize) + " ranks, expected " +
+                      std::to_string(options_.expectWorldSize));
+  if (existing && piece.worldSize != existing->worldSize)
+    throw DecodeError(who + " says the world has " + std::to_string(piece.worldSize) +
+                      " ranks, the frame's first piece said " + std::to_string(existing->worldSize));
+  if (piece.width == 0 || piece.height == 0 || piece.width > kMaxDisplaySize || piece.height > kMaxDisplaySize)
+    throw DecodeError(who + ": image size " + sizeText(piece.width, piece.height) + " (expected 1.." +
+                      std::to_string(kMaxDisplaySize) + " each)");
+  if (existing && (piece.width != existing->width || piece.height != existing->height ||
+                   piece.format != existing->format))
+    throw DecodeError(who + " sends a " + sizeText(piece.width, piece.height) + " " + formatName(piece.format) +
+                      " image, the frame's first piece is " + sizeText(existing->width, existing->height) + " " +
+                      formatName(existing->format));
+  const Region whole{0, 0, piece.width, piece.height};
+  for (std::size_t i = 0; i < piece.tiles.size(); ++i) {
+    const Tile& t = piece.tiles[i];
+    const std::string which = who + ": tile " + std::to_string(i) + ": ";
+    if (t.pixels.GetFormat() != piece.format)
+      throw DecodeError(which + "format " + formatName(t.pixels.GetFormat()) + ", the frame is " +
+                        formatName(piece.format));
+    if (t.pixels.Width() != t.region.w || t.pixels.Height() != t.region.h)
+      throw DecodeError(which + sizeText(t.pixels.Width(), t.pixels.Height()) + " pixels for region " +
+                        t.region.ToString());
+    if (!Contains(whole, t.region))
+      throw DecodeError(which + "region " + t.region.ToString() + " is outside the " +
+                        sizeText(piece.width, piece.height) + " image");
+    if (t.layer < Tile::kFinalLayer)
+      throw DecodeError(which + "layer " + std::to_string(t.layer) + " (expected -1 or a position >= 0)");
+  }
+}
+
+FrameAssembly::Result FrameAssembly::Add(std::uint64_t frame, DisplayPiece piece, Clock::time_point now) {
+  if (const auto done = finished_.find(frame); done != finished_.end()) {
+    if (!done->second) return Result{Status::Late, {}};
+    // Every rank of a completed frame has delivered: this one again.
+    check(frame, piece, nullptr);
+    throw DecodeError("frame " + std::to_string(frame) + ": rank " + std::to_string(piece.rank) +
+                      " sent its tiles twice");
+  }
+  const auto it = frames_.find(frame);
+  check(frame, piece, it == frames_.end() ? nullptr : &it->second);
+
+  if (it == frames_.end() && frames_.size() >= options_.maxInFlight) {
+    const auto oldest = std::min_element(frames_.begin(), frames_.end(), [](const auto& a, const auto& b) {
+      return a.second.started < b.second.started;
+    });
+    evicted_.push_back(drop(oldest->first, oldest->second, now));
+    remember(oldest->first, false);
+    frames_.erase(oldest);
+  }
+  // The first piece starts the frame (the thesis' clear).
+  auto [at, started] = frames_.try_emplace(frame);
+  Pending& pending = at->second;
+  if (started) pending = Pending{now, piece.worldSize, piece.width, piece.height, piece.format, {}};
+  pending.byRank.emplace(piece.rank, std::move(piece.tiles));
+  if (pending.byRank.size() < pending.worldSize) return Result{Status::Pending, {}};
+
+  Result result{Status::Complete, assemble(pending)};
+  frames_.erase(at);
+  remember(frame, true);
+  return result;
+}
+
+Image FrameAssembly::assemble(Pending& pending) {
+  std::vector<Tile> tiles;
+  for (auto& [rank, list] : pending.byRank)
+    for (Tile& t : list) tiles.push_back(std::move(t));
+  Image image = AssembleFinalImage(pending.width, pending.height, pending.format, tiles, compositor_);
+  if (options_.background != Color(0.0f)) {
+    const std::vector<std::byte> back = backgroundPixels(options_.background, image);
+    compositor_.Over(image, FullRegion(image), back, Side::Behind);
+  }
+  return image;
+}
+
+FrameAssembly::Dropped FrameAssembly::drop(std::uint64_t frame, const Pending& pending, Clock::time_point now) const {
+  Dropped d{frame, std::chrono::duration_cast<std::chrono::milliseconds>(now - pending.started), {}};
+  for (std::uint32_t rank = 0; rank < pending.worldSize; ++rank)
+    if (!pending.byRank.contains(rank)) d.missing.push_back(rank);
+  return d;
+}
+
+void FrameAssembly::remember(std::uint64_t frame, bool completed) {
+  finished_[frame] = completed;
+  if (finished_.size() > kRememberedFrames) finished_.erase(finished_.begin());
+}
+
+std::vector<FrameAssembly::Dropped> FrameAssembly::Expire(Clock::time_point now) {
+  std::vector<Dropped> out = std::move(evicted_);
+  evicted_.clear();
+  std::vector<std::pair<Clock::time_point, std::uint64_t>> late;
+  for (const auto& [frame, pending] : frames_)
+    if (now - pending.started >= options_.timeout) late.emplace_back(pending.started, frame);
+  std::sort(late.begin(), late.end());
+  for (const auto& [started, frame] : late) {
+    out.push_back(drop(frame, frames_.at(frame), now));
+    frames_.erase(frame);
+    remember(frame, false);
+  }
+  return out;
+}
+
+}  // namespace aura

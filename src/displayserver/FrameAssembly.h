@@ -1,0 +1,111 @@
+// The display server's per-frame state (thesis 4.1.7): the first piece of a
+// frame starts it, the pieces accumulate by rank, and once every rank has
+// delivered the frame is assembled into the final image. Pure: no sockets,
+// no clock of its own, so the tests drive it piece by piece.
+// docs/displayserver.md.
+#pragma once
+
+#include <chrono>
+#include <cstddef>
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "aura/Image.h"
+#include "aura/Math.h"
+#include "core/compositing/Common.h"
+#include "core/net/Message.h"
+
+namespace aura {
+
+// What one rank sends to the display for one frame: the payload of its one
+// DisplayTiles message.
+struct DisplayPiece {
+  std::uint32_t rank = 0;
+  std::uint32_t worldSize = 0;
+  std::uint32_t width = 0, height = 0;  // of the final image
+  Image::Format format = Image::Format::RGBA8;
+  std::vector<Tile> tiles;  // may be empty (binary swap's extra ranks)
+};
+
+// u32 rank, u32 worldSize, u32 width, u32 height, u8 format (0 RGBA8,
+// 1 RGBA32F), u32 tileCount, then the tiles (WriteTile); the frame is in
+// the header.
+net::Message PackDisplayTiles(const DisplayPiece& piece, std::uint64_t frame);
+// DecodeError "DisplayTiles message: <field>: <what>" if malformed.
+DisplayPiece UnpackDisplayTiles(const net::Message& message);
+
+// The largest final image a piece may announce (as Display width/height).
+inline constexpr std::uint32_t kMaxDisplaySize = 16384;
+
+class FrameAssembly {
+ public:
+  using Clock = std::chrono::steady_clock;
+
+  struct Options {
+    std::chrono::milliseconds timeout{5000};  // since a frame's first piece
+    std::size_t maxInFlight = 8;              // incomplete frames kept at once
+    std::uint32_t expectWorldSize = 0;        // 0: whatever the first piece says
+    AlphaMode alpha = AlphaMode::Premultiplied;
+    Color background{0.0f};  // composited behind the assembled image, as stored
+  };
+
+  // A frame given up: past the timeout, or evicted as the oldest when a new
+  // frame would exceed maxInFlight.
+  struct Dropped {
+    std::uint64_t frame = 0;
+    std::chrono::milliseconds age{0};     // since its first piece
+    std::vector<std::uint32_t> missing;   // ascending
+    // "frame 12 incomplete after 5000 ms: missing ranks 2, 3"
+    std::string Describe() const;
+  };
+
+  enum class Status {
+    Pending,   // stored; the frame waits for more ranks
+    Complete,  // this piece completed the frame: `image` holds it
+    Late,      // the frame was dropped already; the piece is ignored
+  };
+  struct Result {
+    Status status = Status::Pending;
+    Image image;
+  };
+
+  explicit FrameAssembly(Options options);
+
+  // Adds rank piece.rank's piece of `frame`. Throws DecodeError, leaving the
+  // state as it was, if the rank is outside the world, sent this frame
+  // already, disagrees with the frame's first piece on world size, size or
+  // format, or sends a tile that does not fit (docs/displayserver.md has the
+  // exact texts).
+  Result Add(std::uint64_t frame, DisplayPiece piece, Clock::time_point now);
+
+  // The frames evicted since the last call and those whose first piece is
+  // at least `timeout` old at `now`, oldest first; they are forgotten.
+  std::vector<Dropped> Expire(Clock::time_point now);
+
+  std::size_t InFlight() const { return frames_.size(); }
+
+ private:
+  struct Pending {
+    Clock::time_point started;
+    std::uint32_t worldSize = 0, width = 0, height = 0;
+    Image::Format format = Image::Format::RGBA8;
+    std::map<std::uint32_t, std::vector<Tile>> byRank;
+  };
+
+  void check(std::uint64_t frame, const DisplayPiece& piece, const Pending* existing) const;
+  Image assemble(Pending& pending);
+  Dropped drop(std::uint64_t frame, const Pending& pending, Clock::time_point now) const;
+  void remember(std::uint64_t frame, bool completed);
+
+  Options options_;
+  CpuCompositor compositor_;
+  std::map<std::uint64_t, Pending> frames_;
+  std::vector<Dropped> evicted_;
+  // Recently finished frames (true: completed, false: dropped), so a late
+  // or repeated piece does not start the frame again.
+  std::map<std::uint64_t, bool> finished_;
+};
+
+}  // namespace aura
