@@ -75,6 +75,7 @@ int main(int argc, char** argv) {
   cli.add_option("--timeout-s", timeoutS, "seconds to wait for the ARS to report its port")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  cli.add_option("--out", options.outDir, "with --display: the display server writes the final frames to DIR/frame_NNNN.png");
   cli.add_option("--dump", options.dumpDir, "every slave also writes its rendered frames to DIR/rank<R>-frame_NNNN.png");
   cli.add_flag("--dry-run", dryRun, "print every command (with its environment) instead of running it");
   cli.footer(kFooter);

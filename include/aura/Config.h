@@ -40,6 +40,7 @@ struct Config {
     unsigned timeoutMs = 5000;            // every blocking network wait
     unsigned maxMessageBytes = 512u << 20;
     std::string forward = "tree";         // chain | tree
+    std::string display;                  // host:port of aura-display; "": none (sort-last needs one)
   } server;
   struct Renderer {
     std::string context = "osmesa";       // osmesa | egl | glfw

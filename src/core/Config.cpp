@@ -81,6 +81,8 @@ bool hostPort(std::string_view text) {
   return parseInteger(text.substr(colon + 1), port) && port >= 1 && port <= 65535;
 }
 
+bool noneOrHostPort(std::string_view text) { return text.empty() || hostPort(text); }
+
 // True if `pattern` holds exactly one printf conversion among `conversions`
 // (besides "%%"). The apps pass it straight to snprintf, so anything else
 // (a stray %s, a length modifier, a huge width) would be undefined behaviour
@@ -213,6 +215,8 @@ const std::vector<AttributeRule>& attributeRules() {
       {"Server", "maxMessageBytes",
        integer(&C::server, &C::Server::maxMessageBytes, 1024, 1u << 31)},
       {"Server", "forward", choice(&C::server, &C::Server::forward, {"chain", "tree"})},
+      {"Server", "display",
+       text(&C::server, &C::Server::display, "empty or host:port with port in [1, 65535]", noneOrHostPort)},
 
       {"Renderer", "context",
        choice(&C::renderer, &C::Renderer::context, {"osmesa", "egl", "glfw"})},

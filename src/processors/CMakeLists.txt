@@ -5,4 +5,5 @@ target_sources(aura PRIVATE
   TransmitProcessor.cpp
   ReceiveProcessor.cpp
   ForwardProcessor.cpp
-  SortLastProcessor.cpp)
+  SortLastProcessor.cpp
+  SendBufferProcessor.cpp)

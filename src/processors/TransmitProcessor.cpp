@@ -35,6 +35,12 @@ void TransmitProcessor::doConfigure(ProcessorParams& params, Environment& enviro
   connection_ = net::Connection::Connect(ap.endpoint.host, ap.endpoint.port, self,
                                          std::chrono::milliseconds(config.server.timeoutMs),
                                          config.server.maxMessageBytes);
+  // With a display server, a frame is done when the display has shown it.
+  if (!config.server.display.empty()) {
+    const net::Endpoint ep = net::ParseEndpoint(config.server.display);
+    display_ = net::Connection::Connect(ep.host, ep.port, self, std::chrono::milliseconds(config.server.timeoutMs),
+                                        config.server.maxMessageBytes);
+  }
 }
 
 void TransmitProcessor::doProcess(Frame& frame) {
@@ -74,6 +80,12 @@ void TransmitProcessor::awaitAck() {
   if (ranks.size() != worldSize_)
     throw net::NetError("frame " + std::to_string(expected.frame) + ": " + std::to_string(ranks.size()) + " of " +
                         std::to_string(worldSize_) + " slaves reported");
+  if (display_) {
+    const net::Message shown = display_->Receive();
+    if (shown.type != net::MessageType::FrameDone || shown.frame != expected.frame)
+      throw net::NetError(display_->Describe() + ": expected FrameDone of frame " + std::to_string(expected.frame) +
+                          ", got " + net::TypeName(shown.type) + " of frame " + std::to_string(shown.frame));
+  }
   ++acked_;
   inFlight_.pop_front();
 }
@@ -81,6 +93,7 @@ void TransmitProcessor::awaitAck() {
 void TransmitProcessor::doFinish() {
   while (!inFlight_.empty()) awaitAck();
   connection_->Close();
+  if (display_) display_->Close();
   if (updateBytes_.empty()) return;
   std::vector<std::size_t> deltas(updateBytes_.begin() + 1, updateBytes_.end());
   std::sort(deltas.begin(), deltas.end());

@@ -21,7 +21,8 @@ class Connection;
 // (the full scene on the first frame) with the frame's input events. At
 // most Server framesInFlight frames are unacknowledged: beyond that it
 // waits (Server timeoutMs) for the FrameDone that comes back up the
-// forwarding tree once every slave is done. With verify="on" every slave
+// forwarding tree once every slave is done (and, with Server display, for
+// the display's FrameDone once it has shown the frame). With verify="on" every slave
 // reports its replica's hash and a replica that differs from the master is
 // an error. docs/processors/transmit.md.
 class TransmitProcessor : public Processor {
@@ -42,6 +43,7 @@ class TransmitProcessor : public Processor {
   };
 
   std::unique_ptr<net::Connection> connection_;
+  std::unique_ptr<net::Connection> display_;  // with Server display: its FrameDone paces too
   SceneEncoder encoder_;
   bool verify_ = false;
   unsigned framesInFlight_ = 2;

@@ -5,6 +5,7 @@
 #include "processors/OpenGLProcessor.h"
 #include "processors/PresentProcessor.h"
 #include "processors/ReceiveProcessor.h"
+#include "processors/SendBufferProcessor.h"
 #include "processors/SortLastProcessor.h"
 #include "processors/TransmitProcessor.h"
 
@@ -17,6 +18,7 @@ void RegisterBuiltinProcessors(ProcessorRegistry& registry) {
   registry.add<ReceiveProcessor>("receive");
   registry.add<ForwardProcessor>("forward");
   registry.add<SortLastProcessor>("sort_last");
+  registry.add<SendBufferProcessor>("send_buffer");
 }
 
 }  // namespace aura

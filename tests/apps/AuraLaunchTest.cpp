@@ -51,7 +51,8 @@ class AuraLaunch : public ::testing::Test {
                          ::testing::UnitTest::GetInstance()->current_test_info()->name());
     writeScript(bin_ + "/aura-ars", "echo 'aura-ars: listening on 127.0.0.1:40123'; exec sleep 30");
     writeScript(bin_ + "/aura-slave", "echo \"slave $*\"; touch " + bin_ + "/up.$$; exec sleep 30");
-    writeScript(bin_ + "/aura-display", "echo \"display $*\"; touch " + bin_ + "/up.$$; exec sleep 30");
+    writeScript(bin_ + "/aura-display", "echo 'aura-display: listening on 127.0.0.1:40124'; echo \"display $*\"; touch " +
+                                            bin_ + "/up.$$; exec sleep 30");
     // The master starts after everything else; it waits until the others have spoken.
     master_ = bin_ + "/master";
     writeScript(master_, "while [ $(ls " + bin_ + " | grep -c '^up') -lt $UP ]; do sleep 0.02; done\n"
@@ -85,15 +86,17 @@ TEST_F(AuraLaunch, dryRunWithHostFileShowsTheSshCommands) {
   ASSERT_EQ(r.status, 0) << r.output;
   const std::string remote = "ssh -o BatchMode=yes node1 env AURA_TOKEN=tok LP_NUM_THREADS=4 " + bin_ +
                              "/aura-slave --config " + kConfig + " --set Server.ars=head:7700 --rank-hint ";
+  const std::string display = " --set \"'Server.display=head:<display-port>'\"";
   EXPECT_EQ(r.output,
             "AURA_TOKEN=tok " + bin_ + "/aura-ars --config " + kConfig +
-                " --expect 3 --port 7700 --set Server.bind=0.0.0.0\n" +
-                remote + "0\n" + remote + "1\n" +
+                " --expect 3 --port 7700 --set Server.bind=0.0.0.0\n"
+                "AURA_TOKEN=tok " + bin_ + "/aura-display --config " + kConfig +
+                " --port 0 --expect 3 --set Server.bind=0.0.0.0\n" +
+                remote + "0" + display + "\n" + remote + "1" + display + "\n" +
                 "ssh -o BatchMode=yes node2 env AURA_TOKEN=tok LP_NUM_THREADS=4 " + bin_ + "/aura-slave --config " +
-                kConfig + " --set Server.ars=head:7700 --rank-hint 2\n"
-                "AURA_TOKEN=tok " + bin_ + "/aura-display --config " + kConfig + " --set Server.ars=127.0.0.1:7700\n"
+                kConfig + " --set Server.ars=head:7700 --rank-hint 2" + display + "\n"
                 "AURA_TOKEN=tok " + master_ + " --config " + kConfig +
-                " --set Server.mode=remote --set Server.ars=127.0.0.1:7700\n");
+                " --set Server.mode=remote --set Server.ars=127.0.0.1:7700 --set 'Server.display=127.0.0.1:<display-port>'\n");
 }
 
 TEST_F(AuraLaunch, withoutAuraTokenEveryProcessGetsTheSameRandomOne) {
@@ -168,10 +171,12 @@ TEST_F(AuraLaunch, runsTheProcessesAndForwardsTheirOutputWithPrefixes) {
   const std::string ars = " --set Server.ars=127.0.0.1:40123";
   for (const std::string& line :
        {std::string("[ars] aura-ars: listening on 127.0.0.1:40123\n"),
-        "[slave 0] slave --config " + kConfig + ars + " --rank-hint 0\n",
-        "[slave 1] slave --config " + kConfig + ars + " --rank-hint 1\n",
-        "[display] display --config " + kConfig + ars + "\n",
-        "[master] master --config " + kConfig + " --set Server.mode=remote" + ars + " --frames 1\n"})
+        std::string("[display] aura-display: listening on 127.0.0.1:40124\n"),
+        "[display] display --config " + kConfig + " --port 0 --expect 2\n",
+        "[slave 0] slave --config " + kConfig + ars + " --rank-hint 0 --set Server.display=127.0.0.1:40124\n",
+        "[slave 1] slave --config " + kConfig + ars + " --rank-hint 1 --set Server.display=127.0.0.1:40124\n",
+        "[master] master --config " + kConfig + " --set Server.mode=remote" + ars +
+            " --set Server.display=127.0.0.1:40124 --frames 1\n"})
     EXPECT_NE(r.output.find(line), std::string::npos) << line << "\nin:\n" << r.output;
   EXPECT_EQ(r.output.find("aura-launch:"), std::string::npos) << r.output;
 }

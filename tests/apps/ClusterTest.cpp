@@ -29,16 +29,20 @@ std::string writeVolume(const std::string& dir) {
   return dir + "/vol.mhd";
 }
 
-std::string writeConfig(const std::string& dir, const std::string& forward, bool sortLast = false) {
+// The slave chain: receive, forward, then `middle`, opengl, then `after`.
+std::string writeConfig(const std::string& dir, const std::string& forward, bool sortLast = false,
+                        bool sendBuffer = false) {
   std::ofstream cfg(dir + "/aura.cfg");
   cfg << "<Aura>\n"
          "  <Display width=\"40\" height=\"32\"/>\n"
          "  <Server timeoutMs=\"4000\" forward=\"" << forward << "\"/>\n"
          "  <Renderer slices=\"48\"/>\n"
+         "  <SortLast mode=\"normal\"/>\n"
       << "  <Viewport type=\"remote\"><Processor name=\"transmit\" verify=\"" << (sortLast ? "off" : "on")
       << "\"/></Viewport>\n"
          "  <Viewport type=\"slave\"><Processor name=\"receive\"/><Processor name=\"forward\"/>"
-      << (sortLast ? "<Processor name=\"sort_last\"/>" : "") << "<Processor name=\"opengl\"/></Viewport>\n"
+      << (sortLast ? "<Processor name=\"sort_last\"/>" : "") << "<Processor name=\"opengl\"/>"
+      << (sendBuffer ? "<Processor name=\"send_buffer\"/>" : "") << "</Viewport>\n"
       << "</Aura>\n";
   return dir + "/aura.cfg";
 }
@@ -122,6 +126,41 @@ TEST_P(SortLastBricks, dumpedBricksCompositeToTheOneSlaveImage) {
 }
 
 INSTANTIATE_TEST_SUITE_P(RankCounts, SortLastBricks, ::testing::Values(2, 3, 4));
+
+// Normal mode end to end: sort_last and send_buffer on n real slaves, the
+// display server composites the whole buffers in visibility order and writes
+// the frames; they equal the frames of one slave through the same path.
+class NormalMode : public ::testing::TestWithParam<int> {};
+
+TEST_P(NormalMode, displayFramesOfNRanksEqualOneRank) {
+  const int n = GetParam();
+  const std::string dir = test::TempDir("ClusterNormal-" + std::to_string(n));
+  const std::string cfg = writeConfig(dir, "tree", true, true);
+  const std::string vol = writeVolume(dir);
+  auto run = [&](int slaves, const std::string& out) {
+    test::Process launch({test::Program("aura-launch"), "-n", std::to_string(slaves), "--config", cfg, "--display",
+                          "--out", out, "--", "aura-volume", "--volume", vol, "--tf", "grayscale", "--frames", "3"},
+                         out + ".log");
+    ASSERT_EQ(launch.Wait(90), 0) << launch.Log();
+  };
+  run(1, dir + "/one");
+  run(n, dir + "/many");
+  for (int f = 0; f < 3; ++f) {
+    char name[32];
+    std::snprintf(name, sizeof name, "frame_%04d.png", f);
+    const Image one = Image::ReadPng(dir + "/one/" + name);
+    const Image many = Image::ReadPng(dir + "/many/" + name);
+    unsigned covered = 0;
+    for (unsigned y = 0; y < one.Height(); ++y)
+      for (unsigned x = 0; x < one.Width(); ++x) covered += one.At(x, y).a > 0.0f;
+    EXPECT_GT(covered, 50u) << name;
+    const test::ImageDiff d = test::Compare(many, one);
+    EXPECT_LE(d.max, 4.0 / 255) << name;
+    EXPECT_LE(d.mean, 0.5 / 255) << name;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(RankCounts, NormalMode, ::testing::Values(2, 3, 4, 5, 8));
 
 INSTANTIATE_TEST_SUITE_P(ChainAndTree, Replication, ::testing::Values("chain", "tree"),
                          [](const auto& info) { return std::string(info.param); });

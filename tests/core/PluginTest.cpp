@@ -73,7 +73,7 @@ TEST(Plugin, libraryWithoutTheEntryPointIsRefused) {
 TEST(Plugin, unknownProcessorListsPluginProcessorsToo) {
   Config c = tintConfig(AURA_TINT_PLUGIN, "1 1 1");
   c.viewports[0].processors[1].name = "tnit";
-  EXPECT_EQ(errorOf(c), "plugin-test.cfg:4: Processor.name: bad value \"tnit\" (expected a known processor: forward, opengl, present, receive, sort_last, tint, transmit)");
+  EXPECT_EQ(errorOf(c), "plugin-test.cfg:4: Processor.name: bad value \"tnit\" (expected a known processor: forward, opengl, present, receive, send_buffer, sort_last, tint, transmit)");
 }
 
 }  // namespace

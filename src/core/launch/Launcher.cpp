@@ -141,9 +141,10 @@ std::optional<ArsEndpoint> ParseArsAddress(const std::string& hostPort) {
   return ArsEndpoint{isWildcard(host) ? "127.0.0.1" : host, std::to_string(p)};
 }
 
-std::vector<ProcessSpec> BuildPlan(const LaunchOptions& o, const ArsEndpoint& ars) {
+std::vector<ProcessSpec> BuildPlan(const LaunchOptions& o, const ArsEndpoint& ars, const ArsEndpoint& display) {
   if (o.slaves < 1) throw LaunchError("-n must be at least 1 (got " + std::to_string(o.slaves) + ")");
   if (o.master.empty()) throw LaunchError("no master command after --");
+  if (!o.outDir.empty() && !o.display) throw LaunchError("--out needs --display (the display server writes the frames)");
   const auto n = unsigned(o.slaves);
   const std::string localArs = "Server.ars=" + ars.host + ":" + ars.port;
   const std::string remoteArs = "Server.ars=" + o.arsHost + ":" + ars.port;
@@ -158,6 +159,19 @@ std::vector<ProcessSpec> BuildPlan(const LaunchOptions& o, const ArsEndpoint& ar
   // Remote slaves must reach the ARS, so it listens on every interface.
   if (!o.hosts.empty()) arsSpec.argv.insert(arsSpec.argv.end(), {"--set", "Server.bind=0.0.0.0"});
   plan.push_back(arsSpec);
+
+  // The display comes second: slaves and master need its address.
+  const std::string localDisplay = "Server.display=" + display.host + ":" + display.port;
+  const std::string remoteDisplay = "Server.display=" + o.arsHost + ":" + display.port;
+  if (o.display) {
+    ProcessSpec d{"display",
+                  {"aura-display", "--config", o.config, "--port", "0", "--expect", std::to_string(n)},
+                  {token},
+                  ""};
+    if (!o.hosts.empty()) d.argv.insert(d.argv.end(), {"--set", "Server.bind=0.0.0.0"});
+    if (!o.outDir.empty()) d.argv.insert(d.argv.end(), {"--out", o.outDir});
+    plan.push_back(d);
+  }
 
   // Slave i goes to slot i of the host file's slots (cycled), in file order.
   std::vector<std::string> slotHosts;
@@ -181,6 +195,7 @@ std::vector<ProcessSpec> BuildPlan(const LaunchOptions& o, const ArsEndpoint& ar
                    remote ? remoteArs : localArs, "--rank-hint", std::to_string(i)},
                   {token},
                   slaveHost[i]};
+    if (o.display) s.argv.insert(s.argv.end(), {"--set", remote ? remoteDisplay : localDisplay});
     if (!o.dumpDir.empty()) {
       s.argv.push_back("--dump");
       s.argv.push_back(remote ? o.dumpDir : fs::absolute(o.dumpDir).lexically_normal().string());
@@ -194,10 +209,9 @@ std::vector<ProcessSpec> BuildPlan(const LaunchOptions& o, const ArsEndpoint& ar
     plan.push_back(s);
   }
 
-  if (o.display) plan.push_back({"display", {"aura-display", "--config", o.config, "--set", localArs}, {token}, ""});
-
   ProcessSpec master{"master", {o.master[0], "--config", o.config, "--set", "Server.mode=remote", "--set", localArs},
                      {token}, "", true};
+  if (o.display) master.argv.insert(master.argv.end(), {"--set", localDisplay});
   master.argv.insert(master.argv.end(), o.master.begin() + 1, o.master.end());
   plan.push_back(master);
   return plan;
@@ -305,9 +319,27 @@ int Launch(const LaunchOptions& options, const std::string& binDir, std::ostream
       supervisor.Fail("ars reported a bad address \"" + *line + "\" (expected HOST:PORT)", 1);
       return supervisor.Run();
     }
-    plan = BuildPlan(options, *endpoint);
+    std::size_t next = 1;
+    ArsEndpoint display;
+    if (options.display) {
+      plan = BuildPlan(options, *endpoint);
+      ResolvePrograms(plan, binDir);
+      supervisor.Start(plan[1]);
+      const auto shown = supervisor.WaitForLine(1, kDisplayListeningPrefix, options.arsTimeout);
+      const auto parsed = shown ? ParseArsAddress(*shown) : std::nullopt;
+      if (!parsed) {
+        if (!supervisor.Ended())
+          supervisor.Fail(shown ? "display reported a bad address \"" + *shown + "\" (expected HOST:PORT)"
+                                : "display did not report its port within " + seconds(options.arsTimeout) + " s",
+                          1);
+        return supervisor.Run();
+      }
+      display = *parsed;
+      next = 2;
+    }
+    plan = BuildPlan(options, *endpoint, display);
     ResolvePrograms(plan, binDir);
-    for (std::size_t i = 1; i < plan.size() && !supervisor.Ended(); ++i) supervisor.Start(plan[i]);
+    for (std::size_t i = next; i < plan.size() && !supervisor.Ended(); ++i) supervisor.Start(plan[i]);
   } catch (const LaunchError& e) {
     supervisor.Fail(e.what(), 1);
   }

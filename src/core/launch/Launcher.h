@@ -49,6 +49,7 @@ struct LaunchOptions {
   std::string remoteBinDir;               // remote aura-slave path prefix; "": the remote PATH
   std::vector<std::string> master;        // the master command: program, then arguments
   std::string dumpDir;                    // --dump: slaves write their frames here ("": not)
+  std::string outDir;                     // --out: the display writes the final frames here ("": its config's)
   std::string token;                      // AURA_TOKEN of every process
   std::string lpNumThreads;               // the user's LP_NUM_THREADS; "": pick per slave
   unsigned cores = 1;                     // cores of this machine
@@ -78,13 +79,16 @@ struct ArsEndpoint {
 // nullopt if it is not of that form.
 std::optional<ArsEndpoint> ParseArsAddress(const std::string& hostPort);
 inline constexpr const char* kArsListeningPrefix = "aura-ars: listening on ";
+inline constexpr const char* kDisplayListeningPrefix = "aura-display: listening on ";
 
-// The processes in start order: ARS, slaves 0..n-1, display (if asked), master.
+// The processes in start order: ARS, display (if asked: --port 0 --expect n;
+// slaves and master get Server.display from `display`), slaves 0..n-1, master.
 // Local slaves get LP_NUM_THREADS = max(1, cores / local slaves) unless the user
 // set it; remote ones max(1, cores / slaves on that host). Programs are bare
 // names (master: as given) until ResolvePrograms(). Throws LaunchError for n < 1
 // or a missing master command.
-std::vector<ProcessSpec> BuildPlan(const LaunchOptions& options, const ArsEndpoint& ars);
+std::vector<ProcessSpec> BuildPlan(const LaunchOptions& options, const ArsEndpoint& ars,
+                                   const ArsEndpoint& display = {"127.0.0.1", "<display-port>"});
 
 // Replaces argv[0] of every local process by the program found in binDir, else
 // in PATH; a name with a '/' is used as it is. Remote processes keep theirs.

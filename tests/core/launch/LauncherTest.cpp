@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <signal.h>
 
 #include <chrono>
@@ -80,21 +82,25 @@ TEST(LaunchPlan, userLpNumThreadsIsInheritedNotReplaced) {
   EXPECT_EQ(plan[1].env, (Env{{"AURA_TOKEN", "tok123"}}));
 }
 
-TEST(LaunchPlan, displayComesAfterTheSlavesAndBeforeTheMaster) {
+TEST(LaunchPlan, displayComesSecondAndSlavesAndMasterGetItsAddress) {
   LaunchOptions o = fourLocalSlaves();
   o.slaves = 2;
   o.display = true;
   o.arsPort = 7700;
-  const auto plan = BuildPlan(o, {"10.0.0.5", "7700"});
+  const auto plan = BuildPlan(o, {"10.0.0.5", "7700"}, {"10.0.0.5", "7801"});
   ASSERT_EQ(plan.size(), 5u);
   EXPECT_EQ(plan[0].argv.back(), "7700");
-  EXPECT_EQ(plan[3], (ProcessSpec{"display",
-                                  {"aura-display", "--config", "cfg/aura.cfg", "--set", "Server.ars=10.0.0.5:7700"},
+  EXPECT_EQ(plan[1], (ProcessSpec{"display",
+                                  {"aura-display", "--config", "cfg/aura.cfg", "--port", "0", "--expect", "2"},
                                   {{"AURA_TOKEN", "tok123"}},
                                   "",
                                   false}));
-  EXPECT_EQ(plan[4].label, "master");
   EXPECT_EQ(plan[2].argv[4], "Server.ars=10.0.0.5:7700");
+  for (std::size_t i : {2u, 3u, 4u}) {
+    const auto& argv = plan[i].argv;
+    EXPECT_NE(std::find(argv.begin(), argv.end(), "Server.display=10.0.0.5:7801"), argv.end()) << plan[i].label;
+  }
+  EXPECT_EQ(plan[4].label, "master");
 }
 
 TEST(LaunchPlan, badSlaveCountAndMissingMasterAreErrors) {
