@@ -68,6 +68,16 @@ void expectSameSettings(const Config& a, const Config& b) {
   EXPECT_EQ(a.performance.output, b.performance.output);
 }
 
+TEST(ConfigTest, sortLastExampleHasTheSortLastSlaveChain) {
+  const Config c = LoadConfig(std::string(AURA_SOURCE_DIR) + "/config/sortlast.cfg");
+  EXPECT_EQ(c.sortLast.mode, "normal");
+  const ViewportConfig* slave = c.FindViewport("slave");
+  ASSERT_NE(slave, nullptr);
+  std::vector<std::string> names;
+  for (const auto& p : slave->processors) names.push_back(p.name);
+  EXPECT_EQ(names, (std::vector<std::string>{"receive", "forward", "sort_last", "opengl", "send_buffer"}));
+}
+
 TEST(ConfigTest, defaultConfigFileHasTheDocumentedValues) {
   const Config config = LoadConfig(kDefaultConfig);
   EXPECT_EQ(config.file, kDefaultConfig);
