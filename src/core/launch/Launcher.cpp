@@ -17,6 +17,7 @@
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <thread>
 #include <tuple>
 
 #include "aura/Config.h"
@@ -578,21 +579,45 @@ void Supervisor::emitLines(Child& c, std::string& text, bool isStdout, bool all)
 }
 
 void Supervisor::reap() {
-  for (auto& c : children_) {
-    if (!c.running) continue;
-    int status = 0;
-    if (::waitpid(c.pid, &status, WNOHANG) != c.pid) continue;
-    c.running = false;
-    readOutput(c);  // its last words come before the report
-    if (stopping_) continue;
-    if (c.spec.master) {
-      Fail(status == 0 ? "" : "master " + describeStatus(status), statusCode(status));
-    } else if (status != 0) {
-      Fail(c.spec.label + " " + describeStatus(status), 1);
+  std::vector<std::pair<const Child*, int>> exited;
+  auto collect = [&] {
+    for (auto& c : children_) {
+      if (!c.running) continue;
+      int status = 0;
+      if (::waitpid(c.pid, &status, WNOHANG) != c.pid) continue;
+      c.running = false;
+      readOutput(c);  // its last words come before the report
+      exited.emplace_back(&c, status);
     }
-    // A service that exits 0 has finished its session: slaves and the
-    // display leave once the master said goodbye, often just before the
-    // master itself exits.
+  };
+  collect();
+  if (stopping_ || exited.empty()) return;
+  // Name the root cause. A process killed by a signal comes first: the peers
+  // that lost it exit 1 moments later, and may even be reaped first, since
+  // a killed process closes its sockets before its parent hears of it. So
+  // when only such consequences are seen, look again for a little while.
+  // Then a failing service, then the master. A service that exits 0 has
+  // finished its session: slaves and the display leave once the master said
+  // goodbye, often just before the master itself exits.
+  auto rank = [](const Child& c, int status) {
+    if (!c.spec.master && WIFSIGNALED(status)) return 0;
+    if (!c.spec.master && status != 0) return 1;
+    return c.spec.master ? 2 : 3;
+  };
+  auto best = [&] {
+    return *std::min_element(exited.begin(), exited.end(), [&](const auto& x, const auto& y) {
+      return rank(*x.first, x.second) < rank(*y.first, y.second);
+    });
+  };
+  for (int i = 0; i < 10 && rank(*best().first, best().second) > 0 && best().second != 0; ++i) {
+    std::this_thread::sleep_for(milliseconds(30));
+    collect();
+  }
+  const auto [child, status] = best();
+  if (!child->spec.master && status != 0) {
+    Fail(child->spec.label + " " + describeStatus(status), 1);
+  } else if (child->spec.master) {
+    Fail(status == 0 ? "" : "master " + describeStatus(status), statusCode(status));
   }
 }
 
