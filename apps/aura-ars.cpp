@@ -3,7 +3,6 @@
 // listens. docs/ars.md.
 #include <CLI/CLI.hpp>
 
-#include <cstdlib>
 #include <iostream>
 #include <optional>
 #include <string>
@@ -19,7 +18,7 @@ int main(int argc, char** argv) {
   unsigned expect = 0;
   int port = -1;
   std::vector<std::string> overrides;
-  cli.add_option("--config", configPath, "aura.cfg to read (default: $AURA_CONFIG, else the built-in defaults)");
+  cli.add_option("--config", configPath, "aura.cfg to read (default: $AURA_CONFIG, else ./config/aura.cfg, else the built-in default)");
   cli.add_option("--expect", expect, "number of slaves in the session")->required()->check(CLI::Range(1, 4096));
   cli.add_option("--port", port, "port to listen on (default: the port of Server.ars; 0: any free port)")
       ->check(CLI::Range(0, 65535));
@@ -31,10 +30,7 @@ int main(int argc, char** argv) {
   }
 
   try {
-    if (configPath.empty())
-      if (const char* env = std::getenv("AURA_CONFIG")) configPath = env;
-    aura::Config config = configPath.empty() ? aura::Config{} : aura::LoadConfig(configPath);
-    for (const auto& o : overrides) aura::ApplyOverride(config, o);
+    aura::Config config = aura::LoadConfig(configPath, overrides);
     aura::ArsService service(config, expect,
                              port >= 0 ? std::optional<std::uint16_t>(std::uint16_t(port)) : std::nullopt);
     service.StopOnSignals();

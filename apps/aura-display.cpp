@@ -3,7 +3,6 @@
 // acknowledges it to the master. docs/displayserver.md.
 #include <CLI/CLI.hpp>
 
-#include <cstdlib>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -18,7 +17,7 @@ int main(int argc, char** argv) {
   unsigned port = 0;
   unsigned expect = 0;
   std::vector<std::string> overrides;
-  cli.add_option("--config", configPath, "aura.cfg to read (default: $AURA_CONFIG, else the built-in defaults)");
+  cli.add_option("--config", configPath, "aura.cfg to read (default: $AURA_CONFIG, else ./config/aura.cfg, else the built-in default)");
   cli.add_option("--set", overrides, "override a config value: Tag.attribute=value (repeatable)");
   cli.add_option("--port", port, "port to listen on (default 0: any free port)")->check(CLI::Range(0, 65535));
   cli.add_option("--out", outDir, "write the frames to DIR/frame_%04d.png instead of Display output");
@@ -31,10 +30,7 @@ int main(int argc, char** argv) {
   }
 
   try {
-    if (configPath.empty())
-      if (const char* env = std::getenv("AURA_CONFIG")) configPath = env;
-    aura::Config config = configPath.empty() ? aura::Config{} : aura::LoadConfig(configPath);
-    for (const auto& o : overrides) aura::ApplyOverride(config, o);
+    aura::Config config = aura::LoadConfig(configPath, overrides);
     aura::DisplayServerOptions options;
     options.port = std::uint16_t(port);
     if (!outDir.empty()) {

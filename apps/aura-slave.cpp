@@ -57,8 +57,7 @@ int main(int argc, char** argv) {
 
   std::unique_ptr<aura::ClusterSession> session;
   try {
-    aura::Config config = aura::LoadConfig(configPath.empty() ? aura::DefaultConfigPath() : configPath);
-    for (const auto& o : overrides) aura::ApplyOverride(config, o);
+    aura::Config config = aura::LoadConfig(configPath, overrides);
     session = aura::ClusterSession::Join(config, rankHint);
     const unsigned rank = session->Rank();
     if (!dumpDir.empty()) {

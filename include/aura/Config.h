@@ -1,6 +1,7 @@
 // aura.cfg: the XML file that sets up an Aura process.
 #pragma once
 
+#include <cstdint>
 #include <map>
 #include <string>
 #include <vector>
@@ -72,6 +73,14 @@ struct Config {
 // attributes are errors.
 Config LoadConfig(const std::string& path);
 Config ParseConfig(const std::string& text, const std::string& fileName);
+
+// A <Display output> pattern (checked by the parser: one integer
+// conversion) with the frame number filled in.
+std::string FramePath(const std::string& pattern, std::uint64_t frame);
+
+// Reads `path` (empty: DefaultConfigPath()) and applies the "Tag.attr=value"
+// overrides of the command line in order: what every app does at start.
+Config LoadConfig(const std::string& path, const std::vector<std::string>& overrides);
 
 // The config a process reads when none is named: $AURA_CONFIG, else
 // ./config/aura.cfg, else the default of the source tree Aura was built from.

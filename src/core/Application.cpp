@@ -53,8 +53,7 @@ int RunApplication(Application& app, int argc, char** argv) {
   }
 
   try {
-    Config config = LoadConfig(configPath.empty() ? DefaultConfigPath() : configPath);
-    for (const auto& o : overrides) ApplyOverride(config, o);
+    Config config = LoadConfig(configPath, overrides);
     if (!size.empty()) {
       const auto x = size.find('x');
       if (x == std::string::npos) throw ConfigError("command line", 0, "--size", size, "WxH, e.g. 512x512");

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <charconv>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -494,6 +495,21 @@ std::string DefaultConfigPath() {
   if (const char* env = std::getenv("AURA_CONFIG")) return env;
   if (std::filesystem::exists("config/aura.cfg")) return "config/aura.cfg";
   return AURA_DEFAULT_CONFIG;
+}
+
+std::string FramePath(const std::string& pattern, std::uint64_t frame) {
+  const int n = int(frame);
+  const int length = std::snprintf(nullptr, 0, pattern.c_str(), n);
+  std::string path(std::size_t(length) + 1, '\0');
+  std::snprintf(path.data(), path.size(), pattern.c_str(), n);
+  path.resize(std::size_t(length));
+  return path;
+}
+
+Config LoadConfig(const std::string& path, const std::vector<std::string>& overrides) {
+  Config config = LoadConfig(path.empty() ? DefaultConfigPath() : path);
+  for (const auto& o : overrides) ApplyOverride(config, o);
+  return config;
 }
 
 }  // namespace aura

@@ -52,15 +52,6 @@ FrameAssembly::Options assemblyOptions(const Config& config, std::uint32_t expec
   return o;
 }
 
-std::string framePath(const std::string& pattern, std::uint64_t number) {
-  const int n = int(number);
-  const int length = std::snprintf(nullptr, 0, pattern.c_str(), n);
-  std::string path(std::size_t(length) + 1, '\0');
-  std::snprintf(path.data(), path.size(), pattern.c_str(), n);
-  path.resize(std::size_t(length));
-  return path;
-}
-
 const Config& checked(const Config& config) {
   if (config.display.mode == "window")
     throw ConfigError(config.file.empty() ? "aura.cfg" : config.file, 0, "Display.mode", "",
@@ -124,7 +115,7 @@ struct DisplayServer::Impl {
 
   void present(std::uint64_t frame, const Image& image) {
     try {
-      const std::filesystem::path path = framePath(pattern, frame);
+      const std::filesystem::path path = FramePath(pattern, frame);
       if (path.has_parent_path()) {
         std::error_code error;
         std::filesystem::create_directories(path.parent_path(), error);

@@ -6,6 +6,7 @@
 #include <system_error>
 
 #include "aura/Environment.h"
+#include "aura/Config.h"
 #include "aura/Error.h"
 #include "aura/sdk/Frame.h"
 #include "aura/sdk/RenderTarget.h"
@@ -33,15 +34,6 @@ bool framePattern(std::string_view pattern) {
   return count == 1;
 }
 
-std::string framePath(const std::string& pattern, std::uint64_t number) {
-  const int n = int(number);
-  const int length = std::snprintf(nullptr, 0, pattern.c_str(), n);
-  std::string path(std::size_t(length) + 1, '\0');
-  std::snprintf(path.data(), path.size(), pattern.c_str(), n);
-  path.resize(std::size_t(length));
-  return path;
-}
-
 }  // namespace
 
 void PresentProcessor::doConfigure(ProcessorParams&, Environment& environment) {
@@ -59,7 +51,7 @@ void PresentProcessor::doProcess(Frame& frame) {
     frame.environment.Context().Present(*frame.image);
     return;
   }
-  const std::filesystem::path path = framePath(pattern_, frame.number);
+  const std::filesystem::path path = FramePath(pattern_, frame.number);
   if (path.has_parent_path()) {
     std::error_code error;
     std::filesystem::create_directories(path.parent_path(), error);
