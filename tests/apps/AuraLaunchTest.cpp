@@ -1,12 +1,10 @@
 #include <gtest/gtest.h>
 
-#include <array>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <regex>
-#include <sys/wait.h>
 
 #include "core/launch/Launcher.h"
 #include "support/TestSupport.h"
@@ -16,25 +14,14 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int status = -1;
-  std::string output;  // stdout and stderr
-};
+using Result = test::CommandResult;
 
 const std::string kLauncher = std::string(AURA_BINARY_DIR) + "/apps/aura-launch";
 const std::string kConfig = std::string(AURA_SOURCE_DIR) + "/config/aura.cfg";
 
 // env is a prefix of environment changes for env(1), e.g. "-u LP_NUM_THREADS AURA_TOKEN=x".
 Result run(const std::string& env, const std::string& args) {
-  const std::string cmd = "env " + env + " " + kLauncher + " " + args + " 2>&1";
-  Result r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf{};
-  while (std::size_t n = fread(buf.data(), 1, buf.size(), p)) r.output.append(buf.data(), n);
-  const int st = pclose(p);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
+  return test::RunCommand("env " + env + " " + kLauncher + " " + args + " 2>&1");
 }
 
 void writeScript(const std::string& path, const std::string& body) {

@@ -1,9 +1,7 @@
 #include <gtest/gtest.h>
 
-#include <array>
 #include <cstdio>
 #include <filesystem>
-#include <sys/wait.h>
 
 #include "aura/Image.h"
 #include "support/TestSupport.h"
@@ -11,21 +9,10 @@
 namespace aura {
 namespace {
 
-struct Result {
-  int status = -1;
-  std::string output;  // stdout and stderr
-};
+using Result = test::CommandResult;
 
 Result run(const std::string& args) {
-  const std::string cmd = std::string(AURA_BINARY_DIR) + "/apps/aura-volume " + args + " 2>&1";
-  Result r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf{};
-  while (std::size_t n = fread(buf.data(), 1, buf.size(), p)) r.output.append(buf.data(), n);
-  const int st = pclose(p);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
+  return test::RunCommand(std::string(AURA_BINARY_DIR) + "/apps/aura-volume " + args + " 2>&1");
 }
 
 const std::string kConfig = std::string("--config ") + AURA_SOURCE_DIR + "/config/aura.cfg";

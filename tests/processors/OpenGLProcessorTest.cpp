@@ -21,21 +21,6 @@
 namespace aura {
 namespace {
 
-Config renderConfig(const std::string& framebuffer, unsigned width, unsigned height) {
-  Config config;
-  config.renderer.framebuffer = framebuffer;
-  config.display.width = width;
-  config.display.height = height;
-  config.viewports = {ViewportConfig{"default", {ProcessorConfig{"opengl", {}, "", 0}}, 0}};
-  return config;
-}
-
-Image render(Environment& env, Scene& scene) {
-  Frame frame{scene, env, env.Target()};
-  env.GetViewport().Run(frame);
-  return env.Target().ReadColor();
-}
-
 std::shared_ptr<Texture> constantTexture(float value) {
   auto texture = std::make_shared<Texture>(Texture::Format::R32F, 4, 4, 4);
   for (unsigned z = 0; z < 4; ++z)
@@ -72,7 +57,7 @@ Color renderSlab(Environment& env, const Color& tfColor, float spacing, float op
   cube->SetSliceSpacing(spacing);
   cube->SetOpacityUnit(opacityUnit);
   scene.AddGraph(volumeGeometry(cube, constantTexture(1.0f), constantTransfer(tfColor)));
-  const Image image = render(env, scene);
+  const Image image = test::Render(env, scene);
   return image.At(image.Width() / 2, image.Height() / 2);
 }
 
@@ -88,7 +73,7 @@ TEST(OpenGLProcessor, uniformSlabAccumulatesAnalyticOpacity) {
   } cases[] = {{"rgba32f", 1.0f / 64, 1e-4}, {"rgba32f", 1.0f / 16, 1e-4}, {"rgba8", 1.0f / 64, 2.0 / 255}};
   for (const auto& c : cases) {
     SCOPED_TRACE(std::string(c.format) + " unit " + std::to_string(c.unit));
-    Environment env(renderConfig(c.format, 64, 64), "default");
+    Environment env(test::RenderConfig(c.format, 64, 64), "default");
     const double alpha = 1.0 - std::pow(1.0 - tf.a, 1.0 / c.unit);
     const Color pixel = renderSlab(env, tf, 1.0f / 64, c.unit);
     EXPECT_NEAR(pixel.a, alpha, c.tolerance);
@@ -97,7 +82,7 @@ TEST(OpenGLProcessor, uniformSlabAccumulatesAnalyticOpacity) {
 }
 
 TEST(OpenGLProcessor, doublingTheSliceCountKeepsTheOpacity) {
-  Environment env(renderConfig("rgba32f", 64, 64), "default");
+  Environment env(test::RenderConfig("rgba32f", 64, 64), "default");
   const Color tf(1.0f, 0.5f, 0.25f, 0.1f);
   const Color coarse = renderSlab(env, tf, 1.0f / 64, 1.0f / 64);
   const Color fine = renderSlab(env, tf, 1.0f / 128, 1.0f / 64);
@@ -108,7 +93,7 @@ TEST(OpenGLProcessor, doublingTheSliceCountKeepsTheOpacity) {
 TEST(OpenGLProcessor, perspectiveRaysCorrectOpacityForTheirObliqueSpacing) {
   // A ray at angle theta to the view direction crosses the planes 1/cos(theta) apart, so a
   // slab of thickness L along z still gives 1 - (1 - a)^(L / (unit cos(theta))) on that ray.
-  Environment env(renderConfig("rgba32f", 64, 64), "default");
+  Environment env(test::RenderConfig("rgba32f", 64, 64), "default");
   Scene scene;
   scene.GetCamera()->LookAt({0, 0, 2}, {0, 0, 0}, {0, 1, 0});
   scene.GetCamera()->SetPerspective(1.2f, 0.5f, 10.0f);
@@ -117,7 +102,7 @@ TEST(OpenGLProcessor, perspectiveRaysCorrectOpacityForTheirObliqueSpacing) {
   cube->SetOpacityUnit(1.0f / 64);
   const float a = 0.02f;
   scene.AddGraph(volumeGeometry(cube, constantTexture(1.0f), constantTransfer(Color(1, 1, 1, a))));
-  const Image image = render(env, scene);
+  const Image image = test::Render(env, scene);
   // Pixel (56, 32): its ray direction in view space follows from the projection.
   const double ndcX = (56.5 / 64) * 2 - 1;
   const double tanHalf = std::tan(0.6);
@@ -129,38 +114,38 @@ TEST(OpenGLProcessor, perspectiveRaysCorrectOpacityForTheirObliqueSpacing) {
 }
 
 TEST(OpenGLProcessor, emptyTransferFunctionRendersNothing) {
-  Environment env(renderConfig("rgba32f", 32, 32), "default");
+  Environment env(test::RenderConfig("rgba32f", 32, 32), "default");
   Scene scene;
   lookAlongMinusZ(scene);
   auto cube = std::make_shared<VolumeCube>(64, Box(-0.5f, -0.5f, -0.5f, 0.5f, 0.5f, 0.5f));
   scene.AddGraph(volumeGeometry(cube, constantTexture(1.0f), std::make_shared<TransferFunction>()));
-  const Image image = render(env, scene);
+  const Image image = test::Render(env, scene);
   for (unsigned y = 0; y < image.Height(); ++y)
     for (unsigned x = 0; x < image.Width(); ++x) ASSERT_EQ(image.At(x, y), Color(0.0f)) << x << "," << y;
 }
 
 TEST(OpenGLProcessor, missingTransferFunctionMeansNormalizedGrayscale) {
   // grayscale: value v -> (v, v, v, v / 2). Texel 0.5 -> (0.5, 0.5, 0.5, 0.25) per opacity unit.
-  Environment env(renderConfig("rgba32f", 32, 32), "default");
+  Environment env(test::RenderConfig("rgba32f", 32, 32), "default");
   Scene scene;
   lookAlongMinusZ(scene);
   auto cube = std::make_shared<VolumeCube>(64, Box(-0.5f, -0.5f, -0.5f, 0.5f, 0.5f, 0.5f));
   cube->SetSliceSpacing(1.0f / 64);
   cube->SetOpacityUnit(0.25f);
   scene.AddGraph(volumeGeometry(cube, constantTexture(0.5f), nullptr));
-  const Color c = render(env, scene).At(16, 16);
+  const Color c = test::Render(env, scene).At(16, 16);
   const double alpha = 1.0 - std::pow(0.75, 4.0);
   EXPECT_NEAR(c.a, alpha, 1e-4);
   EXPECT_NEAR(c.r, 0.5 * alpha, 1e-4);
 }
 
 TEST(OpenGLProcessor, clearsToTheBackgroundColour) {
-  Config config = renderConfig("rgba32f", 16, 8);
+  Config config = test::RenderConfig("rgba32f", 16, 8);
   const float background[4] = {0.25f, 0.5f, 0.75f, 1.0f};
   std::copy(background, background + 4, config.renderer.background);
   Environment env(config, "default");
   Scene scene;
-  const Image image = render(env, scene);
+  const Image image = test::Render(env, scene);
   for (unsigned y = 0; y < image.Height(); ++y)
     for (unsigned x = 0; x < image.Width(); ++x) ASSERT_EQ(image.At(x, y), Color(0.25f, 0.5f, 0.75f, 1.0f));
 }
@@ -231,7 +216,7 @@ Image renderCube(Environment& env, const View& view, std::shared_ptr<VolumeCube>
   Scene scene;
   scene.SetCamera(camera(view));
   scene.AddGraph(volumeGeometry(std::move(cube), std::move(texture), rampTransfer()));
-  return render(env, scene);
+  return test::Render(env, scene);
 }
 
 // front over back, premultiplied, rounded into the format of the whole render.
@@ -288,7 +273,7 @@ struct OpenGLProcessorBricks : ::testing::TestWithParam<std::tuple<std::string, 
 
 TEST_P(OpenGLProcessorBricks, twoBricksCompositedEqualTheWholeVolume) {
   const auto& [format, cropped] = GetParam();
-  Environment env(renderConfig(format, 96, 72), "default");
+  Environment env(test::RenderConfig(format, 96, 72), "default");
   const auto texture = smoothTexture(Texture::Format::R16);
   const auto whole = std::make_shared<VolumeCube>(80, kWhole);
   const Bricks bricks = cropped ? croppedBricks(*whole, *texture) : uncroppedBricks(*whole, texture);
@@ -334,7 +319,7 @@ INSTANTIATE_TEST_SUITE_P(Formats, OpenGLProcessorBricks,
 // Meshes
 
 TEST(OpenGLProcessor, meshInFrontOccludesTheVolumeWithShadedColourAndDepth) {
-  Environment env(renderConfig("rgba32f", 64, 64), "default");
+  Environment env(test::RenderConfig("rgba32f", 64, 64), "default");
   for (bool headlight : {false, true}) {
     SCOPED_TRACE(headlight ? "headlight" : "scene light");
     Scene scene;
@@ -363,7 +348,7 @@ TEST(OpenGLProcessor, meshInFrontOccludesTheVolumeWithShadedColourAndDepth) {
       light->SetAmbient(ambient);
       scene.AddGraph(light);
     }
-    const Image image = render(env, scene);
+    const Image image = test::Render(env, scene);
     const std::vector<float> depth = env.Target().ReadDepth();
 
     // The centre pixel's ray meets the front face z = 0.8 at p.
@@ -391,7 +376,7 @@ TEST(OpenGLProcessor, meshInFrontOccludesTheVolumeWithShadedColourAndDepth) {
 }
 
 TEST(OpenGLProcessor, volumeInFrontOfMeshBlendsOverIt) {
-  Environment env(renderConfig("rgba32f", 32, 32), "default");
+  Environment env(test::RenderConfig("rgba32f", 32, 32), "default");
   Scene scene;
   lookAlongMinusZ(scene);
   auto cube = std::make_shared<VolumeCube>(64, Box(-0.5f, -0.5f, 0.0f, 0.5f, 0.5f, 0.5f));
@@ -407,7 +392,7 @@ TEST(OpenGLProcessor, volumeInFrontOfMeshBlendsOverIt) {
   wall->SetAppearance(std::make_shared<Appearance>());
   wall->GetAppearance()->SetMaterial(material);
   scene.AddGraph(wall);
-  const Color c = render(env, scene).At(16, 16);
+  const Color c = test::Render(env, scene).At(16, 16);
   // 32 samples of the slab over a red wall lit by the headlight (1.2 clamps to 1).
   const double alpha = 1.0 - std::pow(1.0 - a, 32.0);
   EXPECT_NEAR(c.b, alpha, 1e-4);
@@ -416,7 +401,7 @@ TEST(OpenGLProcessor, volumeInFrontOfMeshBlendsOverIt) {
 }
 
 TEST(OpenGLProcessor, changedTextureIsUploadedAgain) {
-  Environment env(renderConfig("rgba32f", 16, 16), "default");
+  Environment env(test::RenderConfig("rgba32f", 16, 16), "default");
   Scene scene;
   lookAlongMinusZ(scene);
   auto cube = std::make_shared<VolumeCube>(64, Box(-0.5f, -0.5f, -0.5f, 0.5f, 0.5f, 0.5f));
@@ -424,20 +409,20 @@ TEST(OpenGLProcessor, changedTextureIsUploadedAgain) {
   auto tf = std::make_shared<TransferFunction>(
       std::vector<TransferFunction::Point>{{0.0f, {0, 0, 0, 0}}, {1.0f, {1, 1, 1, 0.5f}}}, true);
   scene.AddGraph(volumeGeometry(cube, texture, tf));
-  EXPECT_EQ(render(env, scene).At(8, 8).a, 0.0f);
+  EXPECT_EQ(test::Render(env, scene).At(8, 8).a, 0.0f);
   for (unsigned z = 0; z < 4; ++z)
     for (unsigned y = 0; y < 4; ++y)
       for (unsigned x = 0; x < 4; ++x) texture->Pixel(Color(1.0f), x, y, z);
-  EXPECT_GT(render(env, scene).At(8, 8).a, 0.9f);
+  EXPECT_GT(test::Render(env, scene).At(8, 8).a, 0.9f);
   // Assignment copies the (equal) revision too: the contents must still be noticed.
   const std::uint64_t revision = tf->Revision();
   *tf = TransferFunction();
   ASSERT_EQ(tf->Revision(), revision);
-  EXPECT_EQ(render(env, scene).At(8, 8).a, 0.0f);
+  EXPECT_EQ(test::Render(env, scene).At(8, 8).a, 0.0f);
 }
 
 TEST(OpenGLProcessor, parametersAreRejected) {
-  Config config = renderConfig("rgba8", 2, 2);
+  Config config = test::RenderConfig("rgba8", 2, 2);
   config.viewports = {
       ViewportConfig{"default", {ProcessorConfig{"opengl", {{"slices", "9"}}, "test.cfg", 4}}}};
   try {

@@ -14,17 +14,9 @@
 namespace aura {
 namespace {
 
-Config renderConfig(const std::string& framebuffer, unsigned width, unsigned height) {
-  Config config;
-  config.renderer.framebuffer = framebuffer;
-  config.display.width = width;
-  config.display.height = height;
-  return config;
-}
-
 TEST(PresentProcessor, headlessWritesOnePngPerFrameNumber) {
   const std::string dir = test::TempDir("present");
-  Config config = renderConfig("rgba8", 8, 4);
+  Config config = test::RenderConfig("rgba8", 8, 4);
   const float background[4] = {0.2f, 0.4f, 0.6f, 0.8f};
   std::copy(background, background + 4, config.renderer.background);
   config.display.output = dir + "/sub/frame_%03d.png";
@@ -48,7 +40,7 @@ TEST(PresentProcessor, headlessWritesOnePngPerFrameNumber) {
 
 TEST(PresentProcessor, keepsAnImageAnEarlierProcessorSet) {
   const std::string dir = test::TempDir("present-image");
-  Config config = renderConfig("rgba8", 2, 2);
+  Config config = test::RenderConfig("rgba8", 2, 2);
   config.display.output = dir + "/f%d.png";
   config.viewports = {ViewportConfig{"default", {ProcessorConfig{"present", {}, "", 0}}, 0}};
   Environment env(config, "default");
@@ -61,7 +53,7 @@ TEST(PresentProcessor, keepsAnImageAnEarlierProcessorSet) {
 }
 
 TEST(PresentProcessor, patternWithoutOneIntegerConversionIsConfigError) {
-  Config config = renderConfig("rgba8", 2, 2);
+  Config config = test::RenderConfig("rgba8", 2, 2);
   config.display.output = "frames/%s.png";
   config.viewports = {ViewportConfig{"default", {ProcessorConfig{"present", {}, "", 0}}, 0}};
   try {

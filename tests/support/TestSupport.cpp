@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <array>
 #include <chrono>
+#include <cstdio>
 #include <csignal>
 #include <filesystem>
 #include <fstream>
@@ -16,7 +18,12 @@
 
 extern char** environ;
 
+#include "aura/Environment.h"
 #include "aura/Error.h"
+#include "aura/Scene.h"
+#include "aura/Viewport.h"
+#include "aura/sdk/Frame.h"
+#include "aura/sdk/RenderTarget.h"
 
 namespace aura::test {
 
@@ -116,6 +123,32 @@ bool Process::WaitForLog(const std::string& text, double seconds) const {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   return false;
+}
+
+CommandResult RunCommand(const std::string& commandLine) {
+  CommandResult r;
+  FILE* p = popen(commandLine.c_str(), "r");
+  if (!p) return r;
+  std::array<char, 4096> buf{};
+  while (std::size_t n = fread(buf.data(), 1, buf.size(), p)) r.output.append(buf.data(), n);
+  const int st = pclose(p);
+  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return r;
+}
+
+Config RenderConfig(const std::string& framebuffer, unsigned width, unsigned height) {
+  Config config;
+  config.renderer.framebuffer = framebuffer;
+  config.display.width = width;
+  config.display.height = height;
+  config.viewports = {ViewportConfig{"default", {ProcessorConfig{"opengl", {}, "", 0}}, 0}};
+  return config;
+}
+
+Image Render(Environment& env, Scene& scene) {
+  Frame frame{scene, env, env.Target()};
+  env.GetViewport().Run(frame);
+  return env.Target().ReadColor();
 }
 
 }  // namespace aura::test

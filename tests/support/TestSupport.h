@@ -4,7 +4,16 @@
 #include <string>
 #include <vector>
 
+#include <chrono>
+
+#include "aura/Config.h"
 #include "aura/Image.h"
+#include "core/net/Message.h"
+
+namespace aura {
+class Environment;
+class Scene;
+}  // namespace aura
 
 namespace aura::test {
 
@@ -48,6 +57,34 @@ class Process {
 };
 
 std::string ReadFile(const std::string& path);
+
+// Runs a shell command line to the end; its exit status (-1 if it did not
+// exit normally) and its stdout and stderr.
+struct CommandResult {
+  int status = -1;
+  std::string output;
+};
+CommandResult RunCommand(const std::string& commandLine);
+
+// A headless config of the given framebuffer and size whose default
+// viewport holds only `opengl`, and one frame of it read back.
+Config RenderConfig(const std::string& framebuffer, unsigned width, unsigned height);
+Image Render(Environment& env, Scene& scene);
+
+// The text of the NetError f throws, or "no error".
+template <class F>
+std::string NetErrorOf(F&& f) {
+  try {
+    f();
+  } catch (const net::NetError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+inline std::chrono::milliseconds Since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now() - t);
+}
 
 }  // namespace aura::test
 

@@ -38,17 +38,8 @@ using Clock = std::chrono::steady_clock;
 
 const std::string kArs = std::string(AURA_BINARY_DIR) + "/apps/aura-ars";
 
-template <class F>
-std::string netError(F&& f) {
-  try {
-    f();
-  } catch (const NetError& e) {
-    return e.what();
-  }
-  return "no error";
-}
-
-Ms since(Clock::time_point t) { return std::chrono::duration_cast<Ms>(Clock::now() - t); }
+using ::aura::test::NetErrorOf;
+using ::aura::test::Since;
 
 // An aura-ars process; killed when the guard goes, whatever the test did.
 class ArsProcess {
@@ -89,7 +80,7 @@ class ArsProcess {
   std::string firstLine(Ms limit = Ms(10000)) {
     std::string line;
     const auto start = Clock::now();
-    while (since(start) < limit) {
+    while (Since(start) < limit) {
       pollfd p{stdout_, POLLIN, 0};
       if (::poll(&p, 1, 50) <= 0) continue;
       char c;
@@ -118,7 +109,7 @@ class ArsProcess {
   // True once the log holds `text` (it is written as things happen).
   bool waitForLog(const std::string& text, Ms limit = Ms(5000)) const {
     const auto start = Clock::now();
-    while (since(start) < limit) {
+    while (Since(start) < limit) {
       if (log().find(text) != std::string::npos) return true;
       std::this_thread::sleep_for(Ms(10));
     }
@@ -128,7 +119,7 @@ class ArsProcess {
   // The exit status, or -1 if it did not exit within the limit.
   int wait(Ms limit = Ms(5000)) {
     const auto start = Clock::now();
-    while (since(start) < limit) {
+    while (Since(start) < limit) {
       int status = 0;
       if (::waitpid(pid_, &status, WNOHANG) == pid_) {
         pid_ = -1;
@@ -219,7 +210,7 @@ TEST_F(Ars, aRegistrationBeyondTheExpectedCountIsRefused) {
   auto a = std::async(std::launch::async, [this] { return ArsClient::Register(config, "127.0.0.1", 6000); });
   auto b = ArsClient::Register(config, "127.0.0.1", 6001);
   a.get();
-  EXPECT_EQ(netError([&] { ArsClient::Register(config, "127.0.0.1", 6002); }),
+  EXPECT_EQ(NetErrorOf([&] { ArsClient::Register(config, "127.0.0.1", 6002); }),
             arsName() + " refused us: session full: 2 of 2 slaves registered");
   EXPECT_TRUE(ars.waitForLog("session full: 2 of 2 slaves registered\n")) << ars.log();
 }
@@ -231,9 +222,9 @@ TEST_F(Ars, rankHintsAreHonouredAndBadOnesRefused) {
   EXPECT_EQ(r.rank, 2u);
   auto zero = registerRaw(6001, -1, r);
   EXPECT_EQ(r.rank, 0u);
-  EXPECT_EQ(netError([&] { registerRaw(6002, 5, r); }), arsName() + " refused us: rank hint 5 is out of range [0, 2]");
-  EXPECT_EQ(netError([&] { registerRaw(6002, 2, r); }), arsName() + " refused us: rank 2 is already taken by 127.0.0.1:6000");
-  EXPECT_EQ(netError([&] { registerRaw(6000, -1, r); }),
+  EXPECT_EQ(NetErrorOf([&] { registerRaw(6002, 5, r); }), arsName() + " refused us: rank hint 5 is out of range [0, 2]");
+  EXPECT_EQ(NetErrorOf([&] { registerRaw(6002, 2, r); }), arsName() + " refused us: rank 2 is already taken by 127.0.0.1:6000");
+  EXPECT_EQ(NetErrorOf([&] { registerRaw(6000, -1, r); }),
             arsName() + " refused us: 127.0.0.1:6000 is already registered as rank 2");
   auto one = registerRaw(6002, 1, r);
   EXPECT_EQ(r.rank, 1u);
@@ -255,12 +246,12 @@ TEST_F(Ars, theMasterGetsRankZerosAddressOnceTheSessionIsComplete) {
   // Asked after completion, it answers at once.
   const auto start = Clock::now();
   EXPECT_EQ(ArsClient::QueryAccessPoint(config).endpoint, (Endpoint{"127.0.0.1", 6100}));
-  EXPECT_LT(since(start), Ms(1000));
+  EXPECT_LT(Since(start), Ms(1000));
 }
 
 TEST_F(Ars, aMasterQueryTimesOutWhileTheSessionIsIncomplete) {
   start(2);
-  EXPECT_EQ(netError([&] { ArsClient::QueryAccessPoint(config, Ms(200)); }),
+  EXPECT_EQ(NetErrorOf([&] { ArsClient::QueryAccessPoint(config, Ms(200)); }),
             arsName() + ": no AccessPoint within 200 ms (the session is not complete)");
 }
 
@@ -272,7 +263,7 @@ TEST_F(Ars, aWrongTokenAndGarbageAreRefusedWhileTheSessionKeepsWorking) {
 
   Config intruder = config;
   intruder.server.token = "guess";
-  EXPECT_EQ(netError([&] { ArsClient::QueryAccessPoint(intruder); }),
+  EXPECT_EQ(NetErrorOf([&] { ArsClient::QueryAccessPoint(intruder); }),
             "127.0.0.1:" + std::to_string(port_) + " refused us: wrong session token");
   {
     boost::asio::io_context io;
@@ -329,8 +320,8 @@ TEST_F(Ars, silentAndHalfSentClientsAreDroppedAfterTheTimeout) {
   EXPECT_EQ(ec, boost::asio::error::eof);
   half.read_some(boost::asio::buffer(buf), ec);
   EXPECT_EQ(ec, boost::asio::error::eof);
-  EXPECT_GE(since(start), Ms(250));
-  EXPECT_LT(since(start), Ms(3000));
+  EXPECT_GE(Since(start), Ms(250));
+  EXPECT_LT(Since(start), Ms(3000));
   EXPECT_TRUE(ars.waitForLog(": no Hello within 300 ms; closing the session\n")) << ars.log();
   // A slave can still register afterwards.
   EXPECT_EQ(ArsClient::Register(config, "127.0.0.1", 6000).worldSize, 1u);
@@ -339,7 +330,7 @@ TEST_F(Ars, silentAndHalfSentClientsAreDroppedAfterTheTimeout) {
 TEST_F(Ars, exitsCleanlyOnSigterm) {
   auto& ars = start(2);
   auto slave = std::async(std::launch::async, [this] {
-    return netError([&] { ArsClient::Register(config, "127.0.0.1", 6000); });
+    return NetErrorOf([&] { ArsClient::Register(config, "127.0.0.1", 6000); });
   });
   ASSERT_TRUE(ars.waitForLog("aura-ars: slave 0 registered: 127.0.0.1:6000 (1 of 2)\n")) << ars.log();
   ars.signal(SIGTERM);

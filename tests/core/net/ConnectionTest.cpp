@@ -11,6 +11,7 @@
 #include <boost/asio.hpp>
 
 #include "core/net/Connection.h"
+#include "support/TestSupport.h"
 #include "core/net/Server.h"
 
 namespace aura::net {
@@ -35,17 +36,8 @@ std::vector<std::byte> payload(std::size_t n) {
   return b;
 }
 
-template <class F>
-std::string netError(F&& f) {
-  try {
-    f();
-  } catch (const NetError& e) {
-    return e.what();
-  }
-  return "no error";
-}
-
-Ms since(Clock::time_point t) { return std::chrono::duration_cast<Ms>(Clock::now() - t); }
+using ::aura::test::NetErrorOf;
+using ::aura::test::Since;
 
 // A listener for master peers and a connected master client.
 struct Pair {
@@ -86,7 +78,7 @@ struct RawPeer {
     socket.non_blocking(true);
     const auto start = Clock::now();
     std::array<char, 4096> sink;
-    while (since(start) < limit) {
+    while (Since(start) < limit) {
       boost::system::error_code ec;
       socket.read_some(asio::buffer(sink), ec);
       if (ec == asio::error::eof || ec == asio::error::connection_reset) return true;
@@ -123,10 +115,10 @@ TEST(Connection, helloExchangeGivesEachSideThePeersHello) {
 
 TEST(Connection, wrongTokenIsRefusedWithTheReason) {
   Listener listener("127.0.0.1", 0, kSlave, {Role::Master}, kTimeout, kMax);
-  auto accepted = std::async(std::launch::async, [&] { return netError([&] { listener.Accept(Ms(5000)); }); });
+  auto accepted = std::async(std::launch::async, [&] { return NetErrorOf([&] { listener.Accept(Ms(5000)); }); });
   Hello wrong = kMaster;
   wrong.token = "guess";
-  EXPECT_EQ(netError([&] { Connection::Connect("127.0.0.1", listener.Port(), wrong, Ms(5000), kMax); }),
+  EXPECT_EQ(NetErrorOf([&] { Connection::Connect("127.0.0.1", listener.Port(), wrong, Ms(5000), kMax); }),
             local(listener.Port()) + " refused us: wrong session token");
   const std::string serverSide = accepted.get();
   EXPECT_EQ(serverSide.rfind("refused 127.0.0.1:", 0), 0u) << serverSide;
@@ -135,16 +127,16 @@ TEST(Connection, wrongTokenIsRefusedWithTheReason) {
 
 TEST(Connection, wrongRoleIsRefusedWithTheReason) {
   Listener listener("127.0.0.1", 0, kSlave, {Role::Master}, kTimeout, kMax);
-  auto accepted = std::async(std::launch::async, [&] { return netError([&] { listener.Accept(Ms(5000)); }); });
+  auto accepted = std::async(std::launch::async, [&] { return NetErrorOf([&] { listener.Accept(Ms(5000)); }); });
   Hello display{kProtocolVersion, Role::Display, "t0ken", "display"};
-  EXPECT_EQ(netError([&] { Connection::Connect("127.0.0.1", listener.Port(), display, Ms(5000), kMax); }),
+  EXPECT_EQ(NetErrorOf([&] { Connection::Connect("127.0.0.1", listener.Port(), display, Ms(5000), kMax); }),
             local(listener.Port()) + " refused us: role display is not accepted here (accepted: master)");
   EXPECT_TRUE(accepted.get().ends_with(" (display): role display is not accepted here (accepted: master)"));
 }
 
 TEST(Connection, garbageInsteadOfAHelloIsRefused) {
   Listener listener("127.0.0.1", 0, kSlave, {Role::Master}, kTimeout, kMax);
-  auto accepted = std::async(std::launch::async, [&] { return netError([&] { listener.Accept(Ms(5000)); }); });
+  auto accepted = std::async(std::launch::async, [&] { return NetErrorOf([&] { listener.Accept(Ms(5000)); }); });
   RawPeer raw(listener.Port());
   const std::string request = "GET / HTTP/1.1\r\n\r\n";
   std::vector<std::byte> b(request.size());
@@ -163,10 +155,10 @@ TEST(Connection, receiveTimesOutWhenThePeerSendsNothing) {
   Pair p;
   p.client->SetTimeout(kTimeout);
   const auto start = Clock::now();
-  EXPECT_EQ(netError([&] { p.client->Receive(); }),
+  EXPECT_EQ(NetErrorOf([&] { p.client->Receive(); }),
             local(p.listener.Port()) + " (slave 0): receive timed out after 200 ms");
-  EXPECT_GE(since(start), Ms(190));
-  EXPECT_LT(since(start), Ms(1500));
+  EXPECT_GE(Since(start), Ms(190));
+  EXPECT_LT(Since(start), Ms(1500));
   // A timeout between messages leaves the connection usable.
   EXPECT_TRUE(p.client->IsOpen());
   p.server->Send(Message{MessageType::SceneUpdate, 5, payload(10)});
@@ -178,7 +170,7 @@ TEST(Connection, pollReturnsNothingUntilAMessageStarts) {
   EXPECT_EQ(p.client->Poll(Ms(0)), std::nullopt);
   const auto start = Clock::now();
   EXPECT_EQ(p.client->Poll(Ms(50)), std::nullopt);
-  EXPECT_GE(since(start), Ms(45));
+  EXPECT_GE(Since(start), Ms(45));
   p.server->Send(Message{MessageType::SceneUpdate, 6, payload(3)});
   const auto m = p.client->Poll(Ms(2000));
   ASSERT_TRUE(m.has_value());
@@ -195,10 +187,10 @@ TEST(Connection, peerClosingMidMessageReportsClosed) {
   half.resize(30);
   raw.write(half);
   raw.socket.close();
-  EXPECT_EQ(netError([&] { server->Receive(); }),
+  EXPECT_EQ(NetErrorOf([&] { server->Receive(); }),
             server->Describe() + ": connection closed in the middle of a SceneUpdate message (30 of 124 bytes received)");
   EXPECT_FALSE(server->IsOpen());
-  EXPECT_EQ(netError([&] { server->Receive(); }), server->Describe() + ": connection is closed");
+  EXPECT_EQ(NetErrorOf([&] { server->Receive(); }), server->Describe() + ": connection is closed");
 }
 
 TEST(Connection, aPeerStallingInsideAMessageTimesOutAndCloses) {
@@ -210,7 +202,7 @@ TEST(Connection, aPeerStallingInsideAMessageTimesOutAndCloses) {
   auto half = Encode(Message{MessageType::SceneUpdate, 1, payload(100)});
   half.resize(30);
   raw.write(half);
-  EXPECT_EQ(netError([&] { server->Receive(); }),
+  EXPECT_EQ(NetErrorOf([&] { server->Receive(); }),
             server->Describe() +
                 ": receive timed out after 200 ms in the middle of a SceneUpdate message (30 of 124 bytes received)");
   EXPECT_FALSE(server->IsOpen());
@@ -221,7 +213,7 @@ TEST(Connection, sendTimesOutWhenThePeerStopsReading) {
   p.client->SetTimeout(kTimeout);
   // Far more than the loopback socket buffers hold.
   const std::string error =
-      netError([&] { p.client->Send(Message{MessageType::SceneUpdate, 1, std::vector<std::byte>(32 << 20)}); });
+      NetErrorOf([&] { p.client->Send(Message{MessageType::SceneUpdate, 1, std::vector<std::byte>(32 << 20)}); });
   const std::string prefix = local(p.listener.Port()) + " (slave 0): send of a SceneUpdate message timed out after 200 ms (";
   EXPECT_TRUE(error.starts_with(prefix)) << error;
   EXPECT_TRUE(error.ends_with(" of 33554456 bytes sent)")) << error;
@@ -233,17 +225,17 @@ TEST(Connection, peerClosingBetweenMessagesReportsClosed) {
   Pair p;
   p.client->Close();
   EXPECT_EQ(p.server->Receive().type, MessageType::Bye);
-  EXPECT_EQ(netError([&] { p.server->Receive(); }), p.server->Describe() + ": connection closed by the peer");
+  EXPECT_EQ(NetErrorOf([&] { p.server->Receive(); }), p.server->Describe() + ": connection closed by the peer");
 }
 
 TEST(Connection, oversizedMessageClosesTheConnectionWithTheReason) {
   Pair p(kMaster, 1024);
   p.server->Send(Message{MessageType::SceneUpdate, 9, payload(2000)});
   const std::string reason = "malformed SceneUpdate message: payload of 2000 bytes exceeds the limit of 1024 bytes";
-  EXPECT_EQ(netError([&] { p.client->Receive(); }), local(p.listener.Port()) + " (slave 0): " + reason);
+  EXPECT_EQ(NetErrorOf([&] { p.client->Receive(); }), local(p.listener.Port()) + " (slave 0): " + reason);
   EXPECT_FALSE(p.client->IsOpen());
   // The sender learns why before the connection ends.
-  EXPECT_EQ(netError([&] { p.server->Receive(); }), p.server->Describe() + " reported an error: " + reason);
+  EXPECT_EQ(NetErrorOf([&] { p.server->Receive(); }), p.server->Describe() + " reported an error: " + reason);
 }
 
 TEST(Connection, byteCountersEqualWhatThePeerReceived) {
@@ -270,7 +262,7 @@ TEST(Connection, connectToAClosedPortNamesThePeer) {
     Listener gone("127.0.0.1", 0, kSlave, {Role::Master}, kTimeout, kMax);
     port = gone.Port();
   }
-  EXPECT_EQ(netError([&] { Connection::Connect("127.0.0.1", port, kMaster, kTimeout, kMax); }),
+  EXPECT_EQ(NetErrorOf([&] { Connection::Connect("127.0.0.1", port, kMaster, kTimeout, kMax); }),
             "connect to " + local(port) + ": Connection refused");
 }
 
@@ -281,23 +273,23 @@ TEST(Connection, connectTimesOutWhenNoWelcomeComes) {
   tcp::acceptor mute(io, tcp::endpoint(asio::ip::make_address("127.0.0.1"), 0));
   const std::uint16_t port = mute.local_endpoint().port();
   const auto start = Clock::now();
-  EXPECT_EQ(netError([&] { Connection::Connect("127.0.0.1", port, kMaster, kTimeout, kMax); }),
+  EXPECT_EQ(NetErrorOf([&] { Connection::Connect("127.0.0.1", port, kMaster, kTimeout, kMax); }),
             "connect to " + local(port) + ": timed out after 200 ms waiting for the Welcome");
-  EXPECT_GE(since(start), Ms(190));
-  EXPECT_LT(since(start), Ms(1500));
+  EXPECT_GE(Since(start), Ms(190));
+  EXPECT_LT(Since(start), Ms(1500));
 }
 
 TEST(Connection, acceptTimesOutWithoutAPeer) {
   Listener listener("127.0.0.1", 0, kSlave, {Role::Master}, kTimeout, kMax);
-  EXPECT_EQ(netError([&] { listener.Accept(Ms(50)); }),
+  EXPECT_EQ(NetErrorOf([&] { listener.Accept(Ms(50)); }),
             "accept on " + local(listener.Port()) + ": timed out after 50 ms");
 }
 
 TEST(Connection, listenerOnATakenPortSaysSo) {
   Listener first("127.0.0.1", 0, kSlave, {Role::Master}, kTimeout, kMax);
-  EXPECT_EQ(netError([&] { Listener("127.0.0.1", first.Port(), kSlave, {Role::Master}, kTimeout, kMax); }),
+  EXPECT_EQ(NetErrorOf([&] { Listener("127.0.0.1", first.Port(), kSlave, {Role::Master}, kTimeout, kMax); }),
             "listen on " + local(first.Port()) + ": Address already in use");
-  EXPECT_EQ(netError([&] { Listener("localhost", 0, kSlave, {Role::Master}, kTimeout, kMax); }),
+  EXPECT_EQ(NetErrorOf([&] { Listener("localhost", 0, kSlave, {Role::Master}, kTimeout, kMax); }),
             "listen on localhost:0: not an IP address");
 }
 
@@ -346,7 +338,7 @@ TEST(ConnectionServer, dropsAPeerThatSendsNothingAfterTheTimeout) {
     RawPeer silent(echo.server.Port());
     const auto start = Clock::now();
     EXPECT_TRUE(silent.closedWithin(Ms(3000)));
-    EXPECT_GE(since(start), Ms(190));
+    EXPECT_GE(Since(start), Ms(190));
   }
   log = testing::internal::GetCapturedStderr();
   EXPECT_NE(log.find("echo: 127.0.0.1:"), std::string::npos) << log;
@@ -364,7 +356,7 @@ TEST(ConnectionServer, dropsHalfAHeaderAfterTheTimeout) {
     raw.write(half);
     const auto start = Clock::now();
     EXPECT_TRUE(raw.closedWithin(Ms(3000)));
-    EXPECT_GE(since(start), Ms(190));
+    EXPECT_GE(Since(start), Ms(190));
   }
   const std::string log = testing::internal::GetCapturedStderr();
   EXPECT_NE(log.find(" (master): timed out after 200 ms in the middle of a SceneUpdate message "
@@ -383,8 +375,8 @@ TEST(ConnectionServer, anIdleTimeoutClosesQuietSessions) {
     c->Send(Message{MessageType::FrameDone, 1, {}});
     EXPECT_EQ(c->Receive().frame, 1u);
     const auto start = Clock::now();
-    EXPECT_EQ(netError([&] { c->Receive(); }), c->Describe() + ": connection closed by the peer");
-    EXPECT_GE(since(start), Ms(140));
+    EXPECT_EQ(NetErrorOf([&] { c->Receive(); }), c->Describe() + ": connection closed by the peer");
+    EXPECT_GE(Since(start), Ms(140));
   }
   const std::string log = testing::internal::GetCapturedStderr();
   EXPECT_NE(log.find(" (master): idle for 150 ms; closing the session\n"), std::string::npos) << log;
@@ -399,7 +391,7 @@ TEST(ConnectionServer, aMalformedSessionClosesAloneAndIdleSessionsStay) {
     badHello.name = "bad";
     auto bad = Connection::Connect("127.0.0.1", echo.server.Port(), badHello, Ms(5000), kMax);
     bad->Send(Message{MessageType::SceneUpdate, 1, payload(5000)});
-    EXPECT_EQ(netError([&] { bad->Receive(); }),
+    EXPECT_EQ(NetErrorOf([&] { bad->Receive(); }),
               bad->Describe() +
                   " reported an error: malformed SceneUpdate message: payload of 5000 bytes exceeds the limit of 4096 bytes");
     // The good session idled longer than the timeout and still works.
@@ -444,7 +436,7 @@ TEST(ConnectionServer, aThrowingHandlerClosesOnlyItsSession) {
     EchoServer echo(echoOptions());
     auto c = Connection::Connect("127.0.0.1", echo.server.Port(), kMaster, Ms(5000), kMax);
     c->Send(Message{MessageType::Register, 1, {}});
-    EXPECT_TRUE(netError([&] { c->Receive(); }).find("connection closed by the peer") != std::string::npos);
+    EXPECT_TRUE(NetErrorOf([&] { c->Receive(); }).find("connection closed by the peer") != std::string::npos);
     auto d = Connection::Connect("127.0.0.1", echo.server.Port(), kMaster, Ms(5000), kMax);
     d->Send(Message{MessageType::FrameDone, 3, {}});
     EXPECT_EQ(d->Receive().frame, 3u);
@@ -468,7 +460,7 @@ TEST(ConnectionServer, aSendBeyondTheQueueLimitIsRefused) {
     EchoServer echo(o);
     auto c = Connection::Connect("127.0.0.1", echo.server.Port(), kMaster, Ms(5000), kMax);
     c->Send(Message{MessageType::SceneUpdate, 1, payload(2000)});
-    EXPECT_TRUE(netError([&] { c->Receive(); }).find("connection closed by the peer") != std::string::npos);
+    EXPECT_TRUE(NetErrorOf([&] { c->Receive(); }).find("connection closed by the peer") != std::string::npos);
   }
   const std::string log = testing::internal::GetCapturedStderr();
   EXPECT_NE(log.find(" (master): send queue over its limit (2024 bytes with a SceneUpdate message, limit 1000); "

@@ -127,21 +127,6 @@ std::unique_ptr<Scene> makeScene(const Volume& volume, const View& view) {
   return scene;
 }
 
-Config renderConfig(const std::string& framebuffer, unsigned width, unsigned height) {
-  Config config;
-  config.renderer.framebuffer = framebuffer;
-  config.display.width = width;
-  config.display.height = height;
-  config.viewports = {ViewportConfig{"default", {ProcessorConfig{"opengl", {}, "", 0}}, 0}};
-  return config;
-}
-
-Image render(Environment& env, Scene& scene) {
-  Frame frame{scene, env, env.Target()};
-  env.GetViewport().Run(frame);
-  return env.Target().ReadColor();
-}
-
 // Premultiplied "over", back to front, each step stored in the image format
 // as a compositor that keeps its buffer in that format does.
 Image composite(const std::vector<Image>& images, const std::vector<unsigned>& backToFront) {
@@ -174,7 +159,7 @@ RankImages renderRanks(Environment& env, const Volume& volume, const View& view,
     std::vector<CroppedVolume> cropped = CropSceneToBrick(*scene, rank, n);
     EXPECT_EQ(cropped.size(), 1u);
     out.volumes.push_back(cropped.front());
-    out.images.push_back(render(env, *scene));
+    out.images.push_back(test::Render(env, *scene));
   }
   return out;
 }
@@ -194,7 +179,7 @@ void printDiff(const char* what, const std::string& format, const View& view, un
 // The whole volume rendered by one rank, uncropped.
 Image renderWhole(Environment& env, const Volume& volume, const View& view) {
   auto scene = makeScene(volume, view);
-  return render(env, *scene);
+  return test::Render(env, *scene);
 }
 
 // The rank images composited in bsp order, checked for each rank contributing.
@@ -206,7 +191,7 @@ Image sortLast(Environment& env, const Volume& volume, const View& view, unsigne
 }
 
 TEST(BrickRenderOracle, bspCompositeOfCroppedBricksEqualsTheWholeRenderInRgba32f) {
-  Environment env(renderConfig("rgba32f", kWidth, kHeight), "default");
+  Environment env(test::RenderConfig("rgba32f", kWidth, kHeight), "default");
   const Volume volume;
   test::ImageDiff worst;
   for (const View& view : kViews) {
@@ -238,7 +223,7 @@ TEST(BrickRenderOracle, bspCompositeInRgba8MatchesTheWholeRender) {
   const Volume volume;
   std::vector<Image> exact;  // the rgba32f whole render, rounded to 8 bits
   {
-    Environment env(renderConfig("rgba32f", kWidth, kHeight), "default");
+    Environment env(test::RenderConfig("rgba32f", kWidth, kHeight), "default");
     for (const View& view : kViews) {
       const Image image = renderWhole(env, volume, view);
       Image rounded(Image::Format::RGBA8, image.Width(), image.Height());
@@ -247,7 +232,7 @@ TEST(BrickRenderOracle, bspCompositeInRgba8MatchesTheWholeRender) {
       exact.push_back(std::move(rounded));
     }
   }
-  Environment env(renderConfig("rgba8", kWidth, kHeight), "default");
+  Environment env(test::RenderConfig("rgba8", kWidth, kHeight), "default");
   test::ImageDiff worst;
   for (std::size_t v = 0; v < std::size(kViews); ++v) {
     const View& view = kViews[v];
@@ -277,7 +262,7 @@ TEST(BrickRenderOracle, bspCompositeInRgba8MatchesTheWholeRender) {
 // 3 and 5 ranks it differs from the bsp order and the composite is visibly
 // wrong.
 TEST(BrickRenderOracle, centroidOrderCompositesWronglyAtTheCornerView) {
-  Environment env(renderConfig("rgba32f", kWidth, kHeight), "default");
+  Environment env(test::RenderConfig("rgba32f", kWidth, kHeight), "default");
   const Volume volume;
   const View& view = kViews[3];
   const Image reference = renderWhole(env, volume, view);
