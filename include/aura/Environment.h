@@ -11,6 +11,7 @@
 namespace aura {
 
 class ClusterSession;
+class PerformanceMonitor;
 class PluginLibraries;
 class ProcessorRegistry;
 class RenderContext;
@@ -21,7 +22,9 @@ class Viewport;
 // <Renderer context>, its render target (Display width x height, Renderer
 // framebuffer) and the Viewport of the given type with the processor chain
 // from aura.cfg. Slaves pass their ClusterSession (rank, peers), which the
-// cluster processors use.
+// cluster processors use. It owns the process's PerformanceMonitor, made
+// from <Performance> (docs/performance.md), for the frame loop and the
+// processors.
 class Environment {
  public:
   Environment(Config config, const std::string& viewportType, ClusterSession* cluster = nullptr);
@@ -33,6 +36,7 @@ class Environment {
   RenderContext& Context() { return *context_; }
   ProcessorRegistry& Registry() { return *registry_; }
   ClusterSession* Cluster() const { return cluster_; }  // null outside aura-slave
+  PerformanceMonitor& Performance() { return *performance_; }  // disabled unless <Performance enabled="on">
 
   std::vector<InputEvent> PollEvents();  // window input; empty when headless
   bool ShouldClose() const;              // the window was closed
@@ -40,6 +44,7 @@ class Environment {
  private:
   Config config_;
   ClusterSession* cluster_;
+  std::unique_ptr<PerformanceMonitor> performance_;  // outlives the processors, which record into it
   std::unique_ptr<PluginLibraries> plugins_;  // outlives everything made from its code
   std::unique_ptr<ProcessorRegistry> registry_;
   std::unique_ptr<RenderContext> context_;

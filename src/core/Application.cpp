@@ -13,6 +13,7 @@
 #include "aura/Error.h"
 #include "aura/Viewport.h"
 #include "aura/sdk/Frame.h"
+#include "core/PerformanceMonitor.h"
 
 namespace aura {
 namespace {
@@ -76,19 +77,26 @@ int RunApplication(Application& app, int argc, char** argv) {
     using Clock = std::chrono::steady_clock;
     std::vector<double> frameMs;
     auto last = Clock::now();
+    PerformanceMonitor& performance = env.Performance();
     for (std::uint64_t n = 0; frames == 0 ? !env.ShouldClose() : n < frames; ++n) {
+      performance.BeginFrame();
       const auto start = Clock::now();
       Frame frame{app.scene_, env, env.Target()};
       frame.number = n;
       frame.dt = std::chrono::duration<double>(start - last).count();
       frame.events = env.PollEvents();
       last = start;
-      for (const auto& e : frame.events) app.React(e);
-      app.Step(frame.dt);
+      {
+        const PerfScope scope(&performance, "application");
+        for (const auto& e : frame.events) app.React(e);
+        app.Step(frame.dt);
+      }
       env.GetViewport().Run(frame);
       frameMs.push_back(std::chrono::duration<double, std::milli>(Clock::now() - start).count());
+      performance.EndFrame(n);
     }
     env.GetViewport().Finish();
+    performance.Flush();
     std::cout << program << ": " << frameMs.size() << " frames, median " << median(frameMs)
               << " ms per frame\n";
   } catch (const std::exception& e) {

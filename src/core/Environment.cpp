@@ -3,6 +3,8 @@
 #include "aura/Error.h"
 #include "aura/Viewport.h"
 #include "aura/sdk/Processor.h"
+#include "core/ClusterSession.h"
+#include "core/PerformanceMonitor.h"
 #include "core/PluginLibraries.h"
 #include "core/RenderContext.h"
 #include "processors/registration.h"
@@ -19,11 +21,18 @@ ViewportConfig defaultViewport() {
   return v;
 }
 
+// The %s of <Performance output>: "slave3", "master" or "local".
+std::string performanceRole(const std::string& viewportType, const ClusterSession* cluster) {
+  if (cluster) return "slave" + std::to_string(cluster->Rank());
+  return viewportType == "remote" ? "master" : "local";
+}
+
 }  // namespace
 
 Environment::Environment(Config config, const std::string& viewportType, ClusterSession* cluster)
     : config_(std::move(config)),
       cluster_(cluster),
+      performance_(std::make_unique<PerformanceMonitor>(config_.performance, performanceRole(viewportType, cluster))),
       plugins_(std::make_unique<PluginLibraries>()),
       registry_(std::make_unique<ProcessorRegistry>()) {
   RegisterBuiltinProcessors(*registry_);
@@ -50,6 +59,7 @@ Environment::Environment(Config config, const std::string& viewportType, Cluster
     chain.back()->Configure(p, *this);
   }
   viewport_ = std::make_unique<Viewport>(viewport.type, std::move(chain));
+  if (cluster_ && performance_->Enabled()) cluster_->SetMonitor(performance_.get());
 }
 
 Environment::~Environment() {
@@ -58,6 +68,7 @@ Environment::~Environment() {
   viewport_.reset();
   context_.reset();
   registry_.reset();
+  if (cluster_) cluster_->SetMonitor(nullptr);  // the session outlives the monitor
 }
 
 RenderTarget& Environment::Target() { return context_->Target(); }

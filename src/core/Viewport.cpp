@@ -1,7 +1,9 @@
 #include "aura/Viewport.h"
 
+#include "aura/Environment.h"
 #include "aura/sdk/Frame.h"
 #include "aura/sdk/Processor.h"
+#include "core/PerformanceMonitor.h"
 
 namespace aura {
 
@@ -13,6 +15,7 @@ Viewport::~Viewport() = default;
 void Viewport::Run(Frame& frame) {
   for (auto& p : processors_) {
     if (frame.endSession) return;
+    const PerfScope scope(&frame.environment.Performance(), p->Name());
     p->Process(frame);
   }
 }

@@ -7,6 +7,7 @@
 #include "aura/Environment.h"
 #include "aura/sdk/Frame.h"
 #include "core/FramePackets.h"
+#include "core/PerformanceMonitor.h"
 #include "core/ars/ArsClient.h"
 #include "core/net/Connection.h"
 
@@ -41,6 +42,11 @@ void TransmitProcessor::doConfigure(ProcessorParams& params, Environment& enviro
     display_ = net::Connection::Connect(ep.host, ep.port, self, std::chrono::milliseconds(config.server.timeoutMs),
                                         config.server.maxMessageBytes);
   }
+  if (environment.Performance().Enabled()) {
+    performance_ = &environment.Performance();
+    connection_->SetMonitor(performance_);
+    if (display_) display_->SetMonitor(performance_);
+  }
 }
 
 void TransmitProcessor::doProcess(Frame& frame) {
@@ -58,6 +64,7 @@ void TransmitProcessor::doProcess(Frame& frame) {
   }
   updateBytes_.push_back(message.payload.size());
   inFlight_.push_back({frame.number, verify_ ? SceneHash(frame.scene) : 0, start});
+  const PerfScope scope(performance_, "wait_ack");
   while (inFlight_.size() >= framesInFlight_) awaitAck();
 }
 

@@ -13,6 +13,7 @@
 
 namespace aura {
 
+class PerformanceMonitor;
 namespace net {
 class Connection;
 }
@@ -24,7 +25,8 @@ class Connection;
 // forwarding tree once every slave is done (and, with Server display, for
 // the display's FrameDone once it has shown the frame). With verify="on" every slave
 // reports its replica's hash and a replica that differs from the master is
-// an error. docs/processors/transmit.md.
+// an error. Its performance scopes: "transmit" (encode and send, from the
+// viewport) and, nested, "wait_ack". docs/processors/transmit.md.
 class TransmitProcessor : public Processor {
  public:
   TransmitProcessor();
@@ -44,6 +46,7 @@ class TransmitProcessor : public Processor {
 
   std::unique_ptr<net::Connection> connection_;
   std::unique_ptr<net::Connection> display_;  // with Server display: its FrameDone paces too
+  PerformanceMonitor* performance_ = nullptr;  // null: off
   SceneEncoder encoder_;
   bool verify_ = false;
   unsigned framesInFlight_ = 2;

@@ -6,6 +6,8 @@
 #include <array>
 #include <functional>
 
+#include "core/PerformanceMonitor.h"
+
 namespace aura::net {
 namespace {
 
@@ -59,7 +61,13 @@ struct Connection::Impl {
   std::size_t maxPayload;
   std::uint64_t sent = 0;
   std::uint64_t received = 0;
+  PerformanceMonitor* monitor = nullptr;
   bool open = false;
+
+  void countSent(std::size_t n) {
+    sent += n;
+    if (monitor) monitor->AddBytesSent(n);
+  }
 
   std::string describe() const { return peerHello.name.empty() ? peer : peer + " (" + peerHello.name + ")"; }
 
@@ -87,7 +95,7 @@ struct Connection::Impl {
     socket.non_blocking(true, ec);
     if (ec) return;
     const std::size_t n = socket.write_some(asio::buffer(bytes), ec);
-    sent += n;
+    countSent(n);
     socket.non_blocking(false, ec);
   }
 
@@ -118,7 +126,7 @@ struct Connection::Impl {
         throw NetError(describe() + ": send of a " + TypeName(m.type) + " message timed out after " + ms(timeout) +
                        " (" + std::to_string(done) + " of " + std::to_string(total) + " bytes sent)");
       }
-      sent += n;
+      countSent(n);
       done += n;
       if (ec) {
         closeSocket();
@@ -140,6 +148,7 @@ struct Connection::Impl {
     });
     if (!runUntilDone(io, finished, ec, limit, [this] { cancel(); })) return false;
     received += n;
+    if (monitor) monitor->AddBytesReceived(n);
     if (n > 0) decoder.Feed(std::span(buffer.data(), n));
     if (ec && n == 0) {
       const std::string what = inProgressText();
@@ -316,6 +325,7 @@ std::string Connection::Describe() const { return impl_->describe(); }
 const Hello& Connection::PeerHello() const { return impl_->peerHello; }
 std::uint64_t Connection::BytesSent() const { return impl_->sent; }
 std::uint64_t Connection::BytesReceived() const { return impl_->received; }
+void Connection::SetMonitor(PerformanceMonitor* monitor) { impl_->monitor = monitor; }
 std::chrono::milliseconds Connection::Timeout() const { return impl_->timeout; }
 void Connection::SetTimeout(std::chrono::milliseconds timeout) { impl_->timeout = timeout; }
 

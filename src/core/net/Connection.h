@@ -12,6 +12,10 @@
 
 #include "core/net/Message.h"
 
+namespace aura {
+class PerformanceMonitor;
+}
+
 namespace aura::net {
 
 // One TCP connection past its hello. Not thread-safe: one thread at a time.
@@ -46,6 +50,8 @@ class Connection {
   const Hello& PeerHello() const;     // the peer's Hello (or Welcome), token cleared
   std::uint64_t BytesSent() const;    // every byte written, headers and hello included
   std::uint64_t BytesReceived() const;
+  // Also adds every later byte to `monitor`'s counters (null: stop).
+  void SetMonitor(PerformanceMonitor* monitor);
   std::chrono::milliseconds Timeout() const;
   void SetTimeout(std::chrono::milliseconds timeout);
 

@@ -9,6 +9,8 @@
 #include <map>
 #include <optional>
 
+#include "core/PerformanceMonitor.h"
+
 namespace aura::net {
 namespace {
 
@@ -200,6 +202,7 @@ class SessionImpl : public Session, public std::enable_shared_from_this<SessionI
   void onRead(const boost::system::error_code& ec, std::size_t n) {
     if (closed_.load() || ec == asio::error::operation_aborted) return;
     received_ += n;
+    if (server_.options.monitor) server_.options.monitor->AddBytesReceived(n);
     if (closing_.load()) {  // lingering: drop what arrives until the peer closes
       if (ec) return closeNow(closeReason_);
       return doRead();
@@ -330,6 +333,7 @@ class SessionImpl : public Session, public std::enable_shared_from_this<SessionI
   void onWrite(const boost::system::error_code& ec, std::size_t n) {
     if (closed_.load() || ec == asio::error::operation_aborted) return;
     sent_ += n;
+    if (server_.options.monitor) server_.options.monitor->AddBytesSent(n);
     if (ec) {
       writing_ = false;
       if (closing_.load()) return closeNow(closeReason_);

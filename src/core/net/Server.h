@@ -12,6 +12,10 @@
 
 #include "core/net/Message.h"
 
+namespace aura {
+class PerformanceMonitor;
+}
+
 namespace aura::net {
 
 // One accepted peer, past its hello. The methods are thread-safe; the
@@ -50,6 +54,7 @@ struct ServerOptions {
   std::size_t maxPayload = 512u << 20;       // Server.maxMessageBytes
   std::size_t maxQueuedBytes = 1u << 30;     // per session, headers included
   std::string logPrefix;                     // e.g. "aura-ars: "
+  PerformanceMonitor* monitor = nullptr;     // counts every session's bytes; null: none
 };
 
 // Called on the server thread. An exception from a handler is logged and
