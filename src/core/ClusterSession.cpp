@@ -40,9 +40,21 @@ std::unique_ptr<ClusterSession> ClusterSession::Join(const Config& config, int r
   s->listener_ = std::make_unique<net::Listener>(
       config.server.bind, 0, helloFor(config, "slave"), std::vector<net::Role>{net::Role::Master, net::Role::Slave},
       timeout, config.server.maxMessageBytes);
-  s->registration_ = ArsClient::Register(config, config.server.bind, s->listener_->Port(), rankHint);
+  // The compositing listener is bound before registering: its port goes
+  // in the session table, so every rank can reach every other directly.
+  TcpCommunicator::Options peerOptions;
+  peerOptions.listenAddress = config.server.bind;
+  peerOptions.token = net::SessionToken(config);
+  peerOptions.timeout = timeout;
+  peerOptions.maxMessageBytes = config.server.maxMessageBytes;
+  auto pixelListener = TcpCommunicator::ListenForPeers(peerOptions);
+  s->registration_ = ArsClient::Register(config, config.server.bind, s->listener_->Port(), rankHint, std::nullopt,
+                                         pixelListener->Port());
   s->rank_ = s->registration_.rank;
   s->table_ = s->registration_.table;
+  s->peers_ = std::make_unique<TcpCommunicator>(int(s->rank_), int(s->WorldSize()), peerOptions,
+                                                std::move(pixelListener));
+  s->peers_->SetPeers(s->registration_.pixels);
   const std::string self = "slave " + std::to_string(s->rank_);
 
   // Children first, then upstream: the tree is wired bottom-up, so when
@@ -128,6 +140,12 @@ std::uint64_t ClusterSession::BytesSent() const {
   std::uint64_t n = upstream_ ? upstream_->BytesSent() : 0;
   for (const Child& c : children_) n += c.connection->BytesSent();
   return n;
+}
+
+void ClusterSession::SetMonitor(PerformanceMonitor* monitor) {
+  if (upstream_) upstream_->SetMonitor(monitor);
+  for (const Child& c : children_) c.connection->SetMonitor(monitor);
+  if (peers_) peers_->SetMonitor(monitor);
 }
 
 std::uint64_t ClusterSession::BytesReceived() const {

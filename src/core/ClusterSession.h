@@ -13,6 +13,7 @@
 #include "aura/Config.h"
 #include "core/FramePackets.h"
 #include "core/ars/ArsClient.h"
+#include "core/compositing/Communicator.h"
 #include "core/net/Connection.h"
 
 namespace aura {
@@ -30,7 +31,8 @@ class ClusterSession {
     std::unique_ptr<net::Connection> connection;
   };
 
-  // Listens on Server.bind (ephemeral port), registers with the ARS (rank
+  // Listens on Server.bind (two ephemeral ports: the forwarding tree and the
+  // compositing peers), registers both with the ARS (rank
   // hint -1: any), waits for the session table, connects to its children and
   // accepts its upstream: the master for rank 0, the parent slave otherwise.
   // Peers that fail the hello are logged and refused meanwhile. NetError on
@@ -41,6 +43,8 @@ class ClusterSession {
   unsigned WorldSize() const { return unsigned(table_.size()); }
   const std::vector<net::Endpoint>& Table() const { return table_; }
   const std::vector<Child>& Children() const { return children_; }
+  // The direct links to every other rank that compositing strategies use.
+  Communicator& Peers() { return *peers_; }
 
   // The next message from upstream (a SceneUpdate or a Bye); it stays
   // current until the next call.
@@ -64,6 +68,9 @@ class ClusterSession {
 
   std::uint64_t BytesSent() const;
   std::uint64_t BytesReceived() const;
+  // Counts the bytes of every link (tree and compositing peers) in
+  // `monitor`, and times the peers' sends and receives; null: off.
+  void SetMonitor(PerformanceMonitor* monitor);
 
  private:
   ClusterSession() = default;
@@ -74,6 +81,7 @@ class ClusterSession {
   ArsRegistration registration_;  // keeps the ARS connection open for the session
   std::unique_ptr<net::Connection> upstream_;
   std::vector<Child> children_;
+  std::unique_ptr<TcpCommunicator> peers_;
   net::Message current_;
   std::uint64_t replicaHash_ = 0;
   std::vector<unsigned> visibility_;

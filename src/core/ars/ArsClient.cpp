@@ -31,10 +31,10 @@ std::string ms(Ms t) { return std::to_string(t.count()) + " ms"; }
 }  // namespace
 
 ArsRegistration ArsClient::Register(const Config& config, const std::string& host, std::uint16_t port, int rankHint,
-                                    std::optional<Ms> wait) {
+                                    std::optional<Ms> wait, std::uint16_t pixelPort) {
   const net::Endpoint self{host, port};
   auto c = connectToArs(config, net::Role::Slave, "slave " + self.ToString());
-  c->Send(net::Pack(net::Register{host, port, rankHint}));
+  c->Send(net::Pack(net::Register{host, port, rankHint, pixelPort}));
   const auto registered = expect<net::Registered>(*c, c->Receive(), ms(c->Timeout()));
 
   const Ms limit = wait.value_or(Ms(config.server.timeoutMs));
@@ -45,7 +45,9 @@ ArsRegistration ArsClient::Register(const Config& config, const std::string& hos
   if (table.slaves.size() != registered.worldSize || table.slaves[registered.rank] != self)
     throw net::NetError(c->Describe() + ": the SessionTable does not match the registration as rank " +
                         std::to_string(registered.rank) + " of " + std::to_string(registered.worldSize));
-  return ArsRegistration{registered.rank, registered.worldSize, table.slaves, std::move(c)};
+  std::vector<net::Endpoint> pixels;
+  for (std::size_t i = 0; i < table.slaves.size(); ++i) pixels.push_back({table.slaves[i].host, table.pixelPorts.at(i)});
+  return ArsRegistration{registered.rank, registered.worldSize, table.slaves, std::move(pixels), std::move(c)};
 }
 
 ArsAccessPoint ArsClient::QueryAccessPoint(const Config& config, std::optional<Ms> wait) {

@@ -19,6 +19,7 @@ struct ArsRegistration {
   unsigned rank = 0;
   unsigned worldSize = 0;
   std::vector<net::Endpoint> table;  // every slave's listening address, by rank
+  std::vector<net::Endpoint> pixels;  // every slave's compositing address, by rank (port 0: none)
   // Keep it open for the session: the ARS takes a closed connection as a
   // slave that left.
   std::unique_ptr<net::Connection> connection;
@@ -31,13 +32,15 @@ struct ArsAccessPoint {
 
 class ArsClient {
  public:
-  // Registers a slave listening on host:port (rankHint -1: any rank) and
+  // Registers a slave listening on host:port, its compositing peers on
+  // host:pixelPort (0: none) (rankHint -1: any rank), and
   // waits up to `wait` (default: Server.timeoutMs) for the session table.
   // NetError if the ARS cannot be reached, refuses ("127.0.0.1:7700
   // (aura-ars) refused us: session full: 4 of 4 slaves registered") or the
   // table does not come in time.
   static ArsRegistration Register(const Config& config, const std::string& host, std::uint16_t port,
-                                  int rankHint = -1, std::optional<std::chrono::milliseconds> wait = std::nullopt);
+                                  int rankHint = -1, std::optional<std::chrono::milliseconds> wait = std::nullopt,
+                                  std::uint16_t pixelPort = 0);
   // Asks for the access point, waiting up to `wait` (default:
   // Server.timeoutMs) for the session to complete.
   static ArsAccessPoint QueryAccessPoint(const Config& config,

@@ -42,6 +42,7 @@ struct ArsService::Impl {
 
   struct Slave {
     net::Endpoint endpoint;
+    std::uint16_t pixelPort = 0;
     net::SessionPtr session;
   };
 
@@ -94,7 +95,7 @@ struct ArsService::Impl {
     } else {
       while (ranks[rank]) ++rank;  // a free rank exists: the session is not full
     }
-    ranks[rank] = Slave{endpoint, session};
+    ranks[rank] = Slave{endpoint, r.pixelPort, session};
     rankOf[session->Id()] = unsigned(rank);
     ++registered;
     server.Log("slave " + std::to_string(rank) + " registered: " + endpoint.ToString() + " (" +
@@ -106,7 +107,10 @@ struct ArsService::Impl {
   void complete() {
     complete_ = true;
     net::SessionTable table;
-    for (const auto& s : ranks) table.slaves.push_back(s->endpoint);
+    for (const auto& s : ranks) {
+      table.slaves.push_back(s->endpoint);
+      table.pixelPorts.push_back(s->pixelPort);
+    }
     const net::Message message = net::Pack(table);
     for (const auto& s : ranks) s->session->Send(message);
     server.Log("session complete: " + std::to_string(ranks.size()) + " slaves, access point " +

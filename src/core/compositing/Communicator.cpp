@@ -10,6 +10,7 @@
 #include <utility>
 
 #include "aura/Error.h"
+#include "core/PerformanceMonitor.h"
 #include "core/net/Connection.h"
 
 namespace aura {
@@ -121,6 +122,7 @@ void Communicator::Send(int rank, std::uint32_t tag, std::vector<std::byte> byte
                   " (world of " + std::to_string(size_) + ")");
   AURA_ASSERT(tag < kMaxTag, "aura::Communicator::Send(): tag " + std::to_string(tag) + " is reserved");
   const std::size_t n = bytes.size();
+  const PerfScope scope(monitor_, "send", tag);
   doSend(rank, tag, std::move(bytes));
   bytesSent_ += n;
   ++messagesSent_;
@@ -131,6 +133,7 @@ std::vector<std::byte> Communicator::Receive(int rank, std::uint32_t tag) {
               "aura::Communicator::Receive(): " + Who() + " cannot receive from rank " + std::to_string(rank) +
                   " (world of " + std::to_string(size_) + ")");
   std::vector<std::byte> out;
+  const PerfScope scope(monitor_, "receive", tag);
   if (!doReceive(rank, tag, timeout_, out))
     throw net::NetError(Who() + ": receive from " + rankText(rank) + " timed out after " +
                         std::to_string(timeout_.count()) + " ms (tag " + std::to_string(tag) + ")");
@@ -142,6 +145,11 @@ std::vector<std::byte> Communicator::Receive(int rank, std::uint32_t tag) {
 void Communicator::SetFrame(std::uint64_t frame) {
   frame_ = frame;
   doSetFrame(frame);
+}
+
+void Communicator::SetMonitor(PerformanceMonitor* monitor) {
+  monitor_ = monitor;
+  doSetMonitor(monitor);
 }
 
 void Communicator::ResetCounters() { bytesSent_ = bytesReceived_ = messagesSent_ = messagesReceived_ = 0; }
@@ -223,13 +231,12 @@ bool takeTrailer(std::vector<std::byte>& bytes, std::uint32_t& source, std::uint
 }  // namespace
 
 struct TcpCommunicator::Impl {
-  Impl(int rank, int size, Options o)
+  Impl(int rank, int size, Options o, std::unique_ptr<net::Listener> bound)
       : rank(rank),
         size(size),
         options(std::move(o)),
         hello{net::kProtocolVersion, net::Role::Slave, options.token, "compositing " + rankText(rank)},
-        listener(options.listenAddress, options.port, hello, {net::Role::Slave}, options.timeout,
-                 options.maxMessageBytes),
+        listener(bound ? std::move(bound) : ListenForPeers(options)),
         out(std::size_t(size)) {}
 
   int rank;
@@ -237,10 +244,14 @@ struct TcpCommunicator::Impl {
   Options options;
   net::Hello hello;
   Mailbox mailbox;
-  net::Listener listener;
+  std::unique_ptr<net::Listener> listener;
   std::vector<net::Endpoint> peers;
   std::vector<std::unique_ptr<net::Connection>> out;  // by rank, connected on the first send
   std::atomic<bool> stop{false};
+  // The reader threads count into it under the mutex, so that once
+  // SetMonitor(nullptr) returns no thread touches the old monitor.
+  std::mutex monitorMutex;
+  PerformanceMonitor* monitor = nullptr;
   std::thread acceptor;
   std::vector<std::thread> readers;  // touched by the acceptor thread only, until it is joined
 
@@ -249,7 +260,7 @@ struct TcpCommunicator::Impl {
       std::unique_ptr<net::Connection> c;
       int source = -1;
       try {
-        c = listener.Accept(kPollInterval);
+        c = listener->Accept(kPollInterval);
         net::Message m = c->Receive();
         std::uint32_t from = 0, tag = 0;
         if (m.type != net::MessageType::Pixels || !takeTrailer(m.payload, from, tag) || tag != kIdentifyTag ||
@@ -277,6 +288,9 @@ struct TcpCommunicator::Impl {
         return;
       }
       if (!m) continue;
+      // By message, not by read: the read that took the identification
+      // may have taken the first pixels too. Before the mailbox has it.
+      countReceived(net::kHeaderSize + m->payload.size());
       if (m->type == net::MessageType::Bye) {
         mailbox.Fail(source, from + " closed the connection");
         return;
@@ -293,6 +307,11 @@ struct TcpCommunicator::Impl {
     }
   }
 
+  void countReceived(std::uint64_t bytes) {
+    std::lock_guard lock(monitorMutex);
+    if (monitor) monitor->AddBytesReceived(bytes);
+  }
+
   net::Connection& connection(int to, const std::string& who) {
     auto& c = out[std::size_t(to)];
     if (c && c->IsOpen()) return *c;
@@ -303,6 +322,9 @@ struct TcpCommunicator::Impl {
       std::vector<std::byte> identify;
       appendTrailer(identify, rank, kIdentifyTag);
       c->Send(net::Message{net::MessageType::Pixels, 0, std::move(identify)});
+      // Counted from here, as the reader on the other side counts: the
+      // handshake and the identification are no one's frame traffic.
+      c->SetMonitor(monitor);
     } catch (const net::NetError& err) {
       c.reset();
       throw net::NetError(who + ": send to " + rankText(to) + ": " + err.what());
@@ -319,14 +341,22 @@ struct TcpCommunicator::Impl {
   }
 };
 
-TcpCommunicator::TcpCommunicator(int rank, int size, Options options)
-    : Communicator(rank, size, options.timeout), impl_(std::make_unique<Impl>(rank, size, std::move(options))) {
+std::unique_ptr<net::Listener> TcpCommunicator::ListenForPeers(const Options& options) {
+  const net::Hello self{net::kProtocolVersion, net::Role::Slave, options.token, "compositing"};
+  return std::make_unique<net::Listener>(options.listenAddress, options.port, self,
+                                         std::vector<net::Role>{net::Role::Slave}, options.timeout,
+                                         options.maxMessageBytes);
+}
+
+TcpCommunicator::TcpCommunicator(int rank, int size, Options options, std::unique_ptr<net::Listener> bound)
+    : Communicator(rank, size, options.timeout),
+      impl_(std::make_unique<Impl>(rank, size, std::move(options), std::move(bound))) {
   impl_->acceptor = std::thread([impl = impl_.get()] { impl->acceptLoop(); });
 }
 
 TcpCommunicator::~TcpCommunicator() = default;
 
-std::uint16_t TcpCommunicator::Port() const { return impl_->listener.Port(); }
+std::uint16_t TcpCommunicator::Port() const { return impl_->listener->Port(); }
 
 void TcpCommunicator::SetPeers(std::vector<net::Endpoint> peers) {
   AURA_ASSERT(int(peers.size()) == Size(), "aura::TcpCommunicator::SetPeers(): " + std::to_string(peers.size()) +
@@ -351,5 +381,14 @@ bool TcpCommunicator::doReceive(int rank, std::uint32_t tag, std::chrono::millis
 }
 
 void TcpCommunicator::doSetFrame(std::uint64_t frame) { impl_->mailbox.Purge(frame); }
+
+void TcpCommunicator::doSetMonitor(PerformanceMonitor* monitor) {
+  {
+    std::lock_guard lock(impl_->monitorMutex);
+    impl_->monitor = monitor;
+  }
+  for (auto& c : impl_->out)
+    if (c) c->SetMonitor(monitor);
+}
 
 }  // namespace aura

@@ -11,9 +11,12 @@
 #include <string>
 #include <vector>
 
+#include "core/net/Connection.h"
 #include "core/net/Message.h"
 
 namespace aura {
+
+class PerformanceMonitor;
 
 // Spare capacity a send buffer should have (PackRegion's spareCapacity) so
 // that the TCP communicator appends its trailer without copying the pixels.
@@ -55,6 +58,13 @@ class Communicator {
   std::uint64_t MessagesReceived() const { return messagesReceived_; }
   void ResetCounters();
 
+  // Times each Send and Receive as the scopes "step<tag>_send" and
+  // "step<tag>_receive" (the strategies tag messages by step), and, for TCP,
+  // counts the bytes on the wire. Null: off. Call it on the thread that
+  // sends and receives.
+  void SetMonitor(PerformanceMonitor* monitor);
+  PerformanceMonitor* Monitor() const { return monitor_; }
+
   static constexpr std::uint32_t kMaxTag = 0xFFFFFFF0u;  // tags above are the communicators' own
 
  protected:
@@ -68,11 +78,13 @@ class Communicator {
   virtual bool doReceive(int rank, std::uint32_t tag, std::chrono::milliseconds timeout,
                          std::vector<std::byte>& out) = 0;
   virtual void doSetFrame(std::uint64_t frame) = 0;
+  virtual void doSetMonitor(PerformanceMonitor*) {}
 
   int rank_;
   int size_;
   std::uint64_t frame_ = 0;
   std::chrono::milliseconds timeout_;
+  PerformanceMonitor* monitor_ = nullptr;
   std::uint64_t bytesSent_ = 0, bytesReceived_ = 0, messagesSent_ = 0, messagesReceived_ = 0;
 };
 
@@ -110,8 +122,12 @@ class TcpCommunicator final : public Communicator {
     std::size_t maxMessageBytes = 512u << 20;  // largest incoming payload
   };
 
-  // Binds and starts accepting; NetError if the address cannot be bound.
-  TcpCommunicator(int rank, int size, Options options);
+  // Binds (or takes `bound`, from ListenForPeers) and starts accepting;
+  // NetError if the address cannot be bound.
+  TcpCommunicator(int rank, int size, Options options, std::unique_ptr<net::Listener> bound = nullptr);
+  // The listening socket alone, for a process that must publish its port
+  // before it knows its rank (a slave registering with the ARS).
+  static std::unique_ptr<net::Listener> ListenForPeers(const Options& options);
   ~TcpCommunicator() override;
 
   std::uint16_t Port() const;
@@ -126,6 +142,7 @@ class TcpCommunicator final : public Communicator {
   bool doReceive(int rank, std::uint32_t tag, std::chrono::milliseconds timeout,
                  std::vector<std::byte>& out) override;
   void doSetFrame(std::uint64_t frame) override;
+  void doSetMonitor(PerformanceMonitor* monitor) override;
 
   std::unique_ptr<Impl> impl_;
 };

@@ -169,6 +169,7 @@ void Register::Write(ByteWriter& w) const {
   w.PutString(host);
   w.Put(port);
   w.Put(rankHint);
+  w.Put(pixelPort);
 }
 
 Register Register::Read(ByteReader& r) {
@@ -177,6 +178,7 @@ Register Register::Read(ByteReader& r) {
   m.port = readPort(r);
   m.rankHint = r.Get<std::int32_t>("rank hint");
   if (m.rankHint < -1) r.Fail("rank hint: " + std::to_string(m.rankHint) + " (expected -1 for none, or a rank)");
+  m.pixelPort = r.Get<std::uint16_t>("pixel port");
   return m;
 }
 
@@ -196,23 +198,25 @@ Registered Registered::Read(ByteReader& r) {
 
 void SessionTable::Write(ByteWriter& w) const {
   w.Put(std::uint32_t(slaves.size()));
-  for (const auto& s : slaves) {
-    w.PutString(s.host);
-    w.Put(s.port);
+  for (std::size_t i = 0; i < slaves.size(); ++i) {
+    w.PutString(slaves[i].host);
+    w.Put(slaves[i].port);
+    w.Put(i < pixelPorts.size() ? pixelPorts[i] : std::uint16_t(0));
   }
 }
 
 SessionTable SessionTable::Read(ByteReader& r) {
   SessionTable m;
   const auto n = r.Get<std::uint32_t>("world size");
-  // Each entry takes at least 7 bytes, so a bogus count cannot make us reserve much.
-  if (n == 0 || n > r.Remaining() / 7) r.Fail("world size: " + std::to_string(n) + " does not match the payload");
+  // Each entry takes at least 9 bytes, so a bogus count cannot make us reserve much.
+  if (n == 0 || n > r.Remaining() / 9) r.Fail("world size: " + std::to_string(n) + " does not match the payload");
   m.slaves.reserve(n);
   for (std::uint32_t i = 0; i < n; ++i) {
     Endpoint e;
     e.host = readHost(r);
     e.port = readPort(r);
     m.slaves.push_back(std::move(e));
+    m.pixelPorts.push_back(r.Get<std::uint16_t>("pixel port"));
   }
   return m;
 }

@@ -118,6 +118,7 @@ struct Register {
   std::string host;  // where the slave listens
   std::uint16_t port = 0;
   std::int32_t rankHint = -1;  // -1: any rank
+  std::uint16_t pixelPort = 0;  // where its compositing peers reach it, on `host`; 0: none
   void Write(ByteWriter& w) const;
   static Register Read(ByteReader& r);
 };
@@ -133,6 +134,7 @@ struct Registered {
 struct SessionTable {
   static constexpr MessageType kType = MessageType::SessionTable;
   std::vector<Endpoint> slaves;  // indexed by rank; size() is the world size
+  std::vector<std::uint16_t> pixelPorts;  // by rank, as registered (empty when written: all 0)
   void Write(ByteWriter& w) const;
   static SessionTable Read(ByteReader& r);
 };

@@ -34,9 +34,9 @@ std::vector<Message> oneOfEach() {
       PackText(MessageType::Refuse, "wrong session token"),
       PackText(MessageType::Error, "out of memory"),
       Message{MessageType::Bye, 0, {}},
-      Pack(Register{"10.0.0.7", 7801, 3}),
+      Pack(Register{"10.0.0.7", 7801, 3, 7802}),
       Pack(Registered{2, 4}),
-      Pack(SessionTable{{{"a", 1}, {"bb", 2}, {"ccc", 65535}}}),
+      Pack(SessionTable{{{"a", 1}, {"bb", 2}, {"ccc", 65535}}, {11, 0, 65534}}),
       Message{MessageType::QueryAccessPoint, 0, {}},
       Pack(AccessPoint{{"127.0.0.1", 7800}, 4}),
       Message{MessageType::SceneUpdate, 7, pattern(100000, 1)},
@@ -114,11 +114,13 @@ TEST(MessageCodec, everyMessageTypeRoundTrips) {
   EXPECT_EQ(r.host, "10.0.0.7");
   EXPECT_EQ(r.port, 7801);
   EXPECT_EQ(r.rankHint, 3);
+  EXPECT_EQ(r.pixelPort, 7802);
   const Registered reg = Unpack<Registered>(out[6]);
   EXPECT_EQ(reg.rank, 2u);
   EXPECT_EQ(reg.worldSize, 4u);
   const SessionTable t = Unpack<SessionTable>(out[7]);
   EXPECT_EQ(t.slaves, (std::vector<Endpoint>{{"a", 1}, {"bb", 2}, {"ccc", 65535}}));
+  EXPECT_EQ(t.pixelPorts, (std::vector<std::uint16_t>{11, 0, 65534}));
   const AccessPoint ap = Unpack<AccessPoint>(out[9]);
   EXPECT_EQ(ap.endpoint, (Endpoint{"127.0.0.1", 7800}));
   EXPECT_EQ(ap.worldSize, 4u);
@@ -265,7 +267,7 @@ TEST(MessageCodec, badPayloadsNameTheMessageAndField) {
             "Register message: rank hint: -2 (expected -1 for none, or a rank)");
   EXPECT_EQ(what([] { Unpack<Registered>(Pack(Registered{4, 4})); }),
             "Registered message: rank 4 is not below the world size 4");
-  Message hugeTable = Pack(SessionTable{{{"a", 1}}});
+  Message hugeTable = Pack(SessionTable{{{"a", 1}}, {}});
   hugeTable.payload[3] = std::byte{0x7F};
   EXPECT_EQ(what([&] { Unpack<SessionTable>(hugeTable); }),
             "SessionTable message: world size: 2130706433 does not match the payload");
