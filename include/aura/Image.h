@@ -29,9 +29,12 @@ class Image {
   Color At(unsigned x, unsigned y) const;  // normalized, premultiplied as stored
   void Set(unsigned x, unsigned y, const Color& c);
 
-  // 8-bit RGBA PNG, top row first; float channels are clamped and rounded.
+  // RGBA PNG, top row first: 8-bit for RGBA8, 16-bit for RGBA32F (channels
+  // clamped to [0, 1] and rounded, so within 7.7e-6 of the float values).
   void WritePng(const std::string& path) const;
-  static Image ReadPng(const std::string& path);  // RGBA8; throws FileError
+  // RGBA8 from an 8-bit PNG, RGBA32F from a 16-bit one (grey, palette and
+  // opaque files are expanded to RGBA); throws FileError.
+  static Image ReadPng(const std::string& path);
 
  private:
   Format format_ = Format::RGBA8;

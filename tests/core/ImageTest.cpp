@@ -27,10 +27,24 @@ TEST(Image, floatImagesAreClampedWhenWritten) {
   EXPECT_EQ(img.At(0, 0), Color(2.0f, -1.0f, 0.5f, 1.0f));
   const std::string path = test::TempDir("ImageTestFloat") + "/f.png";
   img.WritePng(path);
-  const Color c = Image::ReadPng(path).At(0, 0);
+  const Image back = Image::ReadPng(path);
+  EXPECT_EQ(back.GetFormat(), Image::Format::RGBA32F);
+  const Color c = back.At(0, 0);
   EXPECT_EQ(c.r, 1.0f);
   EXPECT_EQ(c.g, 0.0f);
-  EXPECT_NEAR(c.b, 128.0f / 255.0f, 1e-6);
+  EXPECT_NEAR(c.b, 0.5f, 0.5f / 65535.0f);
+}
+
+TEST(Image, floatImagesRoundTripThrough16BitPngWithinHalfAStep) {
+  Image img(Image::Format::RGBA32F, 7, 3);
+  for (unsigned y = 0; y < 3; ++y)
+    for (unsigned x = 0; x < 7; ++x)
+      img.Set(x, y, Color(float(x) / 7.0f, float(y) / 3.0f, 0.123456f * float(x + y), float(x * y) / 12.0f));
+  const std::string path = test::TempDir("ImageTestFloat16") + "/f.png";
+  img.WritePng(path);
+  const Image back = Image::ReadPng(path);
+  ASSERT_EQ(back.GetFormat(), Image::Format::RGBA32F);
+  EXPECT_LE(test::Compare(img, back).max, 0.5 / 65535.0 + 1e-7);
 }
 
 TEST(Image, readingAMissingPngNamesTheFile) {
