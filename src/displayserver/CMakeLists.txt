@@ -1,3 +1,4 @@
 target_sources(aura PRIVATE
   DisplayServer.cpp
-  FrameAssembly.cpp)
+  FrameAssembly.cpp
+  StencilCompositor.cpp)

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <deque>
 #include <filesystem>
+#include <map>
 #include <mutex>
 #include <system_error>
 #include <thread>
@@ -14,8 +15,13 @@
 #include "aura/Config.h"
 #include "aura/Error.h"
 #include "core/FramePackets.h"
+#include "core/PerformanceMonitor.h"
+#include "core/RenderContext.h"
+#include "core/compositing/CompositingStrategy.h"
+#include "core/compositing/GlCompositor.h"
 #include "core/net/Server.h"
 #include "displayserver/FrameAssembly.h"
+#include "displayserver/StencilCompositor.h"
 
 namespace aura {
 namespace {
@@ -29,7 +35,7 @@ constexpr std::size_t kMaxQueuedAcks = 1024;
 // few more cover ranks that are a frame ahead of the others.
 constexpr std::size_t kMinFramesInFlight = 8;
 
-net::ServerOptions serverOptions(const Config& config, std::uint16_t port) {
+net::ServerOptions serverOptions(const Config& config, std::uint16_t port, PerformanceMonitor& performance) {
   net::ServerOptions o;
   o.address = config.server.bind;
   o.port = port;
@@ -38,11 +44,35 @@ net::ServerOptions serverOptions(const Config& config, std::uint16_t port) {
   o.timeout = Ms(config.server.timeoutMs);
   o.maxPayload = config.server.maxMessageBytes;
   o.logPrefix = "aura-display: ";
+  if (performance.Enabled()) o.monitor = &performance;
   return o;
 }
 
-FrameAssembly::Options assemblyOptions(const Config& config, std::uint32_t expect) {
+// The display's own GL context and what composites in it, made only where
+// the config asks for GL: a SortLast mode that needs depth (stencil: the
+// depth resolve, thesis 4.2.4) or compose="gl" (the layers' blending). The
+// display is headless: a glfw <Renderer context> becomes osmesa.
+struct GlCompositing {
+  std::unique_ptr<RenderContext> context;  // first: destroyed after what uses it
+  std::unique_ptr<Compositor> blend;       // null: FrameAssembly's CpuCompositor
+  std::unique_ptr<DepthCompositor> depth;  // null: the CpuDepthCompositor
+
+  explicit GlCompositing(const Config& config) {
+    const StrategyInfo* mode = FindStrategy(config.sortLast.mode);
+    const bool byDepth = mode && mode->needsDepth, glBlend = config.sortLast.compose == "gl";
+    if (!byDepth && !glBlend) return;
+    Config headless = config;
+    if (headless.renderer.context == "glfw") headless.renderer.context = "osmesa";
+    context = RenderContext::Create(headless);
+    if (glBlend) blend = CreateCompositor(config, context.get());
+    if (byDepth) depth = std::make_unique<StencilCompositor>(*context);
+  }
+};
+
+FrameAssembly::Options assemblyOptions(const Config& config, std::uint32_t expect, const GlCompositing& gl) {
   FrameAssembly::Options o;
+  o.compositor = gl.blend.get();
+  o.depthCompositor = gl.depth.get();
   o.timeout = Ms(config.server.timeoutMs);
   o.maxInFlight = std::max<std::size_t>(kMinFramesInFlight, 2 * std::size_t(config.server.framesInFlight));
   o.expectWorldSize = expect;
@@ -64,13 +94,15 @@ const Config& checked(const Config& config) {
 struct DisplayServer::Impl {
   Impl(const Config& config, DisplayServerOptions options)
       : pattern(options.output.empty() ? checked(config).display.output : options.output),
-        assembly(assemblyOptions(checked(config), options.expect)),
+        gl(checked(config)),
+        assembly(assemblyOptions(config, options.expect, gl)),
         tick(std::clamp(Ms(config.server.timeoutMs / 10), Ms(10), Ms(200))),
-        server(serverOptions(config, options.port),
+        performance(config.performance, "display"),
+        server(serverOptions(config, options.port, performance),
                net::ServerHandlers{
                    [this](const net::SessionPtr& s) { onOpened(s); },
                    [this](const net::SessionPtr& s, net::Message m) { onMessage(s, std::move(m)); },
-                   [this](const net::SessionPtr& s, const std::string&) { onClosed(s); },
+                   [this](const net::SessionPtr& s, const std::string& reason) { onClosed(s, reason); },
                }) {}
 
   // Everything below runs on the server thread.
@@ -89,23 +121,60 @@ struct DisplayServer::Impl {
       return reject(session, "unexpected " + net::TypeName(m.type) + " message from a " +
                                  net::RoleName(session->PeerHello().role) +
                                  " (the display takes DisplayTiles from slaves)");
+    // The display's frame runs from the first piece to a present, then from
+    // one present to the next.
+    if (!performance.InFrame()) performance.BeginFrame();
     FrameAssembly::Result result;
     try {
-      result = assembly.Add(m.frame, UnpackDisplayTiles(m), FrameAssembly::Clock::now());
+      DisplayPiece piece;
+      {
+        const PerfScope scope(&performance, "receive");
+        piece = UnpackDisplayTiles(m);
+      }
+      rankOf[session.get()] = piece.rank;
+      worldSize = piece.worldSize;
+      const PerfScope scope(&performance, "compose");
+      result = assembly.Add(m.frame, std::move(piece), FrameAssembly::Clock::now());
     } catch (const DecodeError& e) {
       return reject(session, e.what());
     }
     if (result.status == FrameAssembly::Status::Late)
       server.Log(session->Describe() + ": frame " + std::to_string(m.frame) +
                  " arrived after the frame was dropped; ignored");
-    if (result.status == FrameAssembly::Status::Complete) present(m.frame, result.image);
+    if (result.status != FrameAssembly::Status::Complete) return;
+    {
+      const PerfScope scope(&performance, "present");
+      present(m.frame, result.image);
+    }
+    performance.EndFrame(m.frame);
+    performance.BeginFrame();
   }
 
-  void onClosed(const net::SessionPtr& session) {
+  void onClosed(const net::SessionPtr& session, const std::string& reason) {
+    if (session->PeerHello().role == net::Role::Slave) return onSlaveClosed(session, reason);
     if (session != master) return;
     master.reset();
     masterGone = true;
     stopIfDone();
+  }
+
+  // A slave that leaves without its goodbye died or failed: say at once
+  // which frame it leaves unfinished, rather than only at the frame's timeout.
+  void onSlaveClosed(const net::SessionPtr& session, const std::string& reason) {
+    const auto it = rankOf.find(session.get());
+    if (it == rankOf.end()) {
+      if (reason != "bye")
+        server.Log(session->Describe() + " disconnected without a goodbye (" + reason + ") before its first frame");
+      return;
+    }
+    const std::uint32_t rank = it->second;
+    rankOf.erase(it);
+    if (reason == "bye") return;
+    std::string missing;
+    for (std::uint32_t r : assembly.Missing(nextFrame, worldSize))
+      missing += (missing.empty() ? "" : ", ") + std::to_string(r);
+    server.Log("frame " + std::to_string(nextFrame) + ": rank " + std::to_string(rank) + " (" + session->Describe() +
+               ") disconnected without a goodbye (" + reason + "); missing ranks " + missing);
   }
 
   void reject(const net::SessionPtr& session, const std::string& reason) {
@@ -128,6 +197,7 @@ struct DisplayServer::Impl {
       server.Log("frame " + std::to_string(frame) + ": " + e.what());
     }
     ++presented;
+    nextFrame = std::max(nextFrame, frame + 1);
     if (master && master->IsOpen()) {
       master->Send(PackFrameDone({}, frame));
     } else {
@@ -159,12 +229,17 @@ struct DisplayServer::Impl {
   }
 
   std::string pattern;
+  GlCompositing gl;  // before the assembly, which composites with it
   FrameAssembly assembly;
   Ms tick;
   net::SessionPtr master;
   bool masterGone = false;
+  std::map<const net::Session*, std::uint32_t> rankOf;  // slave sessions by the rank their pieces name
+  std::uint32_t worldSize = 0;                           // as the last piece said
+  std::uint64_t nextFrame = 0;                           // after the newest presented frame
   std::deque<std::uint64_t> pendingAcks;
   std::atomic<std::uint64_t> presented{0}, dropped{0};
+  PerformanceMonitor performance;  // <Performance>: aura-perf-display.csv
 
   std::mutex tickerMutex;
   std::condition_variable tickerWake;

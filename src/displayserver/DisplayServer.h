@@ -21,6 +21,9 @@ struct DisplayServerOptions {
 
 // Listens on Server.bind; slaves (the ranks) and one master may connect with
 // the session token. Headless only: Display mode="window" is a ConfigError.
+// SortLast mode="stencil" or compose="gl" give it its own GL context
+// (Renderer context; glfw becomes osmesa), created here: then Run() must run
+// on the constructing thread (EGL binds a context to one thread).
 // A piece that is malformed or does not fit its frame closes that session
 // with a log line on stderr ("aura-display: ..."); the others go on.
 class DisplayServer {

@@ -18,6 +18,9 @@ constexpr std::size_t kRememberedFrames = 256;
 const char* formatName(Image::Format format) { return format == Image::Format::RGBA8 ? "RGBA8" : "RGBA32F"; }
 std::string sizeText(unsigned w, unsigned h) { return std::to_string(w) + "x" + std::to_string(h); }
 
+// A piece carries depth if its first tile does; check() holds the rest to it.
+bool hasDepth(const DisplayPiece& piece) { return !piece.tiles.empty() && !piece.tiles[0].depth.empty(); }
+
 // The background as packed pixels of the whole image, in the image's format,
 // with the values stored as given (as glClear would write them).
 std::vector<std::byte> backgroundPixels(const Color& background, const Image& like) {
@@ -82,7 +85,15 @@ std::string FrameAssembly::Dropped::Describe() const {
   return text;
 }
 
-FrameAssembly::FrameAssembly(Options options) : options_(options), compositor_(options.alpha) {}
+std::vector<std::uint32_t> FrameAssembly::Missing(std::uint64_t frame, std::uint32_t worldSize) const {
+  const auto it = frames_.find(frame);
+  std::vector<std::uint32_t> missing;
+  for (std::uint32_t r = 0; r < worldSize; ++r)
+    if (it == frames_.end() || !it->second.byRank.contains(r)) missing.push_back(r);
+  return missing;
+}
+
+FrameAssembly::FrameAssembly(Options options) : options_(options), cpuCompositor_(options.alpha) {}
 
 void FrameAssembly::check(std::uint64_t frame, const DisplayPiece& piece, const Pending* existing) const {
   const std::string who = "frame " + std::to_string(frame) + ": rank " + std::to_string(piece.rank);
@@ -103,7 +114,16 @@ void FrameAssembly::check(std::uint64_t frame, const DisplayPiece& piece, const 
     throw DecodeError(who + " sends a " + sizeText(piece.width, piece.height) + " " + formatName(piece.format) +
                       " image, the frame's first piece is " + sizeText(existing->width, existing->height) + " " +
                       formatName(existing->format));
+  const bool depth = hasDepth(piece);
+  if (existing && depth != existing->depth)
+    throw DecodeError(who + (depth ? " sends depth, the frame's first piece does not"
+                                   : " sends no depth, the frame's first piece does"));
   const Region whole{0, 0, piece.width, piece.height};
+  if (depth && (piece.tiles.size() != 1 || piece.tiles[0].region != whole))
+    throw DecodeError(who + ": a piece with depth holds " +
+                      (piece.tiles.size() != 1 ? std::to_string(piece.tiles.size()) + " tiles"
+                                               : "the tile " + piece.tiles[0].region.ToString()) +
+                      " (expected one tile, of the whole " + sizeText(piece.width, piece.height) + " image)");
   for (std::size_t i = 0; i < piece.tiles.size(); ++i) {
     const Tile& t = piece.tiles[i];
     const std::string which = who + ": tile " + std::to_string(i) + ": ";
@@ -118,6 +138,8 @@ void FrameAssembly::check(std::uint64_t frame, const DisplayPiece& piece, const 
                         sizeText(piece.width, piece.height) + " image");
     if (t.layer < Tile::kFinalLayer)
       throw DecodeError(which + "layer " + std::to_string(t.layer) + " (expected -1 or a position >= 0)");
+    if (t.depth.size() != (depth ? t.region.Pixels() : 0))
+      throw DecodeError(which + std::to_string(t.depth.size()) + " depths for region " + t.region.ToString());
   }
 }
 
@@ -143,7 +165,7 @@ FrameAssembly::Result FrameAssembly::Add(std::uint64_t frame, DisplayPiece piece
   // The first piece starts the frame (the thesis' clear).
   auto [at, started] = frames_.try_emplace(frame);
   Pending& pending = at->second;
-  if (started) pending = Pending{now, piece.worldSize, piece.width, piece.height, piece.format, {}};
+  if (started) pending = Pending{now, piece.worldSize, piece.width, piece.height, piece.format, hasDepth(piece), {}};
   pending.byRank.emplace(piece.rank, std::move(piece.tiles));
   if (pending.byRank.size() < pending.worldSize) return Result{Status::Pending, {}};
 
@@ -154,13 +176,17 @@ FrameAssembly::Result FrameAssembly::Add(std::uint64_t frame, DisplayPiece piece
 }
 
 Image FrameAssembly::assemble(Pending& pending) {
+  // byRank is ordered by rank: a depth frame's tiles are rank 0, 1, ...
   std::vector<Tile> tiles;
   for (auto& [rank, list] : pending.byRank)
     for (Tile& t : list) tiles.push_back(std::move(t));
-  Image image = AssembleFinalImage(pending.width, pending.height, pending.format, tiles, compositor_);
+  const Compositor& compositor = options_.compositor ? *options_.compositor : cpuCompositor_;
+  const DepthCompositor& depth = options_.depthCompositor ? *options_.depthCompositor : cpuDepthCompositor_;
+  Image image = pending.depth ? depth.Resolve(pending.width, pending.height, pending.format, tiles)
+                              : AssembleFinalImage(pending.width, pending.height, pending.format, tiles, compositor);
   if (options_.background != Color(0.0f)) {
     const std::vector<std::byte> back = backgroundPixels(options_.background, image);
-    compositor_.Over(image, FullRegion(image), back, Side::Behind);
+    compositor.Over(image, FullRegion(image), back, Side::Behind);
   }
   return image;
 }

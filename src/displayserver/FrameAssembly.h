@@ -16,6 +16,7 @@
 #include "aura/Math.h"
 #include "core/compositing/Common.h"
 #include "core/net/Message.h"
+#include "displayserver/StencilCompositor.h"
 
 namespace aura {
 
@@ -49,6 +50,10 @@ class FrameAssembly {
     std::uint32_t expectWorldSize = 0;        // 0: whatever the first piece says
     AlphaMode alpha = AlphaMode::Premultiplied;
     Color background{0.0f};  // composited behind the assembled image, as stored
+    const Compositor* compositor = nullptr;  // blends layered tiles; null: a CpuCompositor of `alpha`
+    // Resolves frames whose pieces carry depth (stencil mode); null: the
+    // CpuDepthCompositor.
+    const DepthCompositor* depthCompositor = nullptr;
   };
 
   // A frame given up: past the timeout, or evicted as the oldest when a new
@@ -75,9 +80,11 @@ class FrameAssembly {
 
   // Adds rank piece.rank's piece of `frame`. Throws DecodeError, leaving the
   // state as it was, if the rank is outside the world, sent this frame
-  // already, disagrees with the frame's first piece on world size, size or
-  // format, or sends a tile that does not fit (docs/displayserver.md has the
-  // exact texts).
+  // already, disagrees with the frame's first piece on world size, size,
+  // format or depth, or sends a tile that does not fit (docs/displayserver.md
+  // has the exact texts). A piece with depth holds exactly one tile, of the
+  // whole image, with a depth per pixel; a frame of such pieces is resolved
+  // by depth (DepthCompositor), the others by AssembleFinalImage.
   Result Add(std::uint64_t frame, DisplayPiece piece, Clock::time_point now);
 
   // The frames evicted since the last call and those whose first piece is
@@ -85,12 +92,16 @@ class FrameAssembly {
   std::vector<Dropped> Expire(Clock::time_point now);
 
   std::size_t InFlight() const { return frames_.size(); }
+  // The ranks of a world of `worldSize` that have not delivered `frame` yet
+  // (all of them if it has not started), ascending.
+  std::vector<std::uint32_t> Missing(std::uint64_t frame, std::uint32_t worldSize) const;
 
  private:
   struct Pending {
     Clock::time_point started;
     std::uint32_t worldSize = 0, width = 0, height = 0;
     Image::Format format = Image::Format::RGBA8;
+    bool depth = false;  // the pieces carry depth
     std::map<std::uint32_t, std::vector<Tile>> byRank;
   };
 
@@ -100,7 +111,8 @@ class FrameAssembly {
   void remember(std::uint64_t frame, bool completed);
 
   Options options_;
-  CpuCompositor compositor_;
+  CpuCompositor cpuCompositor_;
+  CpuDepthCompositor cpuDepthCompositor_;
   std::map<std::uint64_t, Pending> frames_;
   std::vector<Dropped> evicted_;
   // Recently finished frames (true: completed, false: dropped), so a late

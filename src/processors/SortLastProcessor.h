@@ -14,7 +14,10 @@ class ClusterSession;
 // texture revision; then the visibility order of all bricks from this
 // frame's camera (<SortLast order>: bsp, exact, or the thesis' centroid) goes
 // to the ClusterSession for send_buffer. Every slave computes the same
-// order locally, with no messages. docs/processors/sort_last.md.
+// order locally, with no messages. In a mode that composites by depth
+// (stencil) it instead deals the mesh geometries out to the ranks
+// (AssignMeshesToRank) and throws RenderError for a volume in the scene.
+// docs/processors/sort_last.md.
 class SortLastProcessor : public Processor {
  private:
   void doConfigure(ProcessorParams& params, Environment& environment) override;
@@ -22,6 +25,7 @@ class SortLastProcessor : public Processor {
 
   ClusterSession* session_ = nullptr;
   Order order_ = Order::Bsp;
+  bool byDepth_ = false;  // the SortLast mode's strategy needs depth
 };
 
 }  // namespace aura

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <cmath>
 #include <cstring>
 
 #include "core/Bytes.h"
@@ -243,6 +244,100 @@ TEST(FrameAssembly, malformedDisplayTilesNameTheField) {
   } catch (const DecodeError& e) {
     EXPECT_STREQ(e.what(), "DisplayTiles message: tile count: 1000000 tiles need more than the 0 bytes left");
   }
+}
+
+// A whole-frame tile of colour c with one depth d everywhere (stencil mode).
+Tile depthTile(Rgba c, float d, Region region = Region{0, 0, kW, kH}) {
+  Tile t = tile(region, c);
+  t.depth.assign(region.Pixels(), d);
+  return t;
+}
+
+TEST(FrameAssembly, depthPlanesRoundTripAndTilesWithoutOneKeepTheirFormerBytes) {
+  Tile t = depthTile({1, 2, 3, 4}, 0.5f, Region{0, 0, 2, 2});
+  t.depth[3] = 0.25f;
+  const net::Message m = PackDisplayTiles(piece(0, 1, {t}), 9);
+  EXPECT_EQ(m.payload.size(), 21u + 21 + 4 * 4 + 4 * 4);
+  EXPECT_EQ(m.payload[21 + 20], std::byte{0x80});  // the format byte: RGBA8 with the depth flag
+  const DisplayPiece q = UnpackDisplayTiles(m);
+  ASSERT_EQ(q.tiles.size(), 1u);
+  EXPECT_EQ(q.tiles[0].depth, (std::vector<float>{0.5f, 0.5f, 0.5f, 0.25f}));
+  EXPECT_EQ(pixel(q.tiles[0].pixels, 1, 1), (Rgba{1, 2, 3, 4}));
+
+  // A tile as written before depth existed: format byte 0, no plane.
+  ByteWriter w;
+  for (std::uint32_t v : {0u, 1u, kW, kH}) w.Put(v);
+  w.Put(std::uint8_t(0));
+  w.Put(std::uint32_t(1));
+  w.Put(std::int32_t(-1));
+  for (std::uint32_t v : {0u, 0u, 1u, 1u}) w.Put(v);
+  w.Put(std::uint8_t(0));
+  w.PutArray(std::array<std::uint8_t, 4>{5, 6, 7, 8}.data(), 4);
+  const net::Message old{net::MessageType::DisplayTiles, 0, w.Take()};
+  const DisplayPiece o = UnpackDisplayTiles(old);
+  ASSERT_EQ(o.tiles.size(), 1u);
+  EXPECT_TRUE(o.tiles[0].depth.empty());
+  EXPECT_EQ(pixel(o.tiles[0].pixels, 0, 0), (Rgba{5, 6, 7, 8}));
+  EXPECT_EQ(PackDisplayTiles(o, 0).payload, old.payload);
+}
+
+TEST(FrameAssembly, malformedDepthPlanesNameTheField) {
+  const auto rejected = [](net::Message m) {
+    try {
+      UnpackDisplayTiles(m);
+    } catch (const DecodeError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  const net::Message good = PackDisplayTiles(piece(0, 1, {depthTile({1, 1, 1, 1}, 0.5f, Region{0, 0, 2, 2})}), 0);
+  net::Message truncated = good;
+  truncated.payload.resize(good.payload.size() - 1);
+  EXPECT_EQ(rejected(truncated),
+            "DisplayTiles message: tile 0: pixels: 2x2 RGBA8+depth pixels need more than the 31 bytes left");
+  net::Message outside = good;
+  const float bad = 1.5f;
+  std::memcpy(outside.payload.data() + good.payload.size() - 4, &bad, 4);
+  EXPECT_EQ(rejected(outside),
+            "DisplayTiles message: tile 0: depth: pixel 3 is 1.500000 (expected a window depth in [0, 1])");
+  net::Message nan = good;
+  const float notANumber = std::nanf("");
+  std::memcpy(nan.payload.data() + good.payload.size() - 8, &notANumber, 4);
+  EXPECT_NE(rejected(nan).find("tile 0: depth: pixel 2 is "), std::string::npos) << rejected(nan);
+  net::Message flags = good;
+  flags.payload[21 + 20] = std::byte{0x42};
+  EXPECT_EQ(rejected(flags), "DisplayTiles message: tile 0: format: unknown value 66");
+}
+
+TEST(FrameAssembly, depthFramesResolveByDepthAndTakeOnlyWholeDepthPieces) {
+  FrameAssembly::Options options;
+  options.background = Color(0.0f, 0.0f, 1.0f, 1.0f);
+  FrameAssembly assembly(options);
+  const auto t = Clock::now();
+  EXPECT_EQ(rejection(assembly, 1, piece(0, 2, {depthTile({9, 9, 9, 255}, 0.5f, Region{0, 0, kW, 1})})),
+            "frame 1: rank 0: a piece with depth holds the tile 16x1+0+0 (expected one tile, of the whole 16x12 "
+            "image)");
+  EXPECT_EQ(rejection(assembly, 1, piece(0, 2, {depthTile({9, 9, 9, 255}, 0.5f), depthTile({9, 9, 9, 255}, 0.5f)})),
+            "frame 1: rank 0: a piece with depth holds 2 tiles (expected one tile, of the whole 16x12 image)");
+  Tile short_ = depthTile({9, 9, 9, 255}, 0.5f);
+  short_.depth.pop_back();
+  EXPECT_EQ(rejection(assembly, 1, piece(0, 2, {short_})), "frame 1: rank 0: tile 0: 191 depths for region 16x12+0+0");
+
+  // Rank 1 is nearer on the left half; elsewhere rank 0's transparent clear
+  // colour (depth 1) wins the tie and the background shows through.
+  Tile near = depthTile({0, 200, 0, 255}, 1.0f);
+  for (unsigned y = 0; y < kH; ++y)
+    for (unsigned x = 0; x < kW / 2; ++x) near.depth[y * kW + x] = 0.25f;
+  EXPECT_EQ(assembly.Add(1, piece(0, 2, {depthTile({0, 0, 0, 0}, 1.0f)}), t).status, FrameAssembly::Status::Pending);
+  EXPECT_EQ(rejection(assembly, 1, stripPiece(1, 2)), "frame 1: rank 1 sends no depth, the frame's first piece does");
+  const auto done = assembly.Add(1, piece(1, 2, {near}), t);
+  ASSERT_EQ(done.status, FrameAssembly::Status::Complete);
+  EXPECT_EQ(pixel(done.image, 0, 0), (Rgba{0, 200, 0, 255}));
+  EXPECT_EQ(pixel(done.image, kW - 1, kH - 1), (Rgba{0, 0, 255, 255}));
+
+  EXPECT_EQ(assembly.Add(2, stripPiece(0, 2), t).status, FrameAssembly::Status::Pending);
+  EXPECT_EQ(rejection(assembly, 2, piece(1, 2, {depthTile({1, 1, 1, 1}, 0.5f)})),
+            "frame 2: rank 1 sends depth, the frame's first piece does not");
 }
 
 }  // namespace

@@ -9,6 +9,12 @@
 
 namespace aura {
 
+// Compatibility-profile functions that pixel compositing draws with (thesis
+// 4.1.3); glcorearb.h has no types for them, and glext.h's would clash.
+typedef void(APIENTRYP AuraPFNGLDRAWPIXELSPROC)(GLsizei width, GLsizei height, GLenum format, GLenum type,
+                                                const void* pixels);
+typedef void(APIENTRYP AuraPFNGLWINDOWPOS2IPROC)(GLint x, GLint y);
+
 // Every GL function Aura calls: X(pointer type from glcorearb.h, name without
 // the "gl" prefix). Add a function here before using it.
 #define AURA_GL_FUNCTIONS(X)                                   \
@@ -101,7 +107,9 @@ namespace aura {
   X(PFNGLDELETERENDERBUFFERSPROC, DeleteRenderbuffers)         \
   X(PFNGLBINDRENDERBUFFERPROC, BindRenderbuffer)               \
   X(PFNGLRENDERBUFFERSTORAGEPROC, RenderbufferStorage)         \
-  X(PFNGLBLITFRAMEBUFFERPROC, BlitFramebuffer)
+  X(PFNGLBLITFRAMEBUFFERPROC, BlitFramebuffer)                 \
+  X(AuraPFNGLDRAWPIXELSPROC, DrawPixels)                       \
+  X(AuraPFNGLWINDOWPOS2IPROC, WindowPos2i)
 
 // The function table of one context. Only valid while that context is current.
 struct GL {

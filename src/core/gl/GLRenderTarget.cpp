@@ -46,7 +46,7 @@ class ReadScope {
 
 }  // namespace
 
-GLRenderTarget::GLRenderTarget(const GL& gl, unsigned width, unsigned height, Format format)
+GLRenderTarget::GLRenderTarget(const GL& gl, unsigned width, unsigned height, Format format, Depth depth)
     : gl_(gl), width_(width), height_(height), format_(format) {
   GLint maxSize = 0;
   gl_.GetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &maxSize);
@@ -68,7 +68,8 @@ GLRenderTarget::GLRenderTarget(const GL& gl, unsigned width, unsigned height, Fo
 
   gl_.GenRenderbuffers(1, &depthStencil_);
   gl_.BindRenderbuffer(GL_RENDERBUFFER, depthStencil_);
-  gl_.RenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH24_STENCIL8, GLsizei(width), GLsizei(height));
+  gl_.RenderbufferStorage(GL_RENDERBUFFER, depth == Depth::Float32 ? GL_DEPTH32F_STENCIL8 : GL_DEPTH24_STENCIL8,
+                          GLsizei(width), GLsizei(height));
 
   gl_.BindTexture(GL_TEXTURE_2D, GLuint(previousTexture));
   gl_.BindRenderbuffer(GL_RENDERBUFFER, GLuint(previousRenderbuffer));

@@ -1,5 +1,7 @@
 // The framebuffer object a context renders into: a colour texture of the
-// configured format plus a depth-stencil renderbuffer.
+// configured format plus a depth-stencil renderbuffer (24-bit depth for
+// rendering; 32-bit float for the display's stencil compositing, which must
+// compare the depths the ranks read back exactly as sent).
 #pragma once
 
 #include "aura/sdk/RenderTarget.h"
@@ -10,7 +12,9 @@ namespace aura {
 // Needs its context current for every call, the destructor included.
 class GLRenderTarget final : public RenderTarget {
  public:
-  GLRenderTarget(const GL& gl, unsigned width, unsigned height, Format format);
+  enum class Depth : std::uint8_t { Unorm24, Float32 };  // each with 8 stencil bits
+
+  GLRenderTarget(const GL& gl, unsigned width, unsigned height, Format format, Depth depth = Depth::Unorm24);
   ~GLRenderTarget() override;
   GLRenderTarget(const GLRenderTarget&) = delete;
   GLRenderTarget& operator=(const GLRenderTarget&) = delete;
