@@ -91,23 +91,22 @@ class BinarySwapStrategy final : public CompositingStrategy {
 
     const SwapPlan::Entry& entry = plan.ranks[std::size_t(me)];
     const Region whole = FullRegion(image);
+    PixelExchange exchange(image, ctx, compositor);
     CompositeResult result;
     if (entry.foldTo >= 0) {
-      comm.Send(entry.foldTo, kFoldTag, PackRegion(image, whole, kSendSpare));
+      exchange.Send(entry.foldTo, kFoldTag, whole);
       return result;
     }
     if (entry.foldFrom >= 0)
-      compositor.Over(image, whole, ReceiveRegion(comm, entry.foldFrom, kFoldTag, whole, image.GetFormat()),
-                      entry.foldFromInFront ? Side::Front : Side::Behind);
+      exchange.Receive(entry.foldFrom, kFoldTag, whole, entry.foldFromInFront ? Side::Front : Side::Behind);
 
     const SwapSchedule schedule = BinarySwapSchedule(plan, me, image.Width(), image.Height());
     for (std::size_t j = 0; j < schedule.rounds.size(); ++j) {
       const SwapPlan::Exchange& x = entry.rounds[j];
       const SwapRound& round = schedule.rounds[j];
       const auto tag = kRoundTag + std::uint32_t(j);
-      comm.Send(x.partner, tag, PackRegion(image, round.send, kSendSpare));
-      compositor.Over(image, round.keep, ReceiveRegion(comm, x.partner, tag, round.keep, image.GetFormat()),
-                      x.partnerInFront ? Side::Front : Side::Behind);
+      exchange.Send(x.partner, tag, round.send);
+      exchange.Receive(x.partner, tag, round.keep, x.partnerInFront ? Side::Front : Side::Behind);
     }
     if (!schedule.tile.Empty()) result.tiles.push_back(Tile{schedule.tile, CopyRegion(image, schedule.tile)});
     return result;

@@ -9,12 +9,15 @@
 #include <cstdint>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "aura/Image.h"
 #include "core/Bytes.h"
 
 namespace aura {
+
+class PerformanceMonitor;
 
 // A rectangle of pixels, in storage coordinates of an Image: x counts
 // columns from the left, y counts rows as stored (bottom-up, see Image).
@@ -55,9 +58,15 @@ void PasteRegion(const Image& pixels, const Region& region, Image& image);  // p
 //
 // Premultiplied, RGBA8: out = min(255, f + MulDiv255(b, 255 - f.alpha)) per
 // channel: exact integer arithmetic, each result within 0.5/255 of the real
-// value, the same for every split of the span (vectorised by GCC at -O2).
+// value, the same for every split of the span and every instruction set
+// (SSE2 on x86-64, AVX2 where the CPU has it, chosen at run time).
 void OverFront(std::uint8_t* dst, const std::uint8_t* front, std::size_t pixels);
 void OverBehind(std::uint8_t* dst, const std::uint8_t* back, std::size_t pixels);
+// The instruction set those two use now: "avx2", "sse2" or "scalar" (not x86-64).
+std::string_view OverKernelIsa();
+// true: the baseline ("sse2") even where AVX2 is there, so tests and
+// benchmarks can check both on one machine. Returns the previous setting.
+bool UseBaselineOverKernels(bool on);
 // Premultiplied, float: out = f + b * (1 - f.alpha), in this order of
 // operations (no contraction), so results are bitwise reproducible.
 void OverFront(float* dst, const float* front, std::size_t pixels);
@@ -92,9 +101,24 @@ class Compositor {
   // image's format. UsageError if the region is outside the image or
   // `incoming` has the wrong size.
   void Over(Image& image, const Region& region, std::span<const std::byte> incoming, Side side) const;
+  // The same for `encoded` from EncodeRegion, blended on the encoded form:
+  // the pixels it leaves out are skipped (see "sparse images" below); one
+  // doOver for a dense or rect encoding, doOverRuns for runs. Returns and
+  // throws what PasteEncoded does.
+  Region OverEncoded(Image& image, const Region& region, std::span<const std::byte> encoded, Side side) const;
+  // Times every Over and OverEncoded as the scope "compose"; null: off.
+  void SetMonitor(PerformanceMonitor* monitor) { monitor_ = monitor; }
 
  private:
   virtual void doOver(Image& image, const Region& region, const std::byte* incoming, Side side) const = 0;
+  // Blends the runs of a checked rle encoding of `region` (the bytes after
+  // the header), whose active pixels lie in `bounds` (not empty). This
+  // default puts them into a bounds-sized block, transparent elsewhere, for
+  // one doOver: right where a call has a fixed cost (GL).
+  virtual void doOverRuns(Image& image, const Region& region, std::span<const std::byte> runs, const Region& bounds,
+                          Side side) const;
+
+  PerformanceMonitor* monitor_ = nullptr;
 };
 
 // The vectorised CPU kernels above, row by row (one call for full-width
@@ -106,6 +130,9 @@ class CpuCompositor final : public Compositor {
 
  private:
   void doOver(Image& image, const Region& region, const std::byte* incoming, Side side) const override;
+  // Run by run, the transparent ones skipped.
+  void doOverRuns(Image& image, const Region& region, std::span<const std::byte> runs, const Region& bounds,
+                  Side side) const override;
   AlphaMode mode_;
 };
 
@@ -118,6 +145,9 @@ struct Tile {
   Region region;       // where the pixels go in the final image
   Image pixels;        // region.w x region.h, the frame's format
   int layer = kFinalLayer;  // kFinalLayer, or the position in the visibility order (0: farthest)
+  // Empty, or one window depth in [0, 1] per pixel, rows as the pixels'
+  // (stencil mode: the display keeps the nearest surface per pixel).
+  std::vector<float> depth{};
 };
 
 // The display's side: a width x height image, transparent black, into which
@@ -129,8 +159,61 @@ Image AssembleFinalImage(unsigned width, unsigned height, Image::Format format, 
                          const Compositor& compositor);
 
 // A tile on the wire: i32 layer, u32 x, y, w, h, u8 format (0 RGBA8, 1
-// RGBA32F), then the packed pixels. ReadTile throws DecodeError.
+// RGBA32F; bit 7 set: a depth plane follows), then the packed pixels, then
+// with bit 7 one f32 depth per pixel. Tiles without depth are encoded as
+// before the flag existed. ReadTile throws DecodeError, also for a depth
+// that is not in [0, 1]; WriteTile a UsageError for a depth plane of the
+// wrong size.
 void WriteTile(ByteWriter& w, const Tile& tile);
 Tile ReadTile(ByteReader& r);
+
+// --- sparse images ---------------------------------------------------------
+// The thesis' SL-sparse, IceT's active pixels: of a mostly transparent
+// image only the pixels with alpha != 0 travel. Leaving the others out
+// loses nothing for valid premultiplied pixels (colour <= alpha, so alpha 0
+// is transparent black, which `over` leaves unchanged bit for bit) and
+// nothing visible for straight ones (eq. 4.4 weighs colour by alpha).
+// docs/compositing/sparse.md has the wire format and the rules.
+enum class Sparse : std::uint8_t { Off, Rect, Rle };
+
+// "off", "rect" or "rle" (SortLast sparse); UsageError naming the known
+// values otherwise.
+Sparse ParseSparse(std::string_view name);
+
+Region BoundingUnion(const Region& a, const Region& b);  // the smallest rectangle holding both; either may be empty
+bool Overlaps(const Region& a, const Region& b);         // they share a pixel (false if either is empty)
+
+// The bounding rectangle, in image coordinates, of the pixels of `region`
+// with alpha != 0; empty, at the region's origin, if there are none. Reads
+// each pixel at most once, and of the rows between the first and the last
+// active one only the margins outside the bounds found so far.
+Region ActiveBounds(const Image& image, const Region& region);
+
+// The encoded form: a 4-byte header (u8 mode, 3 zero bytes), then
+//   mode 0, dense: the region's packed rows;
+//   mode 1, rect:  u32 x, y, w, h of ActiveBounds relative to the region's
+//                  origin (all 0 if empty), then that rectangle's packed rows;
+//   mode 2, rle:   runs to the end of the bytes, each u32 transparent count,
+//                  u32 active count, then the active pixels; runs follow the
+//                  packed row order across rows; pixels after the last run
+//                  are transparent.
+// All little-endian, pixels stay 4-byte aligned.
+inline constexpr std::size_t kSparseHeaderBytes = 4;
+inline constexpr std::size_t kSparseRectBytes = 16;  // the rectangle after the header
+inline constexpr std::size_t kSparseRunBytes = 8;    // a run's two counts
+
+// `region` in mode 1 (Rect) or 2 (Rle), or in mode 0 where that is smaller
+// (and for Off): the size is kSparseHeaderBytes + min(P·bpp, the sparse
+// body). One pass over the pixels. `spareCapacity` as for PackRegion.
+// UsageError if the region is outside the image or has 2^32 pixels or more.
+std::vector<std::byte> EncodeRegion(const Image& image, const Region& region, Sparse sparse,
+                                    std::size_t spareCapacity = 0);
+// Writes the pixels that `encoded` (an encoding of `region` in the image's
+// format) carries into the image; the ones it leaves out stay as they are.
+// Returns the bounding rectangle of what it carries (mode 0: the region).
+// DecodeError "sparse region 8x8+0+0 (RGBA8): ..." for bytes that are not
+// such an encoding, checked before any pixel is written; UsageError if the
+// region is outside the image.
+Region PasteEncoded(std::span<const std::byte> encoded, const Region& region, Image& image);
 
 }  // namespace aura

@@ -3,6 +3,7 @@
 #include <array>
 
 #include "aura/Error.h"
+#include "core/PerformanceMonitor.h"
 
 namespace aura {
 namespace {
@@ -15,6 +16,7 @@ constexpr std::array kStrategies{
     StrategyInfo{"binaryswap", true,   true,  false, true,  &MakeBinarySwapStrategy},
     StrategyInfo{"directsend", true,   true,  false, false, &MakeDirectSendStrategy},
     StrategyInfo{"pipeline",   true,   true,  false, false, &MakePipelineStrategy},
+    StrategyInfo{"stencil",    false,  false, true,  false, &MakeStencilStrategy},
 };
 
 void checkOrder(std::span<const int> order, int size) {
@@ -34,6 +36,8 @@ void checkOrder(std::span<const int> order, int size) {
 
 CompositeResult CompositingStrategy::Composite(Image image, const CompositeContext& ctx) const {
   checkOrder(ctx.order, ctx.comm.Size());
+  // Its self time is the strategy's own work: packing, bookkeeping.
+  const PerfScope scope(ctx.comm.Monitor(), "composite");
   static const CpuCompositor premultiplied;
   return doComposite(image, ctx, ctx.compositor ? *ctx.compositor : premultiplied);
 }
@@ -48,6 +52,37 @@ std::vector<std::byte> ReceiveRegion(Communicator& comm, int from, std::uint32_t
                         (format == Image::Format::RGBA8 ? "RGBA8" : "RGBA32F") + "), expected " +
                         std::to_string(expected));
   return bytes;
+}
+
+PixelExchange::PixelExchange(Image& image, const CompositeContext& ctx, const Compositor& compositor)
+    : image_(image), comm_(ctx.comm), compositor_(compositor), sparse_(ctx.sparse) {}
+
+void PixelExchange::Send(int rank, std::uint32_t tag, const Region& region) {
+  comm_.Send(rank, tag,
+             sparse_ == Sparse::Off ? PackRegion(image_, region, kSendSpare)
+                                    : EncodeRegion(image_, region, sparse_, kSendSpare));
+}
+
+void PixelExchange::Receive(int rank, std::uint32_t tag, const Region& region, Side side) {
+  if (sparse_ == Sparse::Off) {
+    compositor_.Over(image_, region, ReceiveRegion(comm_, rank, tag, region, image_.GetFormat()), side);
+    return;
+  }
+  const std::vector<std::byte> bytes = comm_.Receive(rank, tag);
+  // The strategies receive into nested regions or into each region once, so
+  // this scans each pixel at most once per frame.
+  if (known_.Empty() || !Contains(known_, region)) {
+    known_ = region;
+    active_ = ActiveBounds(image_, region);
+  }
+  try {
+    const Region arrived = Overlaps(active_, region) ? compositor_.OverEncoded(image_, region, bytes, side)
+                                                     : PasteEncoded(bytes, region, image_);
+    active_ = BoundingUnion(active_, arrived);
+  } catch (const DecodeError& e) {
+    throw net::NetError("rank " + std::to_string(comm_.Rank()) + ": rank " + std::to_string(rank) + " sent a bad " +
+                        e.what());
+  }
 }
 
 int PositionOf(std::span<const int> order, int rank) {

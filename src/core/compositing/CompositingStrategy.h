@@ -41,6 +41,8 @@ struct CompositeContext {
   std::span<const int> order;            // back to front: order[0] farthest; a permutation of 0..Size()-1
   const SwapPlan* swapPlan = nullptr;    // binary swap; null: SwapPlanFromOrder(order)
   const Compositor* compositor = nullptr;  // null: the premultiplied CpuCompositor
+  std::span<const float> depth{};        // this rank's window depths, rows as the image's (needsDepth)
+  Sparse sparse = Sparse::Off;           // the form of every pixel message between ranks (SortLast sparse)
 };
 
 // What one rank sends to the display (possibly nothing).
@@ -74,7 +76,7 @@ struct StrategyInfo {
 
 std::span<const StrategyInfo> Strategies();
 const StrategyInfo* FindStrategy(std::string_view name);  // null if unknown
-std::string StrategyNames();                               // "normal, binaryswap, directsend, pipeline"
+std::string StrategyNames();                               // "normal, binaryswap, directsend, pipeline, stencil"
 // UsageError "aura::CreateStrategy(): unknown compositing strategy "x"
 // (known: ...)" for a name not in the table.
 std::unique_ptr<CompositingStrategy> CreateStrategy(std::string_view name);
@@ -84,6 +86,7 @@ std::unique_ptr<CompositingStrategy> MakeNormalStrategy();
 std::unique_ptr<CompositingStrategy> MakeBinarySwapStrategy();
 std::unique_ptr<CompositingStrategy> MakeDirectSendStrategy();
 std::unique_ptr<CompositingStrategy> MakePipelineStrategy();
+std::unique_ptr<CompositingStrategy> MakeStencilStrategy();
 
 // Helpers for the strategy files.
 // The message from `from` with `tag`, which must hold `region`'s pixels in
@@ -93,6 +96,32 @@ std::vector<std::byte> ReceiveRegion(Communicator& comm, int from, std::uint32_t
                                      Image::Format format);
 // The position of `rank` in `order` (a checked permutation).
 int PositionOf(std::span<const int> order, int rank);
+
+// One rank's pixel messages in a frame, in the form ctx.sparse names. Off:
+// packed rows (PackRegion), blended with Compositor::Over after
+// ReceiveRegion's size check. Rect and Rle: EncodeRegion's form, blended on
+// it (Compositor::OverEncoded). Those also keep the bounding rectangle of
+// the image's pixels with alpha != 0 inside the region last received into
+// (ActiveBounds once per new region, grown by what arrives), so that a piece
+// arriving where the image is still transparent is pasted (PasteEncoded)
+// instead of blended: the same pixels, bit for bit when premultiplied.
+class PixelExchange {
+ public:
+  PixelExchange(Image& image, const CompositeContext& ctx, const Compositor& compositor);
+  void Send(int rank, std::uint32_t tag, const Region& region);
+  // Composites `region`'s pixels from `rank` on `side`. NetError naming the
+  // rank if they have the wrong size (Off) or are malformed (Rect, Rle):
+  // "rank 0: rank 2 sent a bad sparse region 8x8+0+0 (RGBA8): mode 7 (...)".
+  void Receive(int rank, std::uint32_t tag, const Region& region, Side side);
+
+ private:
+  Image& image_;
+  Communicator& comm_;
+  const Compositor& compositor_;
+  Sparse sparse_;
+  Region known_;   // the region whose active pixels `active_` bounds
+  Region active_;  // holds every pixel of image_ inside known_ with alpha != 0
+};
 
 // --- binary swap plans ---------------------------------------------------
 

@@ -18,18 +18,15 @@ class DirectSendStrategy final : public CompositingStrategy {
     const int n = comm.Size();
     const int me = comm.Rank();
     const auto strip = [&](int k) { return StripRegion(unsigned(k), unsigned(n), image.Width(), image.Height()); };
+    PixelExchange exchange(image, ctx, compositor);
 
     for (int k = 0; k < n; ++k)
-      if (k != me) comm.Send(k, kStripTag, PackRegion(image, strip(k), kSendSpare));
+      if (k != me) exchange.Send(k, kStripTag, strip(k));
 
     const Region mine = strip(me);
     const int position = PositionOf(ctx.order, me);
-    for (int q = position - 1; q >= 0; --q)
-      compositor.Over(image, mine, ReceiveRegion(comm, ctx.order[q], kStripTag, mine, image.GetFormat()),
-                      Side::Behind);
-    for (int q = position + 1; q < n; ++q)
-      compositor.Over(image, mine, ReceiveRegion(comm, ctx.order[q], kStripTag, mine, image.GetFormat()),
-                      Side::Front);
+    for (int q = position - 1; q >= 0; --q) exchange.Receive(ctx.order[q], kStripTag, mine, Side::Behind);
+    for (int q = position + 1; q < n; ++q) exchange.Receive(ctx.order[q], kStripTag, mine, Side::Front);
 
     CompositeResult result;
     if (!mine.Empty()) result.tiles.push_back(Tile{mine, CopyRegion(image, mine)});

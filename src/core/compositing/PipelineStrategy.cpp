@@ -35,24 +35,20 @@ class PipelineStrategy final : public CompositingStrategy {
     const int q = PositionOf(ctx.order, comm.Rank());
     const auto strip = [&](int k) { return StripRegion(unsigned(k), unsigned(n), image.Width(), image.Height()); };
     const auto mod = [n](int v) { return ((v % n) + n) % n; };
+    PixelExchange exchange(image, ctx, compositor);
 
     int current = q;
     for (int j = 0; j + 1 < n; ++j) {
       const auto ringTag = kRingTag + std::uint32_t(j);
       if (q == n - 1)  // current == n-1-j: its run [current, n-1] goes to the owner, position current-1
-        comm.Send(ctx.order[current - 1], kFrontRunTag, PackRegion(image, strip(current), kSendSpare));
+        exchange.Send(ctx.order[current - 1], kFrontRunTag, strip(current));
       else
-        comm.Send(ctx.order[q + 1], ringTag, PackRegion(image, strip(current), kSendSpare));
+        exchange.Send(ctx.order[q + 1], ringTag, strip(current));
       current = mod(q - j - 1);
-      if (q > 0)
-        compositor.Over(image, strip(current),
-                        ReceiveRegion(comm, ctx.order[q - 1], ringTag, strip(current), image.GetFormat()),
-                        Side::Behind);
+      if (q > 0) exchange.Receive(ctx.order[q - 1], ringTag, strip(current), Side::Behind);
     }
     if (q != n - 1)  // the front run [q+1, n-1] of strip q+1
-      compositor.Over(image, strip(current),
-                      ReceiveRegion(comm, ctx.order[n - 1], kFrontRunTag, strip(current), image.GetFormat()),
-                      Side::Front);
+      exchange.Receive(ctx.order[n - 1], kFrontRunTag, strip(current), Side::Front);
 
     CompositeResult result;
     const Region finished = strip(current);

@@ -134,20 +134,31 @@ double rgba8Bound(int n) { return n * (n - 1) / 4.0 / 255.0 + 1e-6; }
 
 // --- running a strategy --------------------------------------------------------
 
+// The strategies these oracles hold to the back-to-front composite; stencil
+// mode resolves by depth instead (tests/displayserver/StencilCompositorTest).
+std::vector<StrategyInfo> blendingStrategies() {
+  std::vector<StrategyInfo> out;
+  for (const StrategyInfo& s : Strategies())
+    if (s.orderedBlending) out.push_back(s);
+  return out;
+}
+
 struct StrategyRun {
   std::vector<CompositeResult> results;
   Image final;
 };
 
 StrategyRun runStrategy(const StrategyInfo& info, const std::function<Communicator&(int)>& comm, int n,
-                std::vector<Image> images, const std::vector<int>& order, const SwapPlan* plan) {
+                std::vector<Image> images, const std::vector<int>& order, const SwapPlan* plan,
+                Sparse sparse = Sparse::Off) {
   const auto strategy = info.create();
   const unsigned w = images[0].Width(), h = images[0].Height();
   const Image::Format format = images[0].GetFormat();
   std::vector<std::future<CompositeResult>> futures;
   for (int r = 0; r < n; ++r)
     futures.push_back(std::async(std::launch::async, [&, r] {
-      return strategy->Composite(std::move(images[std::size_t(r)]), CompositeContext{comm(r), order, plan});
+      return strategy->Composite(std::move(images[std::size_t(r)]),
+                                 CompositeContext{.comm = comm(r), .order = order, .swapPlan = plan, .sparse = sparse});
     }));
   StrategyRun run;
   for (auto& f : futures) run.results.push_back(f.get());
@@ -195,16 +206,16 @@ std::string describe(const StrategyInfo& info, int n, Image::Format f, unsigned 
 // --- the table -------------------------------------------------------------------
 
 TEST(StrategyOracle, tableListsEveryStrategyWithItsCapabilities) {
-  EXPECT_EQ(StrategyNames(), "normal, binaryswap, directsend, pipeline");
+  EXPECT_EQ(StrategyNames(), "normal, binaryswap, directsend, pipeline, stencil");
   const StrategyInfo* normal = FindStrategy("normal");
   ASSERT_NE(normal, nullptr);
   EXPECT_FALSE(normal->producesTiles);
   EXPECT_TRUE(FindStrategy("binaryswap")->usesSwapPlan);
   EXPECT_FALSE(FindStrategy("directsend")->usesSwapPlan);
   for (const StrategyInfo& s : Strategies()) {
-    EXPECT_TRUE(s.orderedBlending) << s.name;
-    EXPECT_FALSE(s.needsDepth) << s.name;
-    EXPECT_EQ(s.producesTiles, s.name != "normal") << s.name;
+    EXPECT_EQ(s.orderedBlending, s.name != "stencil") << s.name;
+    EXPECT_EQ(s.needsDepth, s.name == "stencil") << s.name;
+    EXPECT_EQ(s.producesTiles, s.name != "normal" && s.name != "stencil") << s.name;
   }
   EXPECT_EQ(FindStrategy("binary_swap"), nullptr);
   try {
@@ -213,16 +224,18 @@ TEST(StrategyOracle, tableListsEveryStrategyWithItsCapabilities) {
   } catch (const UsageError& e) {
     EXPECT_STREQ(e.what(),
                  "aura::CreateStrategy(): unknown compositing strategy \"radixk\" (known: normal, binaryswap, "
-                 "directsend, pipeline)");
+                 "directsend, pipeline, stencil)");
   }
 }
 
+// Each run is repeated in every sparse setting, which must give the same
+// image bit for bit (docs/compositing/sparse.md).
 TEST(StrategyOracle, everyStrategyMatchesSequentialCompositingInProcess) {
   std::mt19937 rng(21);
   double worst8 = 0.0, worstF = 0.0;
   int runs = 0;
-  for (const StrategyInfo& info : Strategies())
-    for (const int n : {1, 2, 3, 4, 5, 8})
+  for (const StrategyInfo& info : blendingStrategies())
+    for (const int n : {1, 2, 3, 4, 5, 6, 7, 8})
       for (const auto format : {Image::Format::RGBA8, Image::Format::RGBA32F})
         for (const auto& [w, h] : {std::pair{1u, 1u}, std::pair{7u, 5u}, std::pair{64u, 48u}})
           for (const Content content : {Content::Random, Content::BinaryAlpha, Content::Blob})
@@ -240,6 +253,16 @@ TEST(StrategyOracle, everyStrategyMatchesSequentialCompositingInProcess) {
               double& worst = format == Image::Format::RGBA8 ? worst8 : worstF;
               worst = std::max(worst, err);
               ++runs;
+              for (const Sparse sparse : {Sparse::Rect, Sparse::Rle}) {
+                InProcessGroup sparseGroup(n);
+                const StrategyRun sparseRun =
+                    runStrategy(info, [&](int r) -> Communicator& { return sparseGroup.At(r); }, n, images, order,
+                                tree ? &plan : nullptr, sparse);
+                EXPECT_EQ(std::memcmp(sparseRun.final.Data(), run.final.Data(), run.final.ByteSize()), 0)
+                    << describe(info, n, format, w, h, order, content) << ": sparse " << int(sparse)
+                    << " differs from off";
+                ++runs;
+              }
             }
   std::cout << "[ oracle   ] " << runs << " runs; largest error against the exact composite: RGBA8 "
             << worst8 * 255.0 << " steps, float " << worstF << "\n";
@@ -295,18 +318,30 @@ TEST(StrategyOracle, everyStrategyMatchesSequentialCompositingOverTcp) {
   constexpr int n = 4;
   TcpWorld world(n, Ms(5000));
   std::uint64_t frame = 0;
-  for (const StrategyInfo& info : Strategies())
+  for (const StrategyInfo& info : blendingStrategies())
     for (const auto format : {Image::Format::RGBA8, Image::Format::RGBA32F})
-      for (const auto& [w, h] : {std::pair{7u, 5u}, std::pair{64u, 48u}}) {
-        ++frame;
-        for (auto& c : world.ranks) c->SetFrame(frame);
-        const std::vector<int> order = treeOrder(n, rng);
-        const SwapPlan plan = SwapPlanFromTree(order);
-        std::vector<Image> images;
-        for (int r = 0; r < n; ++r) images.push_back(makeImage(format, w, h, Content::Random, rng));
-        const StrategyRun run = runStrategy(info, [&](int r) -> Communicator& { return world.At(r); }, n, images, order, &plan);
-        check(run.final, images, order, Content::Random, "tcp " + describe(info, n, format, w, h, order, Content::Random));
-      }
+      for (const auto& [w, h] : {std::pair{7u, 5u}, std::pair{64u, 48u}})
+        for (const Content content : {Content::Random, Content::Blob}) {
+          const std::vector<int> order = treeOrder(n, rng);
+          const SwapPlan plan = SwapPlanFromTree(order);
+          std::vector<Image> images;
+          for (int r = 0; r < n; ++r) images.push_back(makeImage(format, w, h, content, rng));
+          const std::string what = "tcp " + describe(info, n, format, w, h, order, content);
+          Image off;
+          for (const Sparse sparse : {Sparse::Off, Sparse::Rect, Sparse::Rle}) {
+            ++frame;
+            for (auto& c : world.ranks) c->SetFrame(frame);
+            const StrategyRun run = runStrategy(info, [&](int r) -> Communicator& { return world.At(r); }, n, images,
+                                                order, &plan, sparse);
+            if (sparse == Sparse::Off) {
+              check(run.final, images, order, content, what);
+              off = run.final;
+            } else {
+              EXPECT_EQ(std::memcmp(run.final.Data(), off.Data(), off.ByteSize()), 0) << what << ": sparse "
+                                                                                      << int(sparse);
+            }
+          }
+        }
   // Binary swap's byte count holds over TCP too: payload only, no framing.
   std::uint64_t sent = 0;
   for (auto& c : world.ranks) sent += c->BytesSent();
@@ -411,6 +446,99 @@ TEST(StrategyOracle, pixelsOfTheWrongSizeAreRejectedNamingTheSender) {
     EXPECT_STREQ(e.what(), "rank 0: rank 1 sent 128 bytes for region 7x2+0+0 (RGBA8), expected 56");
   }
   other.get();
+}
+
+TEST(StrategyOracle, aMalformedSparseRegionIsRejectedNamingTheSender) {
+  InProcessGroup group(2, Ms(2000));
+  const std::vector<int> order{0, 1};
+  group.At(1).Send(0, 1, std::vector<std::byte>{std::byte{9}, std::byte{0}, std::byte{0}, std::byte{0}});
+  try {
+    CreateStrategy("directsend")
+        ->Composite(Image(Image::Format::RGBA8, 7, 5),
+                    CompositeContext{.comm = group.At(0), .order = order, .sparse = Sparse::Rle});
+    FAIL() << "no error";
+  } catch (const net::NetError& e) {
+    EXPECT_STREQ(e.what(),
+                 "rank 0: rank 1 sent a bad sparse region 7x2+0+0 (RGBA8): mode 9 (expected 0 dense, 1 rect or 2 rle)");
+  }
+}
+
+// Direct send's messages carry only the sender's own pixels, so its bytes
+// follow from the format alone. Rank r's image is one opaque rectangle
+// blob(r), narrower than the image, of A = |blob(r)| pixels; the message to
+// rank k holds its part in strip k, c = |blob(r) ∩ strip k| pixels in
+// rows(blob(r) ∩ strip k) rows (one run each), and costs the 4-byte header
+// plus min(P·bpp, the sparse body) for a strip of P pixels:
+//   rect: 16 + c·bpp,   rle: 8·rows + c·bpp.
+// Summed over the n-1 strips: rect <= A·bpp + 20(n-1), rle <= A·bpp +
+// 4(n-1) + 8·(the blob's rows), against off's (n-1)/n·xy·bpp.
+TEST(StrategyOracle, sparseMessagesCostTheActivePixelsAndTheFormatsOverheadOnly) {
+  constexpr int n = 4;
+  constexpr unsigned w = 64, h = 48;
+  const auto blob = [](int r) {
+    return Region{4 + 8 * unsigned(r), 6 + 9 * unsigned(r), 10 + unsigned(r), 7 + 2 * unsigned(r)};
+  };
+  const auto intersect = [](const Region& a, const Region& b) {
+    const unsigned x0 = std::max(a.x, b.x), y0 = std::max(a.y, b.y);
+    const unsigned x1 = std::min(a.x + a.w, b.x + b.w), y1 = std::min(a.y + a.h, b.y + b.h);
+    return x1 > x0 && y1 > y0 ? Region{x0, y0, x1 - x0, y1 - y0} : Region{};
+  };
+  const std::vector<int> order{2, 0, 3, 1};
+  for (const auto format : {Image::Format::RGBA8, Image::Format::RGBA32F})
+    for (const Sparse sparse : {Sparse::Off, Sparse::Rect, Sparse::Rle}) {
+      const std::size_t bpp = BytesPerPixel(format);
+      std::vector<Image> images;
+      for (int r = 0; r < n; ++r) {
+        Image image(format, w, h);
+        const Region b = blob(r);
+        for (unsigned y = b.y; y < b.y + b.h; ++y)
+          for (unsigned x = b.x; x < b.x + b.w; ++x) image.Set(x, y, Color(0.25f, 0.5f, 0.75f, 1.0f));
+        images.push_back(std::move(image));
+      }
+      InProcessGroup group(n);
+      const StrategyRun run = runStrategy(
+          *FindStrategy("directsend"), [&](int r) -> Communicator& { return group.At(r); }, n, images, order, nullptr,
+          sparse);
+      check(run.final, images, order, Content::BinaryAlpha, "sparse " + std::to_string(int(sparse)));
+      for (int r = 0; r < n; ++r) {
+        const std::size_t active = blob(r).Pixels();
+        std::uint64_t expected = 0;
+        for (int k = 0; k < n; ++k) {
+          if (k == r) continue;
+          const Region strip = StripRegion(unsigned(k), n, w, h);
+          const Region part = intersect(blob(r), strip);
+          const std::size_t dense = strip.Pixels() * bpp;
+          const std::size_t body =
+              sparse == Sparse::Rect ? 16 + part.Pixels() * bpp : 8 * std::size_t(part.h) + part.Pixels() * bpp;
+          expected += sparse == Sparse::Off ? dense : 4 + std::min(dense, body);
+        }
+        EXPECT_EQ(group.At(r).BytesSent(), expected) << "rank " << r << " sparse " << int(sparse) << " bpp " << bpp;
+        EXPECT_EQ(group.At(r).MessagesSent(), std::uint64_t(n - 1));
+        const std::uint64_t bound = sparse == Sparse::Rect  ? active * bpp + 20 * (n - 1)
+                                    : sparse == Sparse::Rle ? active * bpp + 4 * (n - 1) + 8 * blob(r).h
+                                                            : std::uint64_t(n - 1) * w * h / n * bpp;
+        EXPECT_LE(expected, bound) << "rank " << r << " sparse " << int(sparse);
+        if (sparse == Sparse::Off) {
+          EXPECT_EQ(expected, bound);
+        }
+      }
+    }
+  // Normal mode sends each rank's layer to the display: its blob's rectangle.
+  Image image(Image::Format::RGBA8, w, h);
+  image.Set(5, 7, Color(1.0f));
+  image.Set(9, 8, Color(1.0f));
+  InProcessGroup one(1);
+  const std::vector<int> single{0};
+  CompositeResult layer = CreateStrategy("normal")->Composite(
+      image, CompositeContext{.comm = one.At(0), .order = single, .sparse = Sparse::Rect});
+  ASSERT_EQ(layer.tiles.size(), 1u);
+  EXPECT_EQ(layer.tiles[0].region, (Region{5, 7, 5, 2}));
+  EXPECT_EQ(layer.tiles[0].layer, 0);
+  EXPECT_EQ(layer.tiles[0].pixels.At(4, 1), Color(1.0f));
+  EXPECT_TRUE(CreateStrategy("normal")
+                  ->Composite(Image(Image::Format::RGBA8, w, h),
+                              CompositeContext{.comm = one.At(0), .order = single, .sparse = Sparse::Rle})
+                  .tiles.empty());
 }
 
 TEST(StrategyOracle, aBadOrderIsAUsageError) {
