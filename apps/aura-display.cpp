@@ -8,9 +8,11 @@
 #include <vector>
 
 #include "aura/Config.h"
+#include "core/Allocator.h"
 #include "displayserver/DisplayServer.h"
 
 int main(int argc, char** argv) {
+  aura::KeepFrameBuffersMapped();
   CLI::App cli{"The Aura display server: assembles the ranks' tiles into frames and writes them.", "aura-display"};
   std::string configPath;
   std::string outDir;

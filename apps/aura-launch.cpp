@@ -62,6 +62,9 @@ int main(int argc, char** argv) {
                                       "number of slaves (default: the slots of --host-file, else 1)");
   cli.add_option("--config", options.config,
                  "aura.cfg for every process (default: $AURA_CONFIG, else ./config/aura.cfg, else the built-in)");
+  cli.add_option("--set", options.overrides,
+                 "override a config value in every process (ARS, display, slaves, master): Tag.attribute=value "
+                 "(repeatable), e.g. --set SortLast.mode=pipeline --set Display.width=512");
   cli.add_flag("--display", options.display, "also start the display server aura-display");
   cli.add_option("--ars-port", options.arsPort, "port of the ARS (default 0: a free port)")
       ->check(CLI::Range(0, 65535));

@@ -14,7 +14,9 @@
 #include "aura/Scene.h"
 #include "aura/Viewport.h"
 #include "aura/sdk/Frame.h"
+#include "core/Allocator.h"
 #include "core/ClusterSession.h"
+#include "core/PerformanceMonitor.h"
 #include "core/RenderContext.h"
 #include "core/gl/GL.h"
 
@@ -39,6 +41,7 @@ void writeOrder(const std::string& dir, std::uint64_t frame, const aura::Cluster
 }  // namespace
 
 int main(int argc, char** argv) {
+  aura::KeepFrameBuffersMapped();
   CLI::App cli{"Aura render node: registers with the ARS and renders its replica of the master's scene.",
                "aura-slave"};
   std::string configPath;
@@ -74,17 +77,27 @@ int main(int argc, char** argv) {
     aura::Environment env(std::move(config), "slave", session.get());
     aura::Scene replica;
     std::uint64_t frames = 0;
+    aura::PerformanceMonitor& performance = env.Performance();
     for (;;) {
+      performance.BeginFrame();
       aura::Frame frame(replica, env, env.Target());
       env.GetViewport().Run(frame);
       if (frame.endSession) break;
-      // GL queues the work: the frame is done when its pixels are.
-      env.Context().gl().Finish();
+      {
+        // GL queues the work: the frame is done when its pixels are.
+        const aura::PerfScope scope(&performance, "gl_finish");
+        env.Context().gl().Finish();
+      }
       if (!dumpDir.empty() && rank == 0 && !session->Visibility().empty()) writeOrder(dumpDir, frame.number, *session);
-      session->FinishFrame(frame.number);
+      {
+        const aura::PerfScope scope(&performance, "finish_frame");  // waits for the children's FrameDone
+        session->FinishFrame(frame.number);
+      }
+      performance.EndFrame(frame.number);
       ++frames;
     }
     env.GetViewport().Finish();
+    performance.Flush();
     if (rank == 0) std::cerr << "aura-slave: rank 0: session over after " << frames << " frames\n";
   } catch (const std::exception& e) {
     const std::string who = session ? "slave " + std::to_string(session->Rank()) : std::string("slave");

@@ -1,6 +1,7 @@
 // aura-volume: the master application. Loads a volume and a transfer
-// function, builds the scene graph and renders a camera orbit, locally
-// (Server mode="local") or through the cluster (mode="remote").
+// function and/or builds opaque boxes (--boxes, a mesh scene for stencil
+// mode), and renders a camera orbit, locally (Server mode="local") or
+// through the cluster (mode="remote").
 #include <CLI/CLI.hpp>
 
 #include <cmath>
@@ -24,8 +25,13 @@ class VolumeApp : public aura::Application {
  public:
   void Options(CLI::App& cli) override {
     cli.description("Renders a volume (CT, MRI) by 3D-texture slicing: a camera orbit to PNG frames, or a window.");
-    cli.add_option("--volume", volumePath_, "volume file: .mhd/.mha, .nrrd/.nhdr, .nii/.nii.gz, or .raw with --raw-*")
-        ->required();
+    cli.add_option("--volume", volumePath_,
+                   "volume file: .mhd/.mha, .nrrd/.nhdr, .nii/.nii.gz, or .raw with --raw-* (needed unless --boxes)");
+    cli.add_option("--boxes", boxes_, "N opaque boxes in a grid, each its own colour, overlapping in depth (meshes)")
+        ->check(CLI::Range(1u, 4096u));
+    cli.callback([this] {
+      if (volumePath_.empty() && boxes_ == 0) throw CLI::RequiredError("--volume");
+    });
     cli.add_option("--tf", tf_, "transfer function: a preset (ct-bone, ct-skin, mri-brain, grayscale) or a file")
         ->capture_default_str();
     cli.add_option("--window", window_, "window center and width in data units, e.g. 300 1500")->expected(2);
@@ -37,9 +43,18 @@ class VolumeApp : public aura::Application {
     cli.add_option("--elevation", elevation_, "camera elevation above the orbit plane, degrees")->capture_default_str();
     cli.add_option("--distance", distance_, "camera distance from the volume centre (volume radius 1)")
         ->capture_default_str();
+    cli.add_option("--eye", eyes_,
+                   "X Y Z: a camera position (volume radius 1) looking at the centre; repeatable: frame i uses the "
+                   "(i mod count)-th, instead of the orbit")
+        ->expected(3)
+        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   }
 
   void Build(aura::Scene& scene) override {
+    addBoxes(scene);
+    scene.GetCamera()->SetPerspective(0.6f, 0.1f, 20.0f);
+    placeCamera();
+    if (volumePath_.empty()) return;
     if (!rawSize_.empty()) {
       options_.raw = true;
       options_.rawSize = {rawSize_[0], rawSize_[1], rawSize_[2]};
@@ -59,8 +74,6 @@ class VolumeApp : public aura::Application {
     volume->GetAppearance()->SetTransferFunction(
         std::make_shared<aura::TransferFunction>(aura::TransferFunctionFromSpec(tf_)));
     scene.AddGraph(volume);
-    scene.GetCamera()->SetPerspective(0.6f, 0.1f, 20.0f);
-    placeCamera();
   }
 
   void Step(double dt) override {
@@ -99,8 +112,53 @@ class VolumeApp : public aura::Application {
   }
 
  private:
+  // boxes_ boxes in the cells of a k x k x k grid over [-0.9, 0.9]^3 (x
+  // fastest), 70% of a cell wide, so that from an oblique view they hide
+  // each other without ever touching (no two surfaces share a depth). Hues
+  // go round the colour wheel.
+  void addBoxes(aura::Scene& scene) const {
+    if (boxes_ == 0) return;
+    const unsigned k = unsigned(std::ceil(std::cbrt(double(boxes_)) - 1e-9));
+    const float cell = 1.8f / float(k);
+    for (unsigned i = 0; i < boxes_; ++i) {
+      const glm::vec3 index(float(i % k), float(i / k % k), float(i / (k * k)));
+      const glm::vec3 centre = glm::vec3(-0.9f) + (index + 0.5f) * cell;
+      const glm::vec3 half(0.35f * cell);
+      auto box = std::make_shared<aura::Geometry>("box " + std::to_string(i));
+      box->AddShape(std::make_shared<aura::Mesh>(aura::Mesh::MakeBox(aura::Box(centre - half, centre + half))));
+      aura::Material material;
+      material.diffuse = hue(float(i) / float(boxes_));
+      box->SetAppearance(std::make_shared<aura::Appearance>());
+      box->GetAppearance()->SetBlending(aura::Appearance::Blending::None);
+      box->GetAppearance()->SetMaterial(material);
+      scene.AddGraph(box);
+    }
+  }
+
+  // A saturated colour of hue h in [0, 1) (HSV with s = 0.7, v = 0.9).
+  static aura::Color hue(float h) {
+    const float v = 0.9f, s = 0.7f, sector = h * 6.0f, f = sector - std::floor(sector);
+    const float p = v * (1 - s), q = v * (1 - s * f), t = v * (1 - s * (1 - f));
+    switch (int(sector) % 6) {
+      case 0: return {v, t, p, 1.0f};
+      case 1: return {q, v, p, 1.0f};
+      case 2: return {p, v, t, 1.0f};
+      case 3: return {p, q, v, 1.0f};
+      case 4: return {t, p, v, 1.0f};
+      default: return {v, p, q, 1.0f};
+    }
+  }
+
   // Orbit around the volume's z axis (the patient's long axis for CT and MRI).
   void placeCamera() {
+    if (!eyes_.empty()) {
+      const std::size_t i = 3 * ((frame_ == 0 ? 0 : frame_ - 1) % (eyes_.size() / 3));
+      const glm::vec3 eye(eyes_[i], eyes_[i + 1], eyes_[i + 2]);
+      // z up, unless the eye lies on the z axis.
+      const bool onAxis = std::abs(eye.x) < 1e-6f && std::abs(eye.y) < 1e-6f;
+      GetScene().GetCamera()->LookAt(eye, glm::vec3(0.0f), onAxis ? glm::vec3(0, 1, 0) : glm::vec3(0, 0, 1));
+      return;
+    }
     const float el = elevation_ * kPi / 180.0f;
     const glm::vec3 eye = distance_ * glm::vec3(std::cos(el) * std::sin(azimuth_),
                                                 -std::cos(el) * std::cos(azimuth_), std::sin(el));
@@ -111,6 +169,8 @@ class VolumeApp : public aura::Application {
   std::string tf_ = "ct-bone";
   std::vector<float> window_;
   std::vector<unsigned> rawSize_;
+  std::vector<float> eyes_;  // x y z triples
+  unsigned boxes_ = 0;
   aura::VolumeOptions options_;
   float azimuth_ = 0.0f;
   float elevation_ = 15.0f;

@@ -54,6 +54,7 @@ struct Config {
     bool premultiplied = true;
     std::string order = "bsp";            // bsp | centroid
     std::string compose = "cpu";          // cpu | gl
+    std::string sparse = "off";           // off | rect | rle: how ranks send mostly transparent images
   } sortLast;
   std::vector<ViewportConfig> viewports;  // at most one per type
   std::vector<std::string> plugins;       // shared libraries, resolved against the config's folder

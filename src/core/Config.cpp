@@ -232,6 +232,7 @@ const std::vector<AttributeRule>& attributeRules() {
       {"SortLast", "premultiplied", onOff(&C::sortLast, &C::SortLast::premultiplied)},
       {"SortLast", "order", choice(&C::sortLast, &C::SortLast::order, {"bsp", "centroid"})},
       {"SortLast", "compose", choice(&C::sortLast, &C::SortLast::compose, {"cpu", "gl"})},
+      {"SortLast", "sparse", choice(&C::sortLast, &C::SortLast::sparse, {"off", "rect", "rle"})},
 
       {"Performance", "enabled", onOff(&C::performance, &C::Performance::enabled)},
       {"Performance", "interval",

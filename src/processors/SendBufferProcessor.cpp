@@ -1,6 +1,5 @@
 #include "processors/SendBufferProcessor.h"
 
-#include <algorithm>
 #include <chrono>
 
 #include "aura/Environment.h"
@@ -8,6 +7,8 @@
 #include "aura/sdk/Frame.h"
 #include "aura/sdk/RenderTarget.h"
 #include "core/ClusterSession.h"
+#include "core/PerformanceMonitor.h"
+#include "core/compositing/GlCompositor.h"
 #include "core/net/Connection.h"
 #include "displayserver/FrameAssembly.h"
 
@@ -21,9 +22,15 @@ void SendBufferProcessor::doConfigure(ProcessorParams& params, Environment& envi
   if (!session_) params.Fail("name", "send_buffer", "a slave chain: send_buffer runs only in aura-slave");
   const Config& config = environment.GetConfig();
   const std::string file = config.file.empty() ? "aura.cfg" : config.file;
-  if (config.sortLast.mode != "normal")
+  info_ = FindStrategy(config.sortLast.mode);
+  if (!info_)
     throw ConfigError(file, 0, "SortLast.mode", config.sortLast.mode,
-                      "normal (the only mode send_buffer composites with so far; see docs/processors/send_buffer.md)");
+                      "one of the strategies send_buffer composites with: " + StrategyNames());
+  strategy_ = info_->create();
+  // compose="gl": blends in this slave's own context, where opengl rendered.
+  compositor_ = CreateCompositor(config, &environment.Context());
+  treeOrder_ = config.sortLast.order == "bsp";
+  sparse_ = ParseSparse(config.sortLast.sparse);  // the config parser has checked the name
   if (config.server.display.empty())
     throw ConfigError(file, 0, "Server.display", "",
                       "the host:port of aura-display, which send_buffer sends pixels to (aura-launch --display sets it)");
@@ -34,20 +41,44 @@ void SendBufferProcessor::doConfigure(ProcessorParams& params, Environment& envi
   self.name = "slave " + std::to_string(session_->Rank());
   display_ = net::Connection::Connect(ep.host, ep.port, self, std::chrono::milliseconds(config.server.timeoutMs),
                                       config.server.maxMessageBytes);
+  // <Performance>: "compose" for the blending, and the display link's bytes.
+  PerformanceMonitor* performance = environment.Performance().Enabled() ? &environment.Performance() : nullptr;
+  compositor_->SetMonitor(performance);
+  display_->SetMonitor(performance);
 }
 
 void SendBufferProcessor::doProcess(Frame& frame) {
-  if (!frame.image) frame.image = frame.target.ReadColor();
-  const auto& order = session_->Visibility();
-  const auto at = std::find(order.begin(), order.end(), session_->Rank());
-  AURA_ASSERT(at != order.end(), "aura::SendBufferProcessor: no visibility order (put sort_last before opengl)");
+  if (!frame.image) {
+    const PerfScope scope(&frame.environment.Performance(), "readback");
+    frame.image = frame.target.ReadColor();
+  }
+  Image image = std::move(*frame.image);
+  frame.image.reset();
+  const std::vector<int> order(session_->Visibility().begin(), session_->Visibility().end());
+  AURA_ASSERT(order.size() == session_->WorldSize(),
+              "aura::SendBufferProcessor: no visibility order (put sort_last before opengl)");
   DisplayPiece piece;
   piece.rank = session_->Rank();
   piece.worldSize = session_->WorldSize();
-  piece.width = frame.image->Width();
-  piece.height = frame.image->Height();
-  piece.format = frame.image->GetFormat();
-  piece.tiles.push_back(Tile{Region{0, 0, piece.width, piece.height}, *frame.image, int(at - order.begin())});
+  piece.width = image.Width();
+  piece.height = image.Height();
+  piece.format = image.GetFormat();
+
+  Communicator& peers = session_->Peers();
+  peers.SetFrame(frame.number);
+  SwapPlan plan;
+  if (info_->usesSwapPlan) plan = treeOrder_ ? SwapPlanFromTree(order) : SwapPlanFromOrder(order);
+  CompositeContext ctx{.comm = peers, .order = order};
+  ctx.swapPlan = info_->usesSwapPlan ? &plan : nullptr;
+  ctx.compositor = compositor_.get();
+  ctx.sparse = sparse_;
+  std::vector<float> depth;
+  if (info_->needsDepth) {
+    const PerfScope scope(&frame.environment.Performance(), "readback");
+    depth = frame.target.ReadDepth();
+  }
+  ctx.depth = depth;
+  piece.tiles = strategy_->Composite(std::move(image), ctx).tiles;
   display_->Send(PackDisplayTiles(piece, frame.number));
 }
 

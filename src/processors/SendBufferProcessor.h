@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "aura/sdk/Processor.h"
+#include "core/compositing/CompositingStrategy.h"
 
 namespace aura {
 
@@ -13,11 +14,16 @@ namespace net {
 class Connection;
 }
 
-// Reads the render target back (glReadPixels: RGBA8 or float) and, in
-// `normal` mode (thesis 4.3.1), sends the whole buffer with this rank's
-// position in the visibility order to the display server (Server display),
-// which composites all ranks back to front. One DisplayTiles message per
-// rank and frame. docs/processors/send_buffer.md.
+// Reads the render target back (glReadPixels: RGBA8 or float) and runs the
+// compositing strategy named by <SortLast mode> with the other ranks over
+// the session's peer links, in this frame's visibility order (sort_last's).
+// What the strategy leaves on this rank (tiles of the final image, or the
+// whole buffer as a layer in normal mode) goes to the display server
+// (Server display) as one DisplayTiles message per rank and frame, also when
+// it is empty (binary swap's folded ranks), so the display knows the rank is
+// alive. A mode that needs depth (stencil) also reads the depth buffer back
+// for the strategy; <SortLast compose="gl"> blends with a GlCompositor in
+// this slave's own context. docs/processors/send_buffer.md.
 class SendBufferProcessor : public Processor {
  public:
   SendBufferProcessor();
@@ -29,6 +35,11 @@ class SendBufferProcessor : public Processor {
   void doFinish() override;
 
   ClusterSession* session_ = nullptr;
+  const StrategyInfo* info_ = nullptr;
+  std::unique_ptr<CompositingStrategy> strategy_;
+  std::unique_ptr<Compositor> compositor_;
+  Sparse sparse_ = Sparse::Off;
+  bool treeOrder_ = true;  // the order is the k-d tree's (bsp): binary swap pairs by the tree
   std::unique_ptr<net::Connection> display_;
 };
 

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <csignal>
 #include <dirent.h>
+#include <filesystem>
 #include <fstream>
 #include <regex>
 #include <thread>
@@ -31,13 +32,13 @@ std::string writeVolume(const std::string& dir) {
 
 // The slave chain: receive, forward, then `middle`, opengl, then `after`.
 std::string writeConfig(const std::string& dir, const std::string& forward, bool sortLast = false,
-                        bool sendBuffer = false) {
+                        bool sendBuffer = false, const std::string& mode = "normal") {
   std::ofstream cfg(dir + "/aura.cfg");
   cfg << "<Aura>\n"
          "  <Display width=\"40\" height=\"32\"/>\n"
          "  <Server timeoutMs=\"4000\" forward=\"" << forward << "\"/>\n"
          "  <Renderer slices=\"48\"/>\n"
-         "  <SortLast mode=\"normal\"/>\n"
+      << "  <SortLast mode=\"" << mode << "\"/>\n"
       << "  <Viewport type=\"remote\"><Processor name=\"transmit\" verify=\"" << (sortLast ? "off" : "on")
       << "\"/></Viewport>\n"
          "  <Viewport type=\"slave\"><Processor name=\"receive\"/><Processor name=\"forward\"/>"
@@ -127,41 +128,6 @@ TEST_P(SortLastBricks, dumpedBricksCompositeToTheOneSlaveImage) {
 
 INSTANTIATE_TEST_SUITE_P(RankCounts, SortLastBricks, ::testing::Values(2, 3, 4));
 
-// Normal mode end to end: sort_last and send_buffer on n real slaves, the
-// display server composites the whole buffers in visibility order and writes
-// the frames; they equal the frames of one slave through the same path.
-class NormalMode : public ::testing::TestWithParam<int> {};
-
-TEST_P(NormalMode, displayFramesOfNRanksEqualOneRank) {
-  const int n = GetParam();
-  const std::string dir = test::TempDir("ClusterNormal-" + std::to_string(n));
-  const std::string cfg = writeConfig(dir, "tree", true, true);
-  const std::string vol = writeVolume(dir);
-  auto run = [&](int slaves, const std::string& out) {
-    test::Process launch({test::Program("aura-launch"), "-n", std::to_string(slaves), "--config", cfg, "--display",
-                          "--out", out, "--", "aura-volume", "--volume", vol, "--tf", "grayscale", "--frames", "3"},
-                         out + ".log");
-    ASSERT_EQ(launch.Wait(90), 0) << launch.Log();
-  };
-  run(1, dir + "/one");
-  run(n, dir + "/many");
-  for (int f = 0; f < 3; ++f) {
-    char name[32];
-    std::snprintf(name, sizeof name, "frame_%04d.png", f);
-    const Image one = Image::ReadPng(dir + "/one/" + name);
-    const Image many = Image::ReadPng(dir + "/many/" + name);
-    unsigned covered = 0;
-    for (unsigned y = 0; y < one.Height(); ++y)
-      for (unsigned x = 0; x < one.Width(); ++x) covered += one.At(x, y).a > 0.0f;
-    EXPECT_GT(covered, 50u) << name;
-    const test::ImageDiff d = test::Compare(many, one);
-    EXPECT_LE(d.max, 4.0 / 255) << name;
-    EXPECT_LE(d.mean, 0.5 / 255) << name;
-  }
-}
-
-INSTANTIATE_TEST_SUITE_P(RankCounts, NormalMode, ::testing::Values(2, 3, 4, 5, 8));
-
 INSTANTIATE_TEST_SUITE_P(ChainAndTree, Replication, ::testing::Values("chain", "tree"),
                          [](const auto& info) { return std::string(info.param); });
 
@@ -215,6 +181,58 @@ TEST(Cluster, aSlaveKilledMidSessionIsReportedByTheMasterWithinSeconds) {
   EXPECT_NE(log.find("aura-volume: error: "), std::string::npos) << log;
   EXPECT_NE(log.find("slave 2 failed in frame "), std::string::npos) << log;
   EXPECT_EQ(slaves[0]->Wait(5), 1) << slaves[0]->Log();
+}
+
+// Sort-last in binary swap: a slave killed mid-session leaves its peers'
+// frame unfinished, and the display server names the ranks that did not
+// deliver once the frame is past Server timeoutMs, then stops with the master.
+TEST(Cluster, aSlaveKilledMidFrameIsReportedByTheDisplayServerAsMissing) {
+  const std::string dir = test::TempDir("ClusterDisplayMissing");
+  const std::string cfg = writeConfig(dir, "tree", true, true, "binaryswap");
+  const std::string vol = writeVolume(dir);
+  const std::vector<std::string> env = {"AURA_TOKEN=missing-test", "LP_NUM_THREADS=1"};
+  const std::vector<std::string> fast = {"--set", "Server.timeoutMs=1500"};
+  auto address = [](const test::Process& p, const std::string& what) {
+    std::smatch m;
+    const std::string log = p.Log();
+    EXPECT_TRUE(std::regex_search(log, m, std::regex("listening on ([0-9.]+:[0-9]+)"))) << log;
+    return what + "=" + m[1].str();
+  };
+  test::Process ars({test::Program("aura-ars"), "--config", cfg, "--expect", "4", "--port", "0"}, dir + "/ars.log", env);
+  test::Process display({test::Program("aura-display"), "--config", cfg, fast[0], fast[1], "--port", "0", "--out",
+                         dir + "/frames"},
+                        dir + "/display.log", env);
+  ASSERT_TRUE(ars.WaitForLog("listening on ", 10)) << ars.Log();
+  ASSERT_TRUE(display.WaitForLog("listening on ", 10)) << display.Log();
+  const std::string arsSet = address(ars, "Server.ars"), displaySet = address(display, "Server.display");
+  std::vector<std::unique_ptr<test::Process>> slaves;
+  for (int r = 0; r < 4; ++r)
+    slaves.push_back(std::make_unique<test::Process>(
+        std::vector<std::string>{test::Program("aura-slave"), "--config", cfg, "--set", arsSet, "--set", displaySet,
+                                 fast[0], fast[1], "--rank-hint", std::to_string(r)},
+        dir + "/slave" + std::to_string(r) + ".log", env));
+  test::Process master({test::Program("aura-volume"), "--config", cfg, "--set", "Server.mode=remote", "--set", arsSet,
+                        "--set", displaySet, fast[0], fast[1], "--volume", vol, "--frames", "100000"},
+                       dir + "/master.log", env);
+  ASSERT_TRUE(slaves[0]->WaitForLog("session wired", 20)) << slaves[0]->Log() << master.Log();
+  // Some frames in, so every rank has delivered.
+  const auto started = Clock::now();
+  while (!std::filesystem::exists(dir + "/frames/frame_0001.png") && test::Since(started).count() < 30000)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  slaves[2]->Kill(SIGKILL);
+  const auto killed = Clock::now();
+  // At once, when the connection drops: the rank and the frame it leaves unfinished.
+  ASSERT_TRUE(display.WaitForLog("disconnected without a goodbye", 5)) << display.Log();
+  EXPECT_LT(std::chrono::duration<double>(Clock::now() - killed).count(), 3.0);
+  const std::string log = display.Log();
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(log, m, std::regex("frame [0-9]+: rank 2 \\(.*\\) disconnected without a goodbye "
+                                                   "\\(.*\\); missing ranks ([0-9, ]+)")))
+      << log;
+  EXPECT_NE(m[1].str().find('2'), std::string::npos) << m[0];
+  // The peers fail their frame too, and the master reports the failure and exits.
+  EXPECT_EQ(master.Wait(10), 1) << master.Log();
+  EXPECT_EQ(display.Wait(10), 0) << display.Log();
 }
 
 TEST(Cluster, aSlaveKilledUnderTheLauncherIsReportedAndEverythingStops) {

@@ -70,7 +70,7 @@ void expectSameSettings(const Config& a, const Config& b) {
 
 TEST(ConfigTest, sortLastExampleHasTheSortLastSlaveChain) {
   const Config c = LoadConfig(std::string(AURA_SOURCE_DIR) + "/config/sortlast.cfg");
-  EXPECT_EQ(c.sortLast.mode, "normal");
+  EXPECT_EQ(c.sortLast.mode, "binaryswap");
   const ViewportConfig* slave = c.FindViewport("slave");
   ASSERT_NE(slave, nullptr);
   std::vector<std::string> names;

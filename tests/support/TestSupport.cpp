@@ -42,13 +42,21 @@ ImageDiff Compare(const Image& a, const Image& b) {
       const Color ca = a.At(x, y), cb = b.At(x, y);
       for (int c = 0; c < 4; ++c) {
         const double diff = std::abs(double(ca[c]) - double(cb[c]));
-        d.max = std::max(d.max, diff);
+        if (diff > d.max) {
+          d.max = diff;
+          d.x = x;
+          d.y = y;
+        }
         sum += diff;
       }
     }
   const double n = 4.0 * a.Width() * a.Height();
   d.mean = n > 0 ? sum / n : 0.0;
   return d;
+}
+
+std::string ImageDiff::Where() const {
+  return "largest at (" + std::to_string(x) + ", " + std::to_string(y) + ")";
 }
 
 std::string TempDir(const std::string& name) {

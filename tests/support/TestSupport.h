@@ -23,6 +23,8 @@ std::string DataFile(const std::string& name);
 struct ImageDiff {
   double max = 0.0;   // largest channel difference, in [0, 1]
   double mean = 0.0;  // mean channel difference
+  unsigned x = 0, y = 0;  // where the largest is (the first such pixel)
+  std::string Where() const;  // "largest at (x, y)"
 };
 ImageDiff Compare(const Image& a, const Image& b);  // sizes must match
 

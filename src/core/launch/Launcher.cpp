@@ -151,10 +151,16 @@ std::vector<ProcessSpec> BuildPlan(const LaunchOptions& o, const ArsEndpoint& ar
   const std::string remoteArs = "Server.ars=" + o.arsHost + ":" + ars.port;
   const std::pair<std::string, std::string> token{"AURA_TOKEN", o.token};
   std::vector<ProcessSpec> plan;
+  auto withOverrides = [&o](std::vector<std::string> argv) {
+    std::vector<std::string> sets;
+    for (const std::string& set : o.overrides) sets.insert(sets.end(), {"--set", set});
+    argv.insert(argv.begin() + 3, sets.begin(), sets.end());  // in the given order: a later one wins
+    return argv;
+  };
 
   ProcessSpec arsSpec{"ars",
-                      {"aura-ars", "--config", o.config, "--expect", std::to_string(n), "--port",
-                       std::to_string(o.arsPort)},
+                      withOverrides({"aura-ars", "--config", o.config, "--expect", std::to_string(n), "--port",
+                                     std::to_string(o.arsPort)}),
                       {token},
                       ""};
   // Remote slaves must reach the ARS, so it listens on every interface.
@@ -166,7 +172,7 @@ std::vector<ProcessSpec> BuildPlan(const LaunchOptions& o, const ArsEndpoint& ar
   const std::string remoteDisplay = "Server.display=" + o.arsHost + ":" + display.port;
   if (o.display) {
     ProcessSpec d{"display",
-                  {"aura-display", "--config", o.config, "--port", "0", "--expect", std::to_string(n)},
+                  withOverrides({"aura-display", "--config", o.config, "--port", "0", "--expect", std::to_string(n)}),
                   {token},
                   ""};
     if (!o.hosts.empty()) d.argv.insert(d.argv.end(), {"--set", "Server.bind=0.0.0.0"});
@@ -192,8 +198,8 @@ std::vector<ProcessSpec> BuildPlan(const LaunchOptions& o, const ArsEndpoint& ar
   for (unsigned i = 0; i < n; ++i) {
     const bool remote = !slaveHost[i].empty();
     ProcessSpec s{"slave " + std::to_string(i),
-                  {remote ? remoteSlave : "aura-slave", "--config", remote ? remoteConfig : o.config, "--set",
-                   remote ? remoteArs : localArs, "--rank-hint", std::to_string(i)},
+                  withOverrides({remote ? remoteSlave : "aura-slave", "--config", remote ? remoteConfig : o.config,
+                                 "--set", remote ? remoteArs : localArs, "--rank-hint", std::to_string(i)}),
                   {token},
                   slaveHost[i]};
     if (o.display) s.argv.insert(s.argv.end(), {"--set", remote ? remoteDisplay : localDisplay});
@@ -210,7 +216,8 @@ std::vector<ProcessSpec> BuildPlan(const LaunchOptions& o, const ArsEndpoint& ar
     plan.push_back(s);
   }
 
-  ProcessSpec master{"master", {o.master[0], "--config", o.config, "--set", "Server.mode=remote", "--set", localArs},
+  ProcessSpec master{"master",
+                     withOverrides({o.master[0], "--config", o.config, "--set", "Server.mode=remote", "--set", localArs}),
                      {token}, "", true};
   if (o.display) master.argv.insert(master.argv.end(), {"--set", localDisplay});
   master.argv.insert(master.argv.end(), o.master.begin() + 1, o.master.end());

@@ -42,6 +42,7 @@ std::vector<HostSlots> ParseHosts(const std::string& text, const std::string& fi
 struct LaunchOptions {
   int slaves = 1;                         // -n
   std::string config;                     // --config, given to every process
+  std::vector<std::string> overrides;     // --set Tag.attr=value, given to every process after --config
   bool display = false;                   // also start aura-display
   unsigned arsPort = 0;                   // 0: the ARS picks a free port
   std::vector<HostSlots> hosts;           // empty: every slave on this machine

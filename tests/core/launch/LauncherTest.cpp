@@ -103,6 +103,22 @@ TEST(LaunchPlan, displayComesSecondAndSlavesAndMasterGetItsAddress) {
   EXPECT_EQ(plan[4].label, "master");
 }
 
+TEST(LaunchPlan, overridesGoToEveryProcessRightAfterItsConfig) {
+  LaunchOptions o = fourLocalSlaves();
+  o.slaves = 2;
+  o.display = true;
+  o.overrides = {"SortLast.mode=pipeline", "Display.width=512"};
+  const auto plan = BuildPlan(o, {"10.0.0.5", "7700"}, {"10.0.0.5", "7801"});
+  ASSERT_EQ(plan.size(), 5u);
+  for (const ProcessSpec& p : plan) {
+    ASSERT_GE(p.argv.size(), 7u) << p.label;
+    EXPECT_EQ(p.argv[1], "--config") << p.label;
+    EXPECT_EQ(std::vector<std::string>(p.argv.begin() + 3, p.argv.begin() + 7),
+              (std::vector<std::string>{"--set", "SortLast.mode=pipeline", "--set", "Display.width=512"}))
+        << p.label;
+  }
+}
+
 TEST(LaunchPlan, badSlaveCountAndMissingMasterAreErrors) {
   LaunchOptions o = fourLocalSlaves();
   o.slaves = 0;
