@@ -81,6 +81,11 @@ void Image::WritePng(const std::string& path) const {
     throw FileError(path + ": libpng failed while writing");
   }
   png_init_io(png, f.get());
+  // Frames are written on the display's critical path: the fastest zlib
+  // level with the cheap Sub filter (the suite measured the default level
+  // at 60% of the display's frame on 2 cores); files are a little larger.
+  png_set_compression_level(png, 1);
+  png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_SUB);
   png_set_IHDR(png, info, width_, height_, wide ? 16 : 8, PNG_COLOR_TYPE_RGBA, PNG_INTERLACE_NONE,
                PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
   png_set_rows(png, info, pointers.data());
