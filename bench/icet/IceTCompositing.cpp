@@ -38,6 +38,7 @@
 
 #include "aura/Error.h"
 #include "aura/Image.h"
+#include "core/Allocator.h"
 #include "core/compositing/CompositingStrategy.h"
 #include "displayserver/FrameAssembly.h"
 
@@ -366,6 +367,7 @@ int run(const Options& o) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  aura::KeepFrameBuffersMapped();  // as aura-slave and aura-display do
   MPI_Init(&argc, &argv);
   CLI::App cli{"Composites one partial image per MPI rank with IceT and with Aura's strategies; times both.",
                "aura-bench-icet"};
