@@ -15,27 +15,16 @@
 #include "core/net/Connection.h"
 #include "displayserver/FrameAssembly.h"
 #include "support/TestSupport.h"
+#include "support/CompositingSupport.h"
 
 namespace aura {
 namespace {
 
 using Ms = std::chrono::milliseconds;
-using Rgba = std::array<std::uint8_t, 4>;
+using test::Rgba;
 
 constexpr unsigned kW = 16, kH = 12;
 constexpr unsigned kTimeoutMs = 500;
-
-Image solid(unsigned w, unsigned h, Rgba c) {
-  Image image(Image::Format::RGBA8, w, h);
-  for (std::size_t i = 0; i < image.ByteSize(); i += 4) std::memcpy(image.Data() + i, c.data(), 4);
-  return image;
-}
-
-Rgba pixel(const Image& image, unsigned x, unsigned y) {
-  Rgba c;
-  std::memcpy(c.data(), image.Data() + (std::size_t(y) * image.Width() + x) * 4, 4);
-  return c;
-}
 
 // Rank k's colour in frame f.
 Rgba colour(unsigned rank, std::uint64_t frame) {
@@ -94,7 +83,7 @@ void sendStrips(std::vector<std::unique_ptr<net::Connection>>& ranks, std::uint6
   for (std::uint32_t k = n; k-- > 0;) {  // the last rank first: the order must not matter
     const Region strip = StripRegion(k, n, kW, kH);
     const DisplayPiece piece{k, n, kW, kH, Image::Format::RGBA8,
-                             {Tile{strip, solid(strip.w, strip.h, colour(k, frame)), Tile::kFinalLayer}}};
+                             {Tile{strip, test::Solid(strip.w, strip.h, colour(k, frame)), Tile::kFinalLayer}}};
     ranks[k]->Send(PackDisplayTiles(piece, frame));
   }
 }
@@ -123,8 +112,8 @@ TEST_P(DisplayServerTiles, stripsOfEveryRankArePresentedAndAcknowledged) {
     for (unsigned k = 0; k < n; ++k) {
       const Region strip = StripRegion(k, n, kW, kH);
       if (strip.Empty()) continue;
-      EXPECT_EQ(pixel(image, 0, strip.y), colour(k, frame)) << "frame " << frame << " rank " << k;
-      EXPECT_EQ(pixel(image, kW - 1, strip.y + strip.h - 1), colour(k, frame)) << "frame " << frame << " rank " << k;
+      EXPECT_EQ(test::PixelAt(image, 0, strip.y), colour(k, frame)) << "frame " << frame << " rank " << k;
+      EXPECT_EQ(test::PixelAt(image, kW - 1, strip.y + strip.h - 1), colour(k, frame)) << "frame " << frame << " rank " << k;
     }
   }
   display.Process().Kill(SIGTERM);
@@ -144,7 +133,7 @@ TEST(DisplayServer, normalModeLayersAreCompositedBackToFront) {
   const std::array<Rgba, 3> colours{Rgba{0, 0, 128, 128}, Rgba{0, 0, 0, 0}, Rgba{255, 0, 0, 255}};
   for (std::uint64_t frame = 0; frame < 2; ++frame) {
     for (std::uint32_t k = 0; k < 3; ++k) {
-      Image pixels = solid(kW, kH, colours[k]);
+      Image pixels = test::Solid(kW, kH, colours[k]);
       if (k == 1)  // the middle layer: opaque green in its left half only
         for (unsigned y = 0; y < kH; ++y)
           for (unsigned x = 0; x < kW / 2; ++x) std::memcpy(pixels.Data() + (y * kW + x) * 4, Rgba{0, 255, 0, 255}.data(), 4);
@@ -157,11 +146,11 @@ TEST(DisplayServer, normalModeLayersAreCompositedBackToFront) {
   }
   const std::uint8_t behind = MulDiv255(255, 255 - 128);
   const Image first = Image::ReadPng(display.FramePath(0));
-  EXPECT_EQ(pixel(first, 0, 0), (Rgba{0, behind, 128, 255}));  // blue over green over red
-  EXPECT_EQ(pixel(first, kW - 1, 0), (Rgba{behind, 0, 128, 255}));  // blue over red
+  EXPECT_EQ(test::PixelAt(first, 0, 0), (Rgba{0, behind, 128, 255}));  // blue over green over red
+  EXPECT_EQ(test::PixelAt(first, kW - 1, 0), (Rgba{behind, 0, 128, 255}));  // blue over red
   const Image second = Image::ReadPng(display.FramePath(1));
-  EXPECT_EQ(pixel(second, 0, 0), (Rgba{0, 255, 0, 255}));  // opaque green in front of blue
-  EXPECT_EQ(pixel(second, kW - 1, 0), (Rgba{behind, 0, 128, 255}));
+  EXPECT_EQ(test::PixelAt(second, 0, 0), (Rgba{0, 255, 0, 255}));  // opaque green in front of blue
+  EXPECT_EQ(test::PixelAt(second, kW - 1, 0), (Rgba{behind, 0, 128, 255}));
 }
 
 TEST(DisplayServer, missingRankIsReportedAndTheFrameIsNotPresented) {
@@ -172,7 +161,7 @@ TEST(DisplayServer, missingRankIsReportedAndTheFrameIsNotPresented) {
   for (std::uint32_t k = 0; k < 2; ++k) {
     const Region strip = StripRegion(k, 3, kW, kH);
     ranks[k]->Send(PackDisplayTiles(
-        DisplayPiece{k, 3, kW, kH, Image::Format::RGBA8, {Tile{strip, solid(strip.w, strip.h, colour(k, 0)), -1}}}, 0));
+        DisplayPiece{k, 3, kW, kH, Image::Format::RGBA8, {Tile{strip, test::Solid(strip.w, strip.h, colour(k, 0)), -1}}}, 0));
   }
   ASSERT_TRUE(display.Process().WaitForLog("aura-display: frame 0 incomplete after ", 3)) << display.Log();
   const auto waited = std::chrono::duration_cast<Ms>(std::chrono::steady_clock::now() - start).count();

@@ -7,29 +7,20 @@
 #include <cstring>
 
 #include "core/Bytes.h"
+#include "support/CompositingSupport.h"
 
 namespace aura {
 namespace {
 
 using Clock = FrameAssembly::Clock;
 using Ms = std::chrono::milliseconds;
-using Rgba = std::array<std::uint8_t, 4>;
+using test::Rgba;
 
 constexpr unsigned kW = 16, kH = 12;
 
-Image solid(unsigned w, unsigned h, Rgba c) {
-  Image image(Image::Format::RGBA8, w, h);
-  for (std::size_t i = 0; i < image.ByteSize(); i += 4) std::memcpy(image.Data() + i, c.data(), 4);
-  return image;
+Tile tile(Region region, Rgba c, int layer = Tile::kFinalLayer) {
+  return Tile{region, test::Solid(region.w, region.h, c), layer};
 }
-
-Rgba pixel(const Image& image, unsigned x, unsigned y) {
-  Rgba c;
-  std::memcpy(c.data(), image.Data() + (std::size_t(y) * image.Width() + x) * 4, 4);
-  return c;
-}
-
-Tile tile(Region region, Rgba c, int layer = Tile::kFinalLayer) { return Tile{region, solid(region.w, region.h, c), layer}; }
 
 DisplayPiece piece(std::uint32_t rank, std::uint32_t world, std::vector<Tile> tiles = {}) {
   return DisplayPiece{rank, world, kW, kH, Image::Format::RGBA8, std::move(tiles)};
@@ -79,8 +70,8 @@ TEST(FrameAssembly, finishedTilesArePlacedByTheirRegion) {
   // Strips of 12 rows in 3: rows 0-3, 4-7, 8-11.
   for (unsigned y = 0; y < kH; ++y) {
     const auto v = std::uint8_t(10 * (y / 4 + 1));
-    EXPECT_EQ(pixel(r.image, 0, y), (Rgba{v, v, v, 255})) << "row " << y;
-    EXPECT_EQ(pixel(r.image, kW - 1, y), (Rgba{v, v, v, 255})) << "row " << y;
+    EXPECT_EQ(test::PixelAt(r.image, 0, y), (Rgba{v, v, v, 255})) << "row " << y;
+    EXPECT_EQ(test::PixelAt(r.image, kW - 1, y), (Rgba{v, v, v, 255})) << "row " << y;
   }
 }
 
@@ -90,13 +81,13 @@ TEST(FrameAssembly, rankWithoutTilesCountsAsDelivered) {
   EXPECT_EQ(assembly.Add(1, piece(1, 2), Clock::now()).status, FrameAssembly::Status::Pending);
   const auto r = assembly.Add(1, piece(0, 2, {tile(all, {1, 2, 3, 4})}), Clock::now());
   ASSERT_EQ(r.status, FrameAssembly::Status::Complete);
-  EXPECT_EQ(pixel(r.image, 5, 5), (Rgba{1, 2, 3, 4}));
+  EXPECT_EQ(test::PixelAt(r.image, 5, 5), (Rgba{1, 2, 3, 4}));
 }
 
 TEST(FrameAssembly, normalModeLayersCompositeBackToFront) {
   FrameAssembly assembly({});
   const Region all{0, 0, kW, kH};
-  Image middle = solid(kW, kH, {0, 0, 0, 0});  // green on the left half only
+  Image middle = test::Solid(kW, kH, {0, 0, 0, 0});  // green on the left half only
   for (unsigned y = 0; y < kH; ++y)
     for (unsigned x = 0; x < kW / 2; ++x) std::memcpy(middle.Data() + (y * kW + x) * 4, Rgba{0, 255, 0, 255}.data(), 4);
   // The ranks' positions in the visibility order differ from their numbers.
@@ -108,8 +99,8 @@ TEST(FrameAssembly, normalModeLayersCompositeBackToFront) {
   ASSERT_EQ(r.status, FrameAssembly::Status::Complete);
   // Half-transparent blue (layer 2, nearest) over green (left) or red (right).
   const std::uint8_t behind = MulDiv255(255, 255 - 128);
-  EXPECT_EQ(pixel(r.image, 0, 0), (Rgba{0, behind, 128, 255}));
-  EXPECT_EQ(pixel(r.image, kW - 1, kH - 1), (Rgba{behind, 0, 128, 255}));
+  EXPECT_EQ(test::PixelAt(r.image, 0, 0), (Rgba{0, behind, 128, 255}));
+  EXPECT_EQ(test::PixelAt(r.image, kW - 1, kH - 1), (Rgba{behind, 0, 128, 255}));
 }
 
 TEST(FrameAssembly, backgroundIsCompositedBehindOnce) {
@@ -120,8 +111,8 @@ TEST(FrameAssembly, backgroundIsCompositedBehindOnce) {
   assembly.Add(0, piece(0, 2, {tile(left, {100, 0, 0, 255})}), Clock::now());
   const auto r = assembly.Add(0, piece(1, 2, {tile(right, {0, 0, 0, 0})}), Clock::now());
   ASSERT_EQ(r.status, FrameAssembly::Status::Complete);
-  EXPECT_EQ(pixel(r.image, 0, 0), (Rgba{100, 0, 0, 255}));    // opaque: background hidden
-  EXPECT_EQ(pixel(r.image, kW - 1, 0), (Rgba{0, 0, 255, 255}));  // transparent: background shows
+  EXPECT_EQ(test::PixelAt(r.image, 0, 0), (Rgba{100, 0, 0, 255}));    // opaque: background hidden
+  EXPECT_EQ(test::PixelAt(r.image, kW - 1, 0), (Rgba{0, 0, 255, 255}));  // transparent: background shows
 }
 
 TEST(FrameAssembly, rankOutsideTheWorldIsRejected) {
@@ -221,7 +212,7 @@ TEST(FrameAssembly, displayTilesRoundTripThroughTheWire) {
   ASSERT_EQ(q.tiles.size(), 2u);
   EXPECT_EQ(q.tiles[0].region, (Region{1, 2, 3, 4}));
   EXPECT_EQ(q.tiles[0].layer, 1);
-  EXPECT_EQ(pixel(q.tiles[0].pixels, 2, 3), (Rgba{9, 8, 7, 6}));
+  EXPECT_EQ(test::PixelAt(q.tiles[0].pixels, 2, 3), (Rgba{9, 8, 7, 6}));
   EXPECT_TRUE(q.tiles[1].region.Empty());
 }
 
@@ -262,7 +253,7 @@ TEST(FrameAssembly, depthPlanesRoundTripAndTilesWithoutOneKeepTheirFormerBytes) 
   const DisplayPiece q = UnpackDisplayTiles(m);
   ASSERT_EQ(q.tiles.size(), 1u);
   EXPECT_EQ(q.tiles[0].depth, (std::vector<float>{0.5f, 0.5f, 0.5f, 0.25f}));
-  EXPECT_EQ(pixel(q.tiles[0].pixels, 1, 1), (Rgba{1, 2, 3, 4}));
+  EXPECT_EQ(test::PixelAt(q.tiles[0].pixels, 1, 1), (Rgba{1, 2, 3, 4}));
 
   // A tile as written before depth existed: format byte 0, no plane.
   ByteWriter w;
@@ -277,7 +268,7 @@ TEST(FrameAssembly, depthPlanesRoundTripAndTilesWithoutOneKeepTheirFormerBytes) 
   const DisplayPiece o = UnpackDisplayTiles(old);
   ASSERT_EQ(o.tiles.size(), 1u);
   EXPECT_TRUE(o.tiles[0].depth.empty());
-  EXPECT_EQ(pixel(o.tiles[0].pixels, 0, 0), (Rgba{5, 6, 7, 8}));
+  EXPECT_EQ(test::PixelAt(o.tiles[0].pixels, 0, 0), (Rgba{5, 6, 7, 8}));
   EXPECT_EQ(PackDisplayTiles(o, 0).payload, old.payload);
 }
 
@@ -332,8 +323,8 @@ TEST(FrameAssembly, depthFramesResolveByDepthAndTakeOnlyWholeDepthPieces) {
   EXPECT_EQ(rejection(assembly, 1, stripPiece(1, 2)), "frame 1: rank 1 sends no depth, the frame's first piece does");
   const auto done = assembly.Add(1, piece(1, 2, {near}), t);
   ASSERT_EQ(done.status, FrameAssembly::Status::Complete);
-  EXPECT_EQ(pixel(done.image, 0, 0), (Rgba{0, 200, 0, 255}));
-  EXPECT_EQ(pixel(done.image, kW - 1, kH - 1), (Rgba{0, 0, 255, 255}));
+  EXPECT_EQ(test::PixelAt(done.image, 0, 0), (Rgba{0, 200, 0, 255}));
+  EXPECT_EQ(test::PixelAt(done.image, kW - 1, kH - 1), (Rgba{0, 0, 255, 255}));
 
   EXPECT_EQ(assembly.Add(2, stripPiece(0, 2), t).status, FrameAssembly::Status::Pending);
   EXPECT_EQ(rejection(assembly, 2, piece(1, 2, {depthTile({1, 1, 1, 1}, 0.5f)})),

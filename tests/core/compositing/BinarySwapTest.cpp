@@ -13,6 +13,7 @@
 #include "aura/Error.h"
 #include "core/compositing/CompositingStrategy.h"
 #include "core/sortlast/Decomposition.h"
+#include "support/CompositingSupport.h"
 
 namespace aura {
 namespace {
@@ -23,55 +24,17 @@ unsigned largestPowerOfTwo(unsigned n) {
   return p;
 }
 
-// A random back-to-front traversal of SwapPlanFromTree's tree over [lo, hi).
-void treeOrder(int lo, int hi, std::mt19937& rng, std::vector<int>& out) {
-  if (hi - lo == 1) {
-    out.push_back(lo);
-    return;
-  }
-  const int split = lo + (hi - lo) / 2;
-  if (rng() % 2) {
-    treeOrder(lo, split, rng, out);
-    treeOrder(split, hi, rng, out);
-  } else {
-    treeOrder(split, hi, rng, out);
-    treeOrder(lo, split, rng, out);
-  }
-}
-
-std::vector<int> treeOrder(int n, std::mt19937& rng) {
-  std::vector<int> order;
-  treeOrder(0, n, rng, order);
-  return order;
-}
-
-std::vector<int> shuffledOrder(int n, std::mt19937& rng) {
-  std::vector<int> order(static_cast<std::size_t>(n));
-  std::iota(order.begin(), order.end(), 0);
-  std::shuffle(order.begin(), order.end(), rng);
-  return order;
-}
-
 std::vector<int> positions(const std::vector<int>& order) {
   std::vector<int> pos(order.size());
   for (std::size_t q = 0; q < order.size(); ++q) pos[std::size_t(order[q])] = int(q);
   return pos;
 }
 
-std::string usageError(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const UsageError& e) {
-    return e.what();
-  }
-  return "no error";
-}
-
 TEST(BinarySwap, scheduleGivesEveryPixelToExactlyOneRank) {
   std::mt19937 rng(11);
   for (int n = 1; n <= 16; ++n) {
     const unsigned p = largestPowerOfTwo(unsigned(n));
-    const std::vector<int> tree = treeOrder(n, rng), shuffled = shuffledOrder(n, rng);
+    const std::vector<int> tree = test::TreeOrder(n, rng), shuffled = test::ShuffledOrder(n, rng);
     const SwapPlan plans[] = {SwapPlanFromTree(tree), SwapPlanFromOrder(shuffled)};
     for (const SwapPlan& plan : plans)
       for (const auto& [w, h] : {std::pair{1u, 1u}, std::pair{7u, 5u}, std::pair{64u, 48u}, std::pair{3u, 100u}}) {
@@ -131,7 +94,7 @@ TEST(BinarySwap, swapRoundsSendXyBppTimesOneMinusOneOverPExactly) {
     for (const int n : {1, 2, 3, 4, 5, 6, 7, 8, 16}) {
       const auto p = std::uint64_t(largestPowerOfTwo(unsigned(n)));
       const std::uint64_t frameBytes = std::uint64_t(w) * h * BytesPerPixel(format);
-      const std::vector<int> order = treeOrder(n, rng);
+      const std::vector<int> order = test::TreeOrder(n, rng);
       const SwapPlan plan = SwapPlanFromTree(order);
       InProcessGroup group(n);
       const auto results = runBinarySwap(group, format, w, h, order, plan);
@@ -157,7 +120,7 @@ TEST(BinarySwap, foldingPairsAreSiblingsAndAdjacentInTheOrder) {
   std::mt19937 rng(13);
   for (int n = 1; n <= 16; ++n)
     for (int trial = 0; trial < 4; ++trial) {
-      const std::vector<int> tree = treeOrder(n, rng);
+      const std::vector<int> tree = test::TreeOrder(n, rng);
       const std::vector<int> pos = positions(tree);
       const SwapPlan plan = SwapPlanFromTree(tree);
       int extras = 0;
@@ -171,7 +134,7 @@ TEST(BinarySwap, foldingPairsAreSiblingsAndAdjacentInTheOrder) {
       }
       EXPECT_EQ(extras, n - int(largestPowerOfTwo(unsigned(n))));
 
-      const std::vector<int> shuffled = shuffledOrder(n, rng);
+      const std::vector<int> shuffled = test::ShuffledOrder(n, rng);
       const std::vector<int> spos = positions(shuffled);
       const SwapPlan fromOrder = SwapPlanFromOrder(shuffled);
       for (int r = 0; r < n; ++r)
@@ -229,7 +192,7 @@ TEST(BinarySwap, treePartnersAreKdSiblingsWhateverTheOrder) {
       EXPECT_EQ(reference.ranks[std::size_t(r)].rounds[std::size_t(j)].partnerInFront, (r ^ (1 << j)) > r);
     }
   for (int trial = 0; trial < 8; ++trial) {
-    const std::vector<int> order = treeOrder(8, rng);
+    const std::vector<int> order = test::TreeOrder(8, rng);
     const SwapPlan plan = SwapPlanFromTree(order);
     for (int r = 0; r < 8; ++r)
       for (int j = 0; j < 3; ++j) {
@@ -242,11 +205,11 @@ TEST(BinarySwap, treePartnersAreKdSiblingsWhateverTheOrder) {
 
 TEST(BinarySwap, treePlanRejectsAnOrderThatIsNotATraversalOfTheTree) {
   const std::vector<int> order{0, 2, 1, 3};  // splits the sibling pair (0, 1)
-  EXPECT_EQ(usageError([&] { SwapPlanFromTree(order); }),
+  EXPECT_EQ(test::UsageErrorOf([&] { SwapPlanFromTree(order); }),
             "aura::ValidateSwapPlan(): round 0: rank 0 and rank 1 are not adjacent in the order on the sides they "
             "claim");
   // The order-based plan is right for it.
-  EXPECT_EQ(usageError([&] { ValidateSwapPlan(SwapPlanFromOrder(order), order); }), "no error");
+  EXPECT_EQ(test::UsageErrorOf([&] { ValidateSwapPlan(SwapPlanFromOrder(order), order); }), "no error");
 }
 
 TEST(BinarySwap, validationNamesTheFirstBrokenRule) {
@@ -257,33 +220,33 @@ TEST(BinarySwap, validationNamesTheFirstBrokenRule) {
 
   SwapPlan plan = good;
   plan.ranks[1].foldFromInFront = false;
-  EXPECT_EQ(usageError([&] { ValidateSwapPlan(plan, order); }),
+  EXPECT_EQ(test::UsageErrorOf([&] { ValidateSwapPlan(plan, order); }),
             "aura::ValidateSwapPlan(): rank 1 has the fold from rank 2 on the wrong side");
 
-  EXPECT_EQ(usageError([&] { ValidateSwapPlan(good, std::vector<int>{2, 0, 1}); }),
+  EXPECT_EQ(test::UsageErrorOf([&] { ValidateSwapPlan(good, std::vector<int>{2, 0, 1}); }),
             "aura::ValidateSwapPlan(): rank 2 folds into rank 1, which is not next to it in the order");
 
   plan = good;
   plan.ranks[1].rounds[0].keepLow = plan.ranks[0].rounds[0].keepLow;
-  EXPECT_EQ(usageError([&] { ValidateSwapPlan(plan, order); }),
+  EXPECT_EQ(test::UsageErrorOf([&] { ValidateSwapPlan(plan, order); }),
             "aura::ValidateSwapPlan(): round 0: rank 0 and rank 1 keep the same half");
 
   plan = good;
   plan.ranks[1].rounds.clear();
-  EXPECT_EQ(usageError([&] { ValidateSwapPlan(plan, order); }),
+  EXPECT_EQ(test::UsageErrorOf([&] { ValidateSwapPlan(plan, order); }),
             "aura::ValidateSwapPlan(): rank 1 has 0 rounds, rank 0 has 1");
 
   plan = good;
   plan.ranks[2].foldTo = -1;
-  EXPECT_EQ(usageError([&] { ValidateSwapPlan(plan, order); }),
+  EXPECT_EQ(test::UsageErrorOf([&] { ValidateSwapPlan(plan, order); }),
             "aura::ValidateSwapPlan(): rank 1 expects a fold from rank 2, which does not send it");
 
   plan = good;
   plan.ranks[0].rounds[0].partner = 2;
-  EXPECT_EQ(usageError([&] { ValidateSwapPlan(plan, order); }),
+  EXPECT_EQ(test::UsageErrorOf([&] { ValidateSwapPlan(plan, order); }),
             "aura::ValidateSwapPlan(): round 0: rank 0 swaps with rank 2");
 
-  EXPECT_EQ(usageError([&] { ValidateSwapPlan(good, std::vector<int>{0, 1}); }),
+  EXPECT_EQ(test::UsageErrorOf([&] { ValidateSwapPlan(good, std::vector<int>{0, 1}); }),
             "aura::ValidateSwapPlan(): the plan has 3 entries for 2 ranks");
 }
 
@@ -293,7 +256,7 @@ TEST(BinarySwap, strategyRejectsAPlanThatDoesNotFitTheOrder) {
   const SwapPlan plan = SwapPlanFromTree(inOrder);
   InProcessGroup group(4);
   const auto strategy = CreateStrategy("binaryswap");
-  EXPECT_EQ(usageError([&] {
+  EXPECT_EQ(test::UsageErrorOf([&] {
               strategy->Composite(Image(Image::Format::RGBA8, 4, 4), CompositeContext{group.At(0), order, &plan});
             }),
             "aura::ValidateSwapPlan(): round 0: rank 0 and rank 1 are not adjacent in the order on the sides they "

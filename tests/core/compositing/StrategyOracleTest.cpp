@@ -16,6 +16,7 @@
 
 #include "aura/Error.h"
 #include "core/compositing/CompositingStrategy.h"
+#include "support/CompositingSupport.h"
 
 namespace aura {
 namespace {
@@ -55,32 +56,6 @@ Image makeImage(Image::Format format, unsigned w, unsigned h, Content content, s
       image.Set(x, y, Color(a * u(rng), a * u(rng), a * u(rng), a));
     }
   return image;
-}
-
-// A random back-to-front traversal of the balanced tree over ranks [lo, hi)
-// (the tree of SwapPlanFromTree), as a k-d tree's visibility order is.
-void treeOrder(int lo, int hi, std::mt19937& rng, std::vector<int>& out) {
-  if (hi - lo == 1) {
-    out.push_back(lo);
-    return;
-  }
-  const int split = lo + (hi - lo) / 2;
-  const bool leftFirst = rng() % 2;
-  treeOrder(leftFirst ? lo : split, leftFirst ? split : hi, rng, out);
-  treeOrder(leftFirst ? split : lo, leftFirst ? hi : split, rng, out);
-}
-
-std::vector<int> treeOrder(int n, std::mt19937& rng) {
-  std::vector<int> order;
-  treeOrder(0, n, rng, order);
-  return order;
-}
-
-std::vector<int> shuffledOrder(int n, std::mt19937& rng) {
-  std::vector<int> order(static_cast<std::size_t>(n));
-  std::iota(order.begin(), order.end(), 0);
-  std::shuffle(order.begin(), order.end(), rng);
-  return order;
 }
 
 // --- oracles -------------------------------------------------------------------
@@ -240,7 +215,7 @@ TEST(StrategyOracle, everyStrategyMatchesSequentialCompositingInProcess) {
         for (const auto& [w, h] : {std::pair{1u, 1u}, std::pair{7u, 5u}, std::pair{64u, 48u}})
           for (const Content content : {Content::Random, Content::BinaryAlpha, Content::Blob})
             for (const bool tree : {true, false}) {
-              const std::vector<int> order = tree ? treeOrder(n, rng) : shuffledOrder(n, rng);
+              const std::vector<int> order = tree ? test::TreeOrder(n, rng) : test::ShuffledOrder(n, rng);
               // Binary swap: the k-d tree's plan for tree orders, the order's own otherwise.
               SwapPlan plan;
               if (tree) plan = SwapPlanFromTree(order);
@@ -322,7 +297,7 @@ TEST(StrategyOracle, everyStrategyMatchesSequentialCompositingOverTcp) {
     for (const auto format : {Image::Format::RGBA8, Image::Format::RGBA32F})
       for (const auto& [w, h] : {std::pair{7u, 5u}, std::pair{64u, 48u}})
         for (const Content content : {Content::Random, Content::Blob}) {
-          const std::vector<int> order = treeOrder(n, rng);
+          const std::vector<int> order = test::TreeOrder(n, rng);
           const SwapPlan plan = SwapPlanFromTree(order);
           std::vector<Image> images;
           for (int r = 0; r < n; ++r) images.push_back(makeImage(format, w, h, content, rng));

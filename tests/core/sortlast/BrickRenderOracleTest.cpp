@@ -28,6 +28,7 @@
 #include "core/sortlast/BrickCrop.h"
 #include "core/sortlast/VisibilityOrder.h"
 #include "support/TestSupport.h"
+#include "support/CompositingSupport.h"
 
 namespace aura {
 namespace {
@@ -472,27 +473,18 @@ TEST(BrickRenderOracleCrop, replicaGeometryUpdateIsCroppedAgain) {
   EXPECT_EQ(second[0].geometry->GetAppearance()->Textures()[0]->Size(), first[0].view.cropHi - first[0].view.cropLo);
 }
 
-std::string usageError(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const UsageError& e) {
-    return e.what();
-  }
-  return "no error";
-}
-
 TEST(BrickRenderOracleCrop, misuseIsAUsageErrorWithAnExactMessage) {
   const Volume volume;
   auto scene = makeScene(volume, kViews[0]);
-  EXPECT_EQ(usageError([&] { CropSceneToBrick(*scene, 4, 4); }),
+  EXPECT_EQ(test::UsageErrorOf([&] { CropSceneToBrick(*scene, 4, 4); }),
             "aura::CropSceneToBrick(): rank 4 is not below the world size 4");
   auto& geometry = static_cast<Geometry&>(*static_cast<Graph&>(*scene->Children()[0]).Children()[0]);
   CropSceneToBrick(*scene, 1, 4);
-  EXPECT_EQ(usageError([&] { CropSceneToBrick(*scene, 2, 4); }), "aura::CropSceneToBrick(): geometry 'volume' (id " +
+  EXPECT_EQ(test::UsageErrorOf([&] { CropSceneToBrick(*scene, 2, 4); }), "aura::CropSceneToBrick(): geometry 'volume' (id " +
                                                                      std::to_string(geometry.Id()) +
                                                                      ") is cropped for rank 1 of 4, not rank 2 of 4");
   geometry.AddShape(std::make_shared<VolumeCube>(kSlices, kBox));
-  EXPECT_EQ(usageError([&] { CropSceneToBrick(*scene, 1, 4); }),
+  EXPECT_EQ(test::UsageErrorOf([&] { CropSceneToBrick(*scene, 1, 4); }),
             "aura::CropSceneToBrick(): geometry 'volume' (id " + std::to_string(geometry.Id()) +
                 ") has several volume cubes; sort-last crops one per geometry");
   // More ranks than the decomposition can serve.
@@ -502,7 +494,7 @@ TEST(BrickRenderOracleCrop, misuseIsAUsageErrorWithAnExactMessage) {
   g->SetAppearance(std::make_shared<Appearance>());
   g->GetAppearance()->AddTexture(std::make_shared<Texture>(Texture::Format::R8, 2, 1, 1));
   tiny->AddGraph(g);
-  EXPECT_EQ(usageError([&] { CropSceneToBrick(*tiny, 0, 3); }),
+  EXPECT_EQ(test::UsageErrorOf([&] { CropSceneToBrick(*tiny, 0, 3); }),
             "aura::Decompose(): cannot split 2x1x1 voxels into 3 bricks (a 1x1x1 brick would go to 2 ranks)");
 }
 
