@@ -5,9 +5,14 @@ add_executable(aura-ars aura-ars.cpp)
 target_link_libraries(aura-ars PRIVATE aura aura_warnings CLI11::CLI11 Boost::headers)
 target_include_directories(aura-ars PRIVATE ${PROJECT_SOURCE_DIR}/src)
 
+# The launcher's logic (process supervision, ssh host files) is aura-launch's
+# alone, so it is not part of libaura; LauncherTest links it too.
+add_library(aura_launch STATIC launch/Launcher.cpp)
+target_include_directories(aura_launch PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(aura_launch PUBLIC aura PRIVATE aura_warnings)
+
 add_executable(aura-launch aura-launch.cpp)
-target_link_libraries(aura-launch PRIVATE aura aura_warnings CLI11::CLI11)
-target_include_directories(aura-launch PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(aura-launch PRIVATE aura_launch aura aura_warnings CLI11::CLI11)
 
 add_executable(aura-slave aura-slave.cpp)
 target_link_libraries(aura-slave PRIVATE aura aura_warnings CLI11::CLI11 Boost::headers)

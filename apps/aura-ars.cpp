@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "aura/Config.h"
-#include "core/ars/ArsService.h"
+#include "core/cluster/ArsService.h"
 
 int main(int argc, char** argv) {
   CLI::App cli{"The Aura Rendering Service: ranks the slaves of a session and tells the master its access point.",

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "aura/Config.h"
-#include "core/Allocator.h"
+#include "core/base/Allocator.h"
 #include "displayserver/DisplayServer.h"
 
 int main(int argc, char** argv) {

@@ -11,7 +11,7 @@
 #include <string_view>
 
 #include "aura/Config.h"
-#include "core/launch/Launcher.h"
+#include "launch/Launcher.h"
 
 namespace {
 

@@ -14,10 +14,10 @@
 #include "aura/Scene.h"
 #include "aura/Viewport.h"
 #include "aura/sdk/Frame.h"
-#include "core/Allocator.h"
-#include "core/ClusterSession.h"
-#include "core/PerformanceMonitor.h"
-#include "core/RenderContext.h"
+#include "core/base/Allocator.h"
+#include "core/cluster/ClusterSession.h"
+#include "core/perf/PerformanceMonitor.h"
+#include "core/gl/RenderContext.h"
 #include "core/gl/GL.h"
 
 namespace {

@@ -13,7 +13,7 @@
 #include "aura/Shape.h"
 #include "aura/Texture.h"
 #include "aura/TransferFunction.h"
-#include "core/SceneCodec.h"
+#include "core/cluster/SceneCodec.h"
 #include "core/net/Message.h"
 
 namespace {

@@ -5,7 +5,7 @@
 
 #include <filesystem>
 
-#include "core/PerformanceMonitor.h"
+#include "core/perf/PerformanceMonitor.h"
 
 namespace {
 

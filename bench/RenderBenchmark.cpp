@@ -17,7 +17,7 @@
 #include "aura/Viewport.h"
 #include "aura/Volume.h"
 #include "aura/sdk/Frame.h"
-#include "core/RenderContext.h"
+#include "core/gl/RenderContext.h"
 #include "core/gl/GL.h"
 
 namespace {

@@ -38,7 +38,7 @@
 
 #include "aura/Error.h"
 #include "aura/Image.h"
-#include "core/Allocator.h"
+#include "core/base/Allocator.h"
 #include "core/compositing/CompositingStrategy.h"
 #include "displayserver/FrameAssembly.h"
 

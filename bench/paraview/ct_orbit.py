@@ -41,7 +41,7 @@ from paraview.simple import (CreateRenderView, ImageReader, ProcessIdScalars, Re
                              GetColorTransferFunction, GetOpacityTransferFunction, _DisableFirstRenderCameraReset)
 from paraview import servermanager
 
-# The ct-bone preset of src/core/TransferFunctionIO.cpp (docs/transfer-functions.md):
+# The ct-bone preset of src/core/io/TransferFunctionIO.cpp (docs/transfer-functions.md):
 # value (HU), r, g, b, a.
 CT_BONE = [
     (-1024, 0.00, 0.00, 0.00, 0.00),

@@ -14,9 +14,9 @@
 
 #include "aura/Config.h"
 #include "aura/Error.h"
-#include "core/FramePackets.h"
-#include "core/PerformanceMonitor.h"
-#include "core/RenderContext.h"
+#include "core/cluster/FramePackets.h"
+#include "core/perf/PerformanceMonitor.h"
+#include "core/gl/RenderContext.h"
 #include "core/compositing/CompositingStrategy.h"
 #include "core/compositing/GlCompositor.h"
 #include "core/net/Server.h"

@@ -4,7 +4,7 @@
 #include <cstring>
 #include <utility>
 
-#include "core/Bytes.h"
+#include "core/base/Bytes.h"
 
 namespace aura {
 namespace {

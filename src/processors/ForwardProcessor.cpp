@@ -1,7 +1,7 @@
 #include "processors/ForwardProcessor.h"
 
 #include "aura/Environment.h"
-#include "core/ClusterSession.h"
+#include "core/cluster/ClusterSession.h"
 
 namespace aura {
 

@@ -22,8 +22,8 @@
 #include "aura/Texture.h"
 #include "aura/TransferFunction.h"
 #include "aura/sdk/Frame.h"
-#include "core/RenderContext.h"
-#include "core/VolumeSlicer.h"
+#include "core/gl/RenderContext.h"
+#include "core/gl/VolumeSlicer.h"
 #include "core/gl/GL.h"
 #include "core/gl/GLRenderTarget.h"
 

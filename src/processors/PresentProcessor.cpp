@@ -10,7 +10,7 @@
 #include "aura/Error.h"
 #include "aura/sdk/Frame.h"
 #include "aura/sdk/RenderTarget.h"
-#include "core/RenderContext.h"
+#include "core/gl/RenderContext.h"
 
 namespace aura {
 namespace {

@@ -3,8 +3,8 @@
 #include "aura/Environment.h"
 #include "aura/Error.h"
 #include "aura/sdk/Frame.h"
-#include "core/ClusterSession.h"
-#include "core/SceneCodec.h"
+#include "core/cluster/ClusterSession.h"
+#include "core/cluster/SceneCodec.h"
 
 namespace aura {
 

@@ -8,7 +8,7 @@
 #include "aura/sdk/Frame.h"
 #include "aura/Error.h"
 #include "aura/Geometry.h"
-#include "core/ClusterSession.h"
+#include "core/cluster/ClusterSession.h"
 #include "core/compositing/CompositingStrategy.h"
 #include "core/sortlast/BrickCrop.h"
 #include "core/sortlast/MeshAssignment.h"

@@ -6,9 +6,9 @@
 
 #include "aura/Environment.h"
 #include "aura/sdk/Frame.h"
-#include "core/FramePackets.h"
-#include "core/PerformanceMonitor.h"
-#include "core/ars/ArsClient.h"
+#include "core/cluster/FramePackets.h"
+#include "core/perf/PerformanceMonitor.h"
+#include "core/cluster/ArsClient.h"
 #include "core/net/Connection.h"
 
 namespace aura {

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "aura/sdk/Processor.h"
-#include "core/SceneCodec.h"
+#include "core/cluster/SceneCodec.h"
 
 namespace aura {
 

@@ -6,7 +6,7 @@
 #include <fstream>
 #include <regex>
 
-#include "core/launch/Launcher.h"
+#include "launch/Launcher.h"
 #include "support/TestSupport.h"
 
 namespace aura {

@@ -11,7 +11,7 @@
 #include <thread>
 
 #include "aura/Config.h"
-#include "core/FramePackets.h"
+#include "core/cluster/FramePackets.h"
 #include "core/net/Connection.h"
 #include "displayserver/FrameAssembly.h"
 #include "support/TestSupport.h"

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <cstring>
 
-#include "core/Bytes.h"
+#include "core/base/Bytes.h"
 #include "support/CompositingSupport.h"
 
 namespace aura {

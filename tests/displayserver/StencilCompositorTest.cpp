@@ -12,7 +12,7 @@
 
 #include "aura/Config.h"
 #include "aura/Error.h"
-#include "core/RenderContext.h"
+#include "core/gl/RenderContext.h"
 #include "core/compositing/CompositingStrategy.h"
 #include "displayserver/FrameAssembly.h"
 

@@ -11,7 +11,7 @@
 #endif
 
 #include "aura/Error.h"
-#include "core/PerformanceMonitor.h"
+#include "core/perf/PerformanceMonitor.h"
 
 namespace aura {
 namespace {

@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "aura/Image.h"
-#include "core/Bytes.h"
+#include "core/base/Bytes.h"
 
 namespace aura {
 

@@ -10,7 +10,7 @@
 #include <utility>
 
 #include "aura/Error.h"
-#include "core/PerformanceMonitor.h"
+#include "core/perf/PerformanceMonitor.h"
 #include "core/net/Connection.h"
 
 namespace aura {

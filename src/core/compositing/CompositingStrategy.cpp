@@ -3,7 +3,7 @@
 #include <array>
 
 #include "aura/Error.h"
-#include "core/PerformanceMonitor.h"
+#include "core/perf/PerformanceMonitor.h"
 
 namespace aura {
 namespace {

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <array>
 
-#include "core/RenderContext.h"
+#include "core/gl/RenderContext.h"
 #include "core/gl/GLRenderTarget.h"
 
 namespace aura {

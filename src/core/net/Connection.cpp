@@ -6,7 +6,7 @@
 #include <array>
 #include <functional>
 
-#include "core/PerformanceMonitor.h"
+#include "core/perf/PerformanceMonitor.h"
 
 namespace aura::net {
 namespace {

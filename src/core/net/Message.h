@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "core/Bytes.h"
+#include "core/base/Bytes.h"
 
 namespace aura {
 struct Config;

@@ -9,7 +9,7 @@
 #include <map>
 #include <optional>
 
-#include "core/PerformanceMonitor.h"
+#include "core/perf/PerformanceMonitor.h"
 
 namespace aura::net {
 namespace {

@@ -24,7 +24,7 @@
 #include "aura/Viewport.h"
 #include "aura/sdk/Frame.h"
 #include "aura/sdk/RenderTarget.h"
-#include "core/SceneCodec.h"
+#include "core/cluster/SceneCodec.h"
 #include "core/sortlast/BrickCrop.h"
 #include "core/sortlast/VisibilityOrder.h"
 #include "support/TestSupport.h"

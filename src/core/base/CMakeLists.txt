@@ -1,0 +1,5 @@
+# base/: what every layer uses: the error types (aura/Error.h), the Image
+# pixel buffer (aura/Image.h; PNG files are io/), byte readers and writers
+# (Bytes.h) and the allocator tuning of the long-running processes.
+# may include: (nothing)
+target_sources(aura PRIVATE Error.cpp Image.cpp Allocator.cpp)

@@ -1,0 +1,62 @@
+#include "core/cluster/ArsClient.h"
+
+#include "aura/Config.h"
+
+namespace aura {
+namespace {
+
+using Ms = std::chrono::milliseconds;
+
+std::unique_ptr<net::Connection> connectToArs(const Config& config, net::Role role, const std::string& name) {
+  const net::Endpoint ars = net::ParseEndpoint(config.server.ars);
+  const net::Hello self{net::kProtocolVersion, role, net::SessionToken(config), name};
+  return net::Connection::Connect(ars.host, ars.port, self, Ms(config.server.timeoutMs),
+                                  config.server.maxMessageBytes);
+}
+
+// The next message, which must be of `type` (a Refuse or Error throws in Receive).
+template <class T>
+T expect(net::Connection& c, std::optional<net::Message> m, const std::string& waitingFor) {
+  if (!m) throw net::NetError(c.Describe() + ": no " + net::TypeName(T::kType) + " within " + waitingFor);
+  try {
+    return net::Unpack<T>(*m);
+  } catch (const DecodeError& e) {
+    c.Close();
+    throw net::NetError(c.Describe() + ": bad answer: " + e.what());
+  }
+}
+
+std::string ms(Ms t) { return std::to_string(t.count()) + " ms"; }
+
+}  // namespace
+
+ArsRegistration ArsClient::Register(const Config& config, const std::string& host, std::uint16_t port, int rankHint,
+                                    std::optional<Ms> wait, std::uint16_t pixelPort) {
+  const net::Endpoint self{host, port};
+  auto c = connectToArs(config, net::Role::Slave, "slave " + self.ToString());
+  c->Send(net::Pack(net::Register{host, port, rankHint, pixelPort}));
+  const auto registered = expect<net::Registered>(*c, c->Receive(), ms(c->Timeout()));
+
+  const Ms limit = wait.value_or(Ms(config.server.timeoutMs));
+  const auto table = expect<net::SessionTable>(
+      *c, c->Poll(limit),
+      ms(limit) + " (registered as rank " + std::to_string(registered.rank) + " of " +
+          std::to_string(registered.worldSize) + "; not every slave has registered)");
+  if (table.slaves.size() != registered.worldSize || table.slaves[registered.rank] != self)
+    throw net::NetError(c->Describe() + ": the SessionTable does not match the registration as rank " +
+                        std::to_string(registered.rank) + " of " + std::to_string(registered.worldSize));
+  std::vector<net::Endpoint> pixels;
+  for (std::size_t i = 0; i < table.slaves.size(); ++i) pixels.push_back({table.slaves[i].host, table.pixelPorts.at(i)});
+  return ArsRegistration{registered.rank, registered.worldSize, table.slaves, std::move(pixels), std::move(c)};
+}
+
+ArsAccessPoint ArsClient::QueryAccessPoint(const Config& config, std::optional<Ms> wait) {
+  auto c = connectToArs(config, net::Role::Master, "master");
+  c->Send(net::Message{net::MessageType::QueryAccessPoint, 0, {}});
+  const Ms limit = wait.value_or(Ms(config.server.timeoutMs));
+  const auto ap = expect<net::AccessPoint>(*c, c->Poll(limit), ms(limit) + " (the session is not complete)");
+  c->Close();
+  return ArsAccessPoint{ap.endpoint, ap.worldSize};
+}
+
+}  // namespace aura

@@ -1,0 +1,157 @@
+#include "core/cluster/ClusterSession.h"
+
+#include <chrono>
+#include <iostream>
+
+namespace aura {
+namespace {
+
+using std::chrono::milliseconds;
+
+net::Hello helloFor(const Config& config, const std::string& name) {
+  net::Hello h;
+  h.role = net::Role::Slave;
+  h.token = net::SessionToken(config);
+  h.name = name;
+  return h;
+}
+
+}  // namespace
+
+std::vector<unsigned> ForwardChildren(unsigned rank, unsigned worldSize, const std::string& topology) {
+  std::vector<unsigned> out;
+  if (topology == "chain") {
+    if (rank + 1 < worldSize) out.push_back(rank + 1);
+  } else {
+    for (unsigned c : {2 * rank + 1, 2 * rank + 2})
+      if (c < worldSize) out.push_back(c);
+  }
+  return out;
+}
+
+std::optional<unsigned> ForwardParent(unsigned rank, const std::string& topology) {
+  if (rank == 0) return std::nullopt;
+  return topology == "chain" ? rank - 1 : (rank - 1) / 2;
+}
+
+std::unique_ptr<ClusterSession> ClusterSession::Join(const Config& config, int rankHint) {
+  const milliseconds timeout(config.server.timeoutMs);
+  std::unique_ptr<ClusterSession> s(new ClusterSession());
+  s->listener_ = std::make_unique<net::Listener>(
+      config.server.bind, 0, helloFor(config, "slave"), std::vector<net::Role>{net::Role::Master, net::Role::Slave},
+      timeout, config.server.maxMessageBytes);
+  // The compositing listener is bound before registering: its port goes
+  // in the session table, so every rank can reach every other directly.
+  TcpCommunicator::Options peerOptions;
+  peerOptions.listenAddress = config.server.bind;
+  peerOptions.token = net::SessionToken(config);
+  peerOptions.timeout = timeout;
+  peerOptions.maxMessageBytes = config.server.maxMessageBytes;
+  auto pixelListener = TcpCommunicator::ListenForPeers(peerOptions);
+  s->registration_ = ArsClient::Register(config, config.server.bind, s->listener_->Port(), rankHint, std::nullopt,
+                                         pixelListener->Port());
+  s->rank_ = s->registration_.rank;
+  s->table_ = s->registration_.table;
+  s->peers_ = std::make_unique<TcpCommunicator>(int(s->rank_), int(s->WorldSize()), peerOptions,
+                                                std::move(pixelListener));
+  s->peers_->SetPeers(s->registration_.pixels);
+  const std::string self = "slave " + std::to_string(s->rank_);
+
+  // Children first, then upstream: the tree is wired bottom-up, so when
+  // the master's connection is accepted every slave is reachable.
+  for (unsigned c : ForwardChildren(s->rank_, s->WorldSize(), config.server.forward)) {
+    const net::Endpoint& ep = s->table_.at(c);
+    s->children_.push_back(
+        {c, net::Connection::Connect(ep.host, ep.port, helloFor(config, self), timeout, config.server.maxMessageBytes)});
+  }
+  const net::Role upstreamRole = s->rank_ == 0 ? net::Role::Master : net::Role::Slave;
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  const std::string missing = self + ": no " + net::RoleName(upstreamRole) + " connected within " +
+                              std::to_string(timeout.count()) + " ms";
+  while (!s->upstream_) {
+    const auto left = std::chrono::duration_cast<milliseconds>(deadline - std::chrono::steady_clock::now());
+    if (left.count() <= 0) throw net::NetError(missing);
+    std::unique_ptr<net::Connection> c;
+    try {
+      c = s->listener_->Accept(left);
+    } catch (const net::NetError& e) {
+      if (std::chrono::steady_clock::now() >= deadline) throw net::NetError(missing);
+      // A peer with a bad hello: log it and keep waiting for the right one.
+      std::cerr << "aura-slave: " << self << ": " << e.what() << "\n";
+      continue;
+    }
+    if (c->PeerHello().role == upstreamRole)
+      s->upstream_ = std::move(c);
+    else
+      std::cerr << "aura-slave: " << self << ": refused " << c->Describe() << ": expected the "
+                << net::RoleName(upstreamRole) << "\n";
+  }
+  return s;
+}
+
+const net::Message& ClusterSession::ReceiveFromUpstream() {
+  current_ = upstream_->Receive();
+  return current_;
+}
+
+void ClusterSession::ForwardCurrent() {
+  for (Child& c : children_) {
+    try {
+      c.connection->Send(current_);
+    } catch (const net::NetError& e) {
+      throw net::NetError("slave " + std::to_string(c.rank) + ": " + e.what());
+    }
+  }
+}
+
+void ClusterSession::FinishFrame(std::uint64_t frame) {
+  std::vector<ReplicaReport> reports{{std::uint32_t(rank_), replicaHash_}};
+  for (Child& c : children_) {
+    try {
+      const net::Message m = c.connection->Receive();
+      if (m.type != net::MessageType::FrameDone || m.frame != frame)
+        throw net::NetError("expected FrameDone of frame " + std::to_string(frame) + ", got " +
+                            net::TypeName(m.type) + " of frame " + std::to_string(m.frame));
+      const auto sub = UnpackFrameDone(m);
+      reports.insert(reports.end(), sub.begin(), sub.end());
+    } catch (const std::exception& e) {
+      throw net::NetError("slave " + std::to_string(c.rank) + " failed in frame " + std::to_string(frame) + ": " +
+                          e.what());
+    }
+  }
+  upstream_->Send(PackFrameDone(reports, frame));
+}
+
+void ClusterSession::SayGoodbye() {
+  for (Child& c : children_) c.connection->Close();  // Close sends the Bye
+  if (upstream_) upstream_->Close();
+}
+
+void ClusterSession::ReportError(const std::string& what) {
+  if (!upstream_ || !upstream_->IsOpen()) return;
+  try {
+    upstream_->Send(net::PackText(net::MessageType::Error, what));
+  } catch (const net::NetError&) {
+    // Upstream is gone too; it will see the closed connection.
+  }
+}
+
+std::uint64_t ClusterSession::BytesSent() const {
+  std::uint64_t n = upstream_ ? upstream_->BytesSent() : 0;
+  for (const Child& c : children_) n += c.connection->BytesSent();
+  return n;
+}
+
+void ClusterSession::SetMonitor(PerformanceMonitor* monitor) {
+  if (upstream_) upstream_->SetMonitor(monitor);
+  for (const Child& c : children_) c.connection->SetMonitor(monitor);
+  if (peers_) peers_->SetMonitor(monitor);
+}
+
+std::uint64_t ClusterSession::BytesReceived() const {
+  std::uint64_t n = upstream_ ? upstream_->BytesReceived() : 0;
+  for (const Child& c : children_) n += c.connection->BytesReceived();
+  return n;
+}
+
+}  // namespace aura

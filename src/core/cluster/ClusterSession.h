@@ -1,0 +1,90 @@
+// A slave's place in the cluster: its rank and the session table from the
+// ARS, and the connections of the forwarding tree (upstream to the master or
+// the parent slave, downstream to its children). The Receive and Forward
+// processors and aura-slave's frame loop share it.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "aura/Config.h"
+#include "core/cluster/FramePackets.h"
+#include "core/cluster/ArsClient.h"
+#include "core/compositing/Communicator.h"
+#include "core/net/Connection.h"
+
+namespace aura {
+
+// Forwarding topologies (Server forward): "chain" passes the scene rank 0 ->
+// 1 -> 2 ...; "tree" is a binary heap (children 2r+1, 2r+2), depth
+// ceil(log2(n + 1)).
+std::vector<unsigned> ForwardChildren(unsigned rank, unsigned worldSize, const std::string& topology);
+std::optional<unsigned> ForwardParent(unsigned rank, const std::string& topology);
+
+class ClusterSession {
+ public:
+  struct Child {
+    unsigned rank;
+    std::unique_ptr<net::Connection> connection;
+  };
+
+  // Listens on Server.bind (two ephemeral ports: the forwarding tree and the
+  // compositing peers), registers both with the ARS (rank
+  // hint -1: any), waits for the session table, connects to its children and
+  // accepts its upstream: the master for rank 0, the parent slave otherwise.
+  // Peers that fail the hello are logged and refused meanwhile. NetError on
+  // any failure or timeout.
+  static std::unique_ptr<ClusterSession> Join(const Config& config, int rankHint);
+
+  unsigned Rank() const { return rank_; }
+  unsigned WorldSize() const { return unsigned(table_.size()); }
+  const std::vector<net::Endpoint>& Table() const { return table_; }
+  const std::vector<Child>& Children() const { return children_; }
+  // The direct links to every other rank that compositing strategies use.
+  Communicator& Peers() { return *peers_; }
+
+  // The next message from upstream (a SceneUpdate or a Bye); it stays
+  // current until the next call.
+  const net::Message& ReceiveFromUpstream();
+  const net::Message& Current() const { return current_; }
+  void ForwardCurrent();  // to every child, as received
+
+  // What this rank's replica hashed to after applying the current update.
+  void SetReplicaHash(std::uint64_t hash) { replicaHash_ = hash; }
+  // This frame's visibility order of the bricks, ranks back to front, as
+  // sort_last computed it from the camera (identical on every rank).
+  void SetVisibility(std::vector<unsigned> order) { visibility_ = std::move(order); }
+  const std::vector<unsigned>& Visibility() const { return visibility_; }
+  // Waits for every child's FrameDone of `frame`, then sends this subtree's
+  // reports upstream. A child that closed or failed is a NetError naming its rank.
+  void FinishFrame(std::uint64_t frame);
+  // Passes a Bye down the tree and closes everything.
+  void SayGoodbye();
+  // Best effort: tells upstream why this rank stops.
+  void ReportError(const std::string& what);
+
+  std::uint64_t BytesSent() const;
+  std::uint64_t BytesReceived() const;
+  // Counts the bytes of every link (tree and compositing peers) in
+  // `monitor`, and times the peers' sends and receives; null: off.
+  void SetMonitor(PerformanceMonitor* monitor);
+
+ private:
+  ClusterSession() = default;
+
+  unsigned rank_ = 0;
+  std::vector<net::Endpoint> table_;
+  std::unique_ptr<net::Listener> listener_;
+  ArsRegistration registration_;  // keeps the ARS connection open for the session
+  std::unique_ptr<net::Connection> upstream_;
+  std::vector<Child> children_;
+  std::unique_ptr<TcpCommunicator> peers_;
+  net::Message current_;
+  std::uint64_t replicaHash_ = 0;
+  std::vector<unsigned> visibility_;
+};
+
+}  // namespace aura

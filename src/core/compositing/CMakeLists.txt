@@ -1,0 +1,8 @@
+# compositing/: combining the ranks' images: the over kernels, regions and
+# tiles, the sparse codecs, the Communicator between ranks and one file per
+# strategy behind the strategy table (docs/compositing/).
+# may include: base config perf net gl
+target_sources(aura PRIVATE
+  Common.cpp Communicator.cpp CompositingStrategy.cpp
+  NormalStrategy.cpp BinarySwapStrategy.cpp DirectSendStrategy.cpp PipelineStrategy.cpp
+  StencilStrategy.cpp GlCompositor.cpp)

@@ -1,0 +1,213 @@
+// A window through GLFW: rendering still goes into the FBO; Present() shows
+// an image in the window and swaps.
+#include <memory>
+
+#include "aura/Error.h"
+#include "core/gl/RenderContext.h"
+#include "core/gl/GL.h"
+#include "core/gl/GLRenderTarget.h"
+
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
+
+namespace aura {
+namespace {
+
+std::string glfwErrorText() {
+  const char* description = nullptr;
+  if (glfwGetError(&description) != GLFW_NO_ERROR && description) return description;
+  return "unknown GLFW error";
+}
+
+// glfwInit/glfwTerminate are process-wide; windows share one initialisation.
+int gWindows = 0;
+
+class GlfwContext final : public RenderContext {
+ public:
+  explicit GlfwContext(const Config& config) {
+    const RenderTarget::Format format = ParseRenderTargetFormat(config.renderer.framebuffer);
+    if (gWindows == 0 && !glfwInit())
+      throw RenderError("glfw: cannot create a window (no DISPLAY?): " + glfwErrorText());
+    ++gWindows;
+    // Compatibility profile: compositing uses glDrawPixels and the stencil buffer.
+    glfwDefaultWindowHints();
+    glfwWindowHint(GLFW_CLIENT_API, GLFW_OPENGL_API);
+    glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
+    glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
+    glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_COMPAT_PROFILE);
+    // Only images are blitted into the window; depth lives in the FBO.
+    glfwWindowHint(GLFW_DEPTH_BITS, 0);
+    glfwWindowHint(GLFW_STENCIL_BITS, 0);
+    window_ = glfwCreateWindow(int(config.display.width), int(config.display.height),
+                               config.display.title.c_str(), nullptr, nullptr);
+    if (!window_) {
+      const std::string why = glfwErrorText();
+      release();
+      throw RenderError("glfw: cannot create a window (no DISPLAY?): " + why);
+    }
+    glfwSetWindowUserPointer(window_, this);
+    glfwSetKeyCallback(window_, &GlfwContext::onKey);
+    glfwSetMouseButtonCallback(window_, &GlfwContext::onMouseButton);
+    glfwSetCursorPosCallback(window_, &GlfwContext::onCursor);
+    glfwSetScrollCallback(window_, &GlfwContext::onScroll);
+    glfwSetWindowCloseCallback(window_, &GlfwContext::onClose);
+    glfwSetFramebufferSizeCallback(window_, &GlfwContext::onResize);
+    try {
+      glfwMakeContextCurrent(window_);
+      // Frame rates are measured, so no waiting for vertical sync.
+      glfwSwapInterval(0);
+      LoadGL(gl_, &glfwGetProcAddress, "glfw");
+      description_ = "glfw: " + CheckGLVersion(gl_, "glfw");
+      target_ = std::make_unique<GLRenderTarget>(gl_, config.display.width, config.display.height, format);
+    } catch (...) {
+      target_.reset();
+      release();
+      throw;
+    }
+  }
+
+  ~GlfwContext() override {
+    glfwMakeContextCurrent(window_);
+    if (presentFramebuffer_) gl_.DeleteFramebuffers(1, &presentFramebuffer_);
+    if (presentTexture_) gl_.DeleteTextures(1, &presentTexture_);
+    target_.reset();
+    release();
+  }
+
+  void MakeCurrent() override {
+    if (glfwGetCurrentContext() != window_) glfwMakeContextCurrent(window_);
+  }
+  const GL& gl() const override { return gl_; }
+  RenderTarget& Target() override { return *target_; }
+  std::string Description() const override { return description_; }
+
+  void Present(const Image& image) override {
+    MakeCurrent();
+    upload(image);
+    int width = 0, height = 0;
+    glfwGetFramebufferSize(window_, &width, &height);
+    const GLboolean scissor = gl_.IsEnabled(GL_SCISSOR_TEST);
+    gl_.Disable(GL_SCISSOR_TEST);
+    gl_.BindFramebuffer(GL_READ_FRAMEBUFFER, presentFramebuffer_);
+    gl_.BindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
+    // Premultiplied colour over black is the colour itself: a plain copy.
+    gl_.BlitFramebuffer(0, 0, GLint(image.Width()), GLint(image.Height()), 0, 0, width, height,
+                        GL_COLOR_BUFFER_BIT, GL_LINEAR);
+    gl_.BindFramebuffer(GL_FRAMEBUFFER, target_->Framebuffer());
+    if (scissor) gl_.Enable(GL_SCISSOR_TEST);
+    CheckGLError(gl_, "glfw: presenting the image");
+    glfwSwapBuffers(window_);
+  }
+
+  std::vector<InputEvent> PollEvents() override {
+    glfwPollEvents();
+    std::vector<InputEvent> out;
+    out.swap(events_);
+    return out;
+  }
+
+  bool ShouldClose() const override { return glfwWindowShouldClose(window_) != 0; }
+
+ private:
+  void release() {
+    if (window_) glfwDestroyWindow(window_);
+    window_ = nullptr;
+    if (--gWindows == 0) glfwTerminate();
+  }
+
+  // The image goes into a texture of its own: it may be a composited frame
+  // that never was in the render target.
+  void upload(const Image& image) {
+    const bool bytes = image.GetFormat() == Image::Format::RGBA8;
+    GLint previousTexture = 0, alignment = 4;
+    gl_.GetIntegerv(GL_TEXTURE_BINDING_2D, &previousTexture);
+    gl_.GetIntegerv(GL_UNPACK_ALIGNMENT, &alignment);
+    gl_.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    if (!presentTexture_) {
+      gl_.GenTextures(1, &presentTexture_);
+      gl_.GenFramebuffers(1, &presentFramebuffer_);
+    }
+    gl_.BindTexture(GL_TEXTURE_2D, presentTexture_);
+    const GLenum type = bytes ? GL_UNSIGNED_BYTE : GL_FLOAT;
+    if (image.Width() != presentWidth_ || image.Height() != presentHeight_ || bytes != presentBytes_) {
+      gl_.TexImage2D(GL_TEXTURE_2D, 0, bytes ? GL_RGBA8 : GL_RGBA32F, GLsizei(image.Width()),
+                     GLsizei(image.Height()), 0, GL_RGBA, type, image.Data());
+      gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, 0);
+      gl_.BindFramebuffer(GL_READ_FRAMEBUFFER, presentFramebuffer_);
+      gl_.FramebufferTexture2D(GL_READ_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, presentTexture_, 0);
+      presentWidth_ = image.Width();
+      presentHeight_ = image.Height();
+      presentBytes_ = bytes;
+    } else {
+      gl_.TexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, GLsizei(image.Width()), GLsizei(image.Height()), GL_RGBA,
+                        type, image.Data());
+    }
+    gl_.BindTexture(GL_TEXTURE_2D, GLuint(previousTexture));
+    gl_.PixelStorei(GL_UNPACK_ALIGNMENT, alignment);
+  }
+
+  static GlfwContext& self(GLFWwindow* window) {
+    return *static_cast<GlfwContext*>(glfwGetWindowUserPointer(window));
+  }
+  static void onKey(GLFWwindow* window, int key, int /*scancode*/, int action, int mods) {
+    InputEvent e;
+    e.kind = InputEvent::Kind::Key;
+    e.key = key;
+    e.action = action;
+    e.mods = mods;
+    self(window).events_.push_back(e);
+  }
+  static void onMouseButton(GLFWwindow* window, int button, int action, int mods) {
+    InputEvent e;
+    e.kind = InputEvent::Kind::MouseButton;
+    e.key = button;
+    e.action = action;
+    e.mods = mods;
+    glfwGetCursorPos(window, &e.x, &e.y);
+    self(window).events_.push_back(e);
+  }
+  static void onCursor(GLFWwindow* window, double x, double y) {
+    InputEvent e;
+    e.kind = InputEvent::Kind::MouseMove;
+    e.x = x;
+    e.y = y;
+    self(window).events_.push_back(e);
+  }
+  static void onScroll(GLFWwindow* window, double x, double y) {
+    InputEvent e;
+    e.kind = InputEvent::Kind::Scroll;
+    e.x = x;
+    e.y = y;
+    self(window).events_.push_back(e);
+  }
+  static void onClose(GLFWwindow* window) {
+    InputEvent e;
+    e.kind = InputEvent::Kind::Close;
+    self(window).events_.push_back(e);
+  }
+  static void onResize(GLFWwindow* window, int width, int height) {
+    InputEvent e;
+    e.kind = InputEvent::Kind::Resize;
+    e.x = width;
+    e.y = height;
+    self(window).events_.push_back(e);
+  }
+
+  GLFWwindow* window_ = nullptr;
+  GL gl_;
+  std::string description_;
+  std::unique_ptr<GLRenderTarget> target_;
+  std::vector<InputEvent> events_;
+  GLuint presentTexture_ = 0;
+  GLuint presentFramebuffer_ = 0;
+  unsigned presentWidth_ = 0, presentHeight_ = 0;
+  bool presentBytes_ = true;
+};
+
+}  // namespace
+
+std::unique_ptr<RenderContext> CreateGlfwContext(const Config& config) {
+  return std::make_unique<GlfwContext>(config);
+}
+
+}  // namespace aura

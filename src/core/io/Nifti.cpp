@@ -1,0 +1,154 @@
+// NIfTI-1 single files (.nii, .nii.gz): a 348-byte binary header, then the
+// voxels from vox_offset on. The header's byte order is the data's; it shows
+// in sizeof_hdr, which reads 348 only in the right order. Format:
+// https://nifti.nimh.nih.gov/pub/dist/src/niftilib/nifti1.h
+#include "core/io/VolumeReaders.h"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+
+#include "aura/Error.h"
+#include "aura/Texture.h"
+
+namespace aura {
+namespace {
+
+constexpr std::size_t kHeaderBytes = 348;
+constexpr std::size_t kDimOffset = 40, kDatatypeOffset = 70, kBitpixOffset = 72, kPixdimOffset = 76,
+                      kVoxOffsetOffset = 108, kSlopeOffset = 112, kInterOffset = 116, kMagicOffset = 344;
+
+// Reads the header's fields in its own byte order.
+class HeaderReader {
+ public:
+  HeaderReader(std::span<const std::byte> header, bool swap) : header_(header), swap_(swap) {}
+
+  std::int16_t i16(std::size_t offset) const {
+    std::uint16_t v;
+    std::memcpy(&v, &header_[offset], 2);
+    return std::int16_t(swap_ ? std::uint16_t((v >> 8) | (v << 8)) : v);
+  }
+  std::uint32_t u32(std::size_t offset) const {
+    std::uint32_t v;
+    std::memcpy(&v, &header_[offset], 4);
+    return swap_ ? __builtin_bswap32(v) : v;
+  }
+  float f32(std::size_t offset) const { return std::bit_cast<float>(u32(offset)); }
+
+ private:
+  std::span<const std::byte> header_;
+  bool swap_;
+};
+
+struct DataType {
+  int code;
+  VoxelType type;
+};
+constexpr DataType kDataTypes[] = {{2, VoxelType::UInt8},
+                                   {4, VoxelType::Int16},
+                                   {16, VoxelType::Float32},
+                                   {256, VoxelType::Int8},
+                                   {512, VoxelType::UInt16}};
+
+struct Parsed {
+  VoxelLayout layout;
+  std::size_t voxOffset = 0;
+};
+
+Parsed parseHeader(const std::string& path, std::span<const std::byte> file) {
+  if (file.size() < kHeaderBytes)
+    throwFieldError(path, "header", std::to_string(kHeaderBytes) + " bytes", std::to_string(file.size()));
+  std::uint32_t sizeofHdr;
+  std::memcpy(&sizeofHdr, file.data(), 4);
+  const bool hostBig = std::endian::native == std::endian::big;
+  bool swap = false;
+  if (sizeofHdr != kHeaderBytes) {
+    swap = true;
+    if (__builtin_bswap32(sizeofHdr) != kHeaderBytes)
+      throwFieldError(path, "sizeof_hdr", "348 (NIfTI-1)",
+                      std::to_string(std::int32_t(hostBig ? __builtin_bswap32(sizeofHdr) : sizeofHdr)));
+  }
+  const HeaderReader r(file, swap);
+
+  const std::string_view magic(reinterpret_cast<const char*>(&file[kMagicOffset]), 4);
+  if (magic != std::string_view("n+1\0", 4)) {
+    const std::string got = quote(magic.substr(0, std::min<std::size_t>(magic.find('\0'), 4)));
+    throwFieldError(path, "magic", magic == std::string_view("ni1\0", 4)
+                                       ? "\"n+1\" (a single .nii file, not a .hdr/.img pair)"
+                                       : "\"n+1\"",
+                    got);
+  }
+
+  Parsed p;
+  const int rank = r.i16(kDimOffset);
+  if (rank < 1 || rank > 7) throwFieldError(path, "dim[0]", "1 to 7", std::to_string(rank));
+  std::string dims;
+  bool extraAxes = false;
+  for (int i = 1; i <= rank; ++i) {
+    dims += (i > 1 ? " x " : "") + std::to_string(r.i16(kDimOffset + 2 * i));
+    if (i > 3 && r.i16(kDimOffset + 2 * i) != 1) extraAxes = true;
+  }
+  // Trailing axes of size 1 (e.g. one time point) still make a 3D volume.
+  if (rank < 3 || extraAxes)
+    throwFieldError(path, "dim", "a 3D volume", std::to_string(rank) + " dimensions (" + dims + ")");
+  for (int i = 0; i < 3; ++i) {
+    const int n = r.i16(kDimOffset + 2 * (i + 1));
+    if (n < 1) throwFieldError(path, "dim", "3 positive sizes", quote(dims));
+    p.layout.size[i] = unsigned(n);
+  }
+
+  const int datatype = r.i16(kDatatypeOffset);
+  const auto dt = std::find_if(std::begin(kDataTypes), std::end(kDataTypes),
+                               [&](const DataType& d) { return d.code == datatype; });
+  if (dt == std::end(kDataTypes))
+    throwFieldError(path, "datatype", "2 (uint8), 4 (int16), 16 (float32), 256 (int8) or 512 (uint16)",
+                    std::to_string(datatype));
+  p.layout.type = dt->type;
+  const int bitpix = r.i16(kBitpixOffset);
+  if (std::size_t(bitpix) != 8 * voxelBytes(dt->type))
+    throwFieldError(path, "bitpix", std::to_string(8 * voxelBytes(dt->type)) + " for datatype " +
+                                        std::to_string(datatype),
+                    std::to_string(bitpix));
+  p.layout.bigEndian = hostBig != swap;
+
+  for (int i = 0; i < 3; ++i) {
+    // pixdim may be negative (a flipped axis) or 0 (unknown): spacing is the magnitude, else 1.
+    const float d = std::abs(r.f32(kPixdimOffset + 4 * std::size_t(i + 1)));
+    p.layout.spacing[i] = std::isfinite(d) && d > 0.0f ? d : 1.0f;
+  }
+
+  const float voxOffset = r.f32(kVoxOffsetOffset);
+  if (!(voxOffset >= float(kHeaderBytes) && voxOffset < 1e9f) || voxOffset != std::floor(voxOffset))
+    throwFieldError(path, "vox_offset", "a whole number >= 348", numberText(voxOffset));
+  p.voxOffset = std::size_t(voxOffset);
+
+  // scl_slope 0 means "no scaling" (nifti1.h).
+  const float slope = r.f32(kSlopeOffset), inter = r.f32(kInterOffset);
+  if (std::isfinite(slope) && slope != 0.0f) {
+    p.layout.slope = slope;
+    p.layout.intercept = std::isfinite(inter) ? inter : 0.0f;
+  }
+  return p;
+}
+
+}  // namespace
+
+std::shared_ptr<Texture> loadNifti(const std::string& path, const VolumeOptions& options) {
+  const std::vector<std::byte> bytes = readFileBytes(path);
+  if (!lowerCase(std::filesystem::path(path).filename().string()).ends_with(".gz")) {
+    const Parsed p = parseHeader(path, bytes);
+    const std::span<const std::byte> data = std::span(bytes).subspan(std::min(p.voxOffset, bytes.size()));
+    return decodeVoxels(p.layout, data, options, path, p.voxOffset);
+  }
+  // The header says how many bytes follow: inflate it alone, then the voxels
+  // straight into the texture.
+  Inflater stream(bytes, path, "gzip");
+  std::vector<std::byte> header(kHeaderBytes);
+  header.resize(stream.read(header));
+  const Parsed p = parseHeader(path, header);
+  return decodeVoxelStream(p.layout, stream, p.voxOffset, options, path);
+}
+
+}  // namespace aura

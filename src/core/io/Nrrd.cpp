@@ -1,0 +1,211 @@
+// NRRD (Teem's "nearly raw raster data"): a magic line NRRD000x, then
+// "field: value" lines up to a blank line, then the data (.nrrd), or a
+// "data file" field naming where it is (.nhdr). Format:
+// http://teem.sourceforge.net/nrrd/format.html
+#include "core/io/VolumeReaders.h"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <filesystem>
+#include <map>
+
+#include "aura/Error.h"
+#include "aura/Texture.h"
+
+namespace aura {
+namespace {
+
+struct Header {
+  std::map<std::string, std::string> fields;  // lower-case field -> trimmed value
+  std::size_t dataStart = 0;                  // byte after the blank line (attached data)
+
+  // NRRD0001 spelled some fields without their space ("byteskip").
+  const std::string* find(const std::string& field) const {
+    for (const std::string& key : {field, std::string(field).erase(std::min(field.find(' '), field.size()), 1)}) {
+      const auto it = fields.find(key);
+      if (it != fields.end()) return &it->second;
+    }
+    return nullptr;
+  }
+};
+
+Header parseHeader(const std::string& path, std::span<const std::byte> bytes) {
+  Header h;
+  std::size_t pos = 0;
+  int lineNo = 0;
+  while (pos < bytes.size()) {
+    std::size_t nl = pos;
+    while (nl < bytes.size() && bytes[nl] != std::byte{'\n'}) ++nl;
+    const std::string_view raw(reinterpret_cast<const char*>(bytes.data()) + pos, nl - pos);
+    pos = std::min(nl + 1, bytes.size());
+    const std::string_view line = trim(raw);
+    if (++lineNo == 1) {
+      if (line.size() != 8 || line.substr(0, 7) != "NRRD000" || line[7] < '1' || line[7] > '5')
+        throwFieldError(path, "magic", "\"NRRD0001\" to \"NRRD0005\"", quote(line.substr(0, 40)));
+      continue;
+    }
+    if (line.empty()) break;
+    if (line.front() == '#' || line.find(":=") != std::string_view::npos) continue;  // comment, key/value
+    const std::size_t colon = line.find(": ");
+    if (colon == std::string_view::npos)
+      throwFieldError(path, "line " + std::to_string(lineNo), "\"field: value\"", quote(line.substr(0, 80)));
+    h.fields[lowerCase(trim(line.substr(0, colon)))] = std::string(trim(line.substr(colon + 2)));
+  }
+  if (lineNo == 0) throwFieldError(path, "magic", "\"NRRD0001\" to \"NRRD0005\"", "an empty file");
+  h.dataStart = pos;
+  return h;
+}
+
+const std::string& required(const std::string& path, const Header& h, const std::string& field,
+                            const std::string& expected) {
+  const std::string* v = h.find(field);
+  if (!v) throwFieldError(path, field, expected, "nothing");
+  return *v;
+}
+
+VoxelType sampleType(const std::string& path, const Header& h) {
+  static const std::pair<const char*, VoxelType> kTypes[] = {
+      {"signed char", VoxelType::Int8},         {"int8", VoxelType::Int8},
+      {"int8_t", VoxelType::Int8},              {"uchar", VoxelType::UInt8},
+      {"unsigned char", VoxelType::UInt8},      {"uint8", VoxelType::UInt8},
+      {"uint8_t", VoxelType::UInt8},            {"short", VoxelType::Int16},
+      {"short int", VoxelType::Int16},          {"signed short", VoxelType::Int16},
+      {"signed short int", VoxelType::Int16},   {"int16", VoxelType::Int16},
+      {"int16_t", VoxelType::Int16},            {"ushort", VoxelType::UInt16},
+      {"unsigned short", VoxelType::UInt16},    {"unsigned short int", VoxelType::UInt16},
+      {"uint16", VoxelType::UInt16},            {"uint16_t", VoxelType::UInt16},
+      {"float", VoxelType::Float32}};
+  const char* const kExpected = "an 8- or 16-bit integer type or float";
+  const std::string& v = required(path, h, "type", kExpected);
+  for (const auto& [name, type] : kTypes)
+    if (lowerCase(v) == name) return type;
+  throwFieldError(path, "type", kExpected, quote(v));
+}
+
+// "(1,0,0) (0,1,0) (0,0,1)": the spacing of each axis is its vector's length.
+std::optional<glm::vec3> spaceDirections(std::string_view text) {
+  glm::vec3 spacing(1.0f);
+  int axis = 0;
+  std::size_t i = 0;
+  while (true) {
+    while (i < text.size() && (text[i] == ' ' || text[i] == '\t')) ++i;
+    if (i == text.size()) break;
+    if (axis == 3) return std::nullopt;
+    if (text.substr(i, 4) == "none") {
+      i += 4;
+      ++axis;
+      continue;
+    }
+    if (text[i] != '(') return std::nullopt;
+    const std::size_t close = text.find(')', i);
+    if (close == std::string_view::npos) return std::nullopt;
+    std::string inner(text.substr(i + 1, close - i - 1));
+    std::replace(inner.begin(), inner.end(), ',', ' ');
+    const std::optional<std::vector<double>> v = parseNumbers(inner, 3);
+    if (!v) return std::nullopt;
+    double len2 = 0.0;
+    for (double d : *v) len2 += d * d;
+    const double len = std::sqrt(len2);
+    if (!isSpacing(len)) return std::nullopt;
+    spacing[axis++] = float(len);
+    i = close + 1;
+  }
+  if (axis != 3) return std::nullopt;
+  return spacing;
+}
+
+glm::vec3 spacing(const std::string& path, const Header& h) {
+  if (const std::string* v = h.find("spacings")) {
+    const auto s = parseNumbers(*v, 3);
+    glm::vec3 out(1.0f);
+    bool ok = s.has_value();
+    for (int i = 0; ok && i < 3; ++i) {
+      const double d = std::abs((*s)[i]);
+      if (std::isnan(d)) continue;  // NRRD's "unknown spacing"
+      ok = isSpacing(d);
+      out[i] = float(d);
+    }
+    if (!ok) throwFieldError(path, "spacings", "3 non-zero numbers (or nan)", quote(*v));
+    return out;
+  }
+  if (const std::string* v = h.find("space directions")) {
+    const std::optional<glm::vec3> s = spaceDirections(*v);
+    if (!s) throwFieldError(path, "space directions", "3 non-zero vectors such as (1,0,0)", quote(*v));
+    return *s;
+  }
+  return glm::vec3(1.0f);
+}
+
+std::int64_t integerField(const std::string& path, const Header& h, const std::string& field,
+                          std::int64_t min) {
+  const std::string* v = h.find(field);
+  if (!v) return 0;
+  std::int64_t n = 0;
+  const auto [end, ec] = std::from_chars(v->data(), v->data() + v->size(), n);
+  if (ec != std::errc() || end != v->data() + v->size() || n < min)
+    throwFieldError(path, field, "an integer >= " + std::to_string(min), quote(*v));
+  return n;
+}
+
+}  // namespace
+
+std::shared_ptr<Texture> loadNrrd(const std::string& path, const VolumeOptions& options) {
+  const std::vector<std::byte> bytes = readFileBytes(path);
+  const Header h = parseHeader(path, bytes);
+
+  VoxelLayout layout;
+  const std::string& dimension = required(path, h, "dimension", "3");
+  if (dimension != "3") throwFieldError(path, "dimension", "3", quote(dimension));
+  layout.type = sampleType(path, h);
+  const std::string& sizes = required(path, h, "sizes", "3 positive integers");
+  const std::optional<glm::uvec3> size = parseSize3(sizes);
+  if (!size) throwFieldError(path, "sizes", "3 positive integers", quote(sizes));
+  layout.size = *size;
+  layout.spacing = spacing(path, h);
+
+  if (voxelBytes(layout.type) > 1) {
+    const std::string& endian = required(path, h, "endian", "little or big");
+    if (endian != "little" && endian != "big") throwFieldError(path, "endian", "little or big", quote(endian));
+    layout.bigEndian = endian == "big";
+  }
+
+  const std::string& encoding = required(path, h, "encoding", "raw or gzip");
+  const bool gzip = encoding == "gzip" || encoding == "gz";
+  if (!gzip && encoding != "raw") throwFieldError(path, "encoding", "raw or gzip", quote(encoding));
+
+  if (const std::string* lineSkip = h.find("line skip"); lineSkip && *lineSkip != "0")
+    throwFieldError(path, "line skip", "0", quote(*lineSkip));
+  // -1 ("the data is at the end") only makes sense for raw data.
+  const std::int64_t byteSkip = integerField(path, h, "byte skip", gzip ? 0 : -1);
+
+  const std::string* dataName = h.find("data file");
+  const std::size_t expected = voxelDataBytes(layout, path, "sizes");
+  const auto skipped = [&](std::span<const std::byte> data) {
+    if (byteSkip < 0) return data.size() >= expected ? data.last(expected) : data;
+    return data.subspan(std::min(data.size(), std::size_t(byteSkip)));
+  };
+  const std::size_t skipBytes = byteSkip > 0 ? std::size_t(byteSkip) : 0;
+
+  if (!dataName) {
+    if (lowerCase(std::filesystem::path(path).extension().string()) == ".nhdr")
+      throwFieldError(path, "data file", "a file name", "nothing");
+    const std::span<const std::byte> attached = std::span(bytes).subspan(h.dataStart);
+    if (!gzip) return decodeVoxels(layout, skipped(attached), options, path, h.dataStart + skipBytes);
+    Inflater stream(attached, path, "gzip");
+    return decodeVoxelStream(layout, stream, skipBytes, options, path);
+  }
+
+  // "LIST" and "name%03d.raw 1 10 1" spread the data over several files.
+  const std::string_view first = std::string_view(*dataName).substr(0, dataName->find_first_of(" \t"));
+  if (first.empty() || lowerCase(first) == "list" || first.find('%') != std::string_view::npos)
+    throwFieldError(path, "data file", "a single file name", quote(*dataName));
+  const std::string dataFile = siblingPath(path, *dataName);
+  const std::string referencedAs = path + ": data file";
+  if (!gzip) return decodeVoxelFile(layout, dataFile, byteSkip, options, referencedAs);
+  const std::vector<std::byte> compressed = readFileBytes(dataFile, referencedAs);
+  Inflater stream(compressed, dataFile, "gzip");
+  return decodeVoxelStream(layout, stream, skipBytes, options, dataFile);
+}
+
+}  // namespace aura

@@ -1,0 +1,117 @@
+// Image::WritePng and Image::ReadPng: PNG files through libpng.
+#include "aura/Image.h"
+
+#include <png.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <memory>
+
+#include "aura/Error.h"
+
+namespace aura {
+namespace {
+
+struct FileCloser {
+  void operator()(std::FILE* f) const { std::fclose(f); }
+};
+using File = std::unique_ptr<std::FILE, FileCloser>;
+
+}  // namespace
+
+// Classic libpng API throughout: the simplified one premultiplies 16-bit
+// ("linear") pixels with alpha on reading, which would change the values.
+void Image::WritePng(const std::string& path) const {
+  File f(std::fopen(path.c_str(), "wb"));
+  if (!f) throw FileError(path + ": cannot open for writing");
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  png_infop info = png ? png_create_info_struct(png) : nullptr;
+  if (!info) {
+    png_destroy_write_struct(&png, nullptr);
+    throw FileError(path + ": libpng could not start writing");
+  }
+  const bool wide = format_ == Format::RGBA32F;
+  const std::size_t rowBytes = std::size_t(width_) * (wide ? 8 : 4);
+  std::vector<std::uint8_t> rows(rowBytes * height_);
+  for (unsigned y = 0; y < height_; ++y)
+    for (unsigned x = 0; x < width_; ++x) {
+      const Color c = At(x, height_ - 1 - y);  // PNG is top row first
+      std::uint8_t* p = rows.data() + std::size_t(y) * rowBytes + std::size_t(x) * (wide ? 8 : 4);
+      for (int i = 0; i < 4; ++i) {
+        const long v = std::lround(std::clamp(c[i], 0.0f, 1.0f) * (wide ? 65535.0f : 255.0f));
+        if (!wide) {
+          p[i] = std::uint8_t(v);
+          continue;
+        }
+        p[2 * i] = std::uint8_t(v >> 8);  // PNG samples are big-endian
+        p[2 * i + 1] = std::uint8_t(v & 0xFF);
+      }
+    }
+  std::vector<png_bytep> pointers(height_);
+  for (unsigned y = 0; y < height_; ++y) pointers[y] = rows.data() + std::size_t(y) * rowBytes;
+  if (setjmp(png_jmpbuf(png))) {
+    png_destroy_write_struct(&png, &info);
+    throw FileError(path + ": libpng failed while writing");
+  }
+  png_init_io(png, f.get());
+  // Frames are written on the display's critical path: the fastest zlib
+  // level with the cheap Sub filter (the suite measured the default level
+  // at 60% of the display's frame on 2 cores); files are a little larger.
+  png_set_compression_level(png, 1);
+  png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_SUB);
+  png_set_IHDR(png, info, width_, height_, wide ? 16 : 8, PNG_COLOR_TYPE_RGBA, PNG_INTERLACE_NONE,
+               PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+  png_set_rows(png, info, pointers.data());
+  png_write_png(png, info, PNG_TRANSFORM_IDENTITY, nullptr);
+  png_destroy_write_struct(&png, &info);
+}
+
+Image Image::ReadPng(const std::string& path) {
+  File f(std::fopen(path.c_str(), "rb"));
+  if (!f) throw FileError(path + ": cannot read PNG: cannot open the file");
+  png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  png_infop info = png ? png_create_info_struct(png) : nullptr;
+  if (!info) {
+    png_destroy_read_struct(&png, nullptr, nullptr);
+    throw FileError(path + ": libpng could not start reading");
+  }
+  Image out;
+  std::vector<std::uint8_t> rows;
+  std::vector<png_bytep> pointers;
+  if (setjmp(png_jmpbuf(png))) {
+    png_destroy_read_struct(&png, &info, nullptr);
+    throw FileError(path + ": cannot read PNG: not a PNG file or corrupt");
+  }
+  png_init_io(png, f.get());
+  png_read_info(png, info);
+  const unsigned width = png_get_image_width(png, info), height = png_get_image_height(png, info);
+  const bool wide = png_get_bit_depth(png, info) == 16;
+  png_set_expand(png);  // palette, low-bit grey and tRNS to 8-bit RGB(A)
+  png_set_gray_to_rgb(png);
+  png_set_add_alpha(png, 0xFFFF, PNG_FILLER_AFTER);
+  png_read_update_info(png, info);
+  const std::size_t rowBytes = png_get_rowbytes(png, info);
+  rows.resize(rowBytes * height);
+  pointers.resize(height);
+  for (unsigned y = 0; y < height; ++y) pointers[y] = rows.data() + std::size_t(y) * rowBytes;
+  png_read_image(png, pointers.data());
+  png_destroy_read_struct(&png, &info, nullptr);
+
+  // 8-bit files give RGBA8, 16-bit ones RGBA32F; rows flip to bottom-up.
+  out = Image(wide ? Format::RGBA32F : Format::RGBA8, width, height);
+  for (unsigned y = 0; y < height; ++y) {
+    const std::uint8_t* src = pointers[height - 1 - y];
+    if (!wide) {
+      std::memcpy(out.Data() + std::size_t(y) * width * 4, src, std::size_t(width) * 4);
+      continue;
+    }
+    auto* dst = reinterpret_cast<float*>(out.Data() + std::size_t(y) * width * 16);
+    for (std::size_t i = 0; i < std::size_t(width) * 4; ++i)
+      dst[i] = float((unsigned(src[2 * i]) << 8) | src[2 * i + 1]) / 65535.0f;
+  }
+  return out;
+}
+
+}  // namespace aura

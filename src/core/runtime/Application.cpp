@@ -1,0 +1,109 @@
+#include "aura/Application.h"
+
+#include <CLI/CLI.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+
+#include "aura/Config.h"
+#include "aura/Environment.h"
+#include "aura/Error.h"
+#include "aura/Viewport.h"
+#include "aura/sdk/Frame.h"
+#include "core/perf/PerformanceMonitor.h"
+
+namespace aura {
+namespace {
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+}  // namespace
+
+Application::~Application() = default;
+
+int RunApplication(Application& app, int argc, char** argv) {
+  const std::string program = std::filesystem::path(argc > 0 ? argv[0] : "aura").filename().string();
+  CLI::App cli{"An Aura application.", program};
+  std::string configPath;
+  std::string size;
+  std::string outDir;
+  std::vector<std::string> overrides;
+  unsigned frames = 0;
+  bool framesGiven = false;
+  cli.add_option("--config", configPath,
+                 "aura.cfg to read (default: $AURA_CONFIG, else ./config/aura.cfg, else the installed default)");
+  cli.add_option_function<unsigned>("--frames", [&](unsigned n) { frames = n; framesGiven = true; },
+                                    "number of frames to render (headless default 36; window: until closed)")
+      ->check(CLI::PositiveNumber);
+  cli.add_option("--size", size, "image size WxH, overrides <Display width height>");
+  cli.add_option("--out", outDir, "folder for the PNG frames, overrides <Display output> with DIR/frame_%04d.png");
+  cli.add_option("--set", overrides, "override a config value: Tag.attribute=value (repeatable)");
+  app.Options(cli);
+  try {
+    cli.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return cli.exit(e);
+  }
+
+  try {
+    Config config = LoadConfig(configPath, overrides);
+    if (!size.empty()) {
+      const auto x = size.find('x');
+      if (x == std::string::npos) throw ConfigError("command line", 0, "--size", size, "WxH, e.g. 512x512");
+      ApplyOverride(config, "Display.width=" + size.substr(0, x));
+      ApplyOverride(config, "Display.height=" + size.substr(x + 1));
+    }
+    if (!outDir.empty()) {
+      std::filesystem::create_directories(outDir);
+      ApplyOverride(config, "Display.output=" + (std::filesystem::path(outDir) / "frame_%04d.png").string());
+    }
+    const bool window = config.display.mode == "window";
+    if (!framesGiven) frames = window ? 0 : 36;
+    app.frames_ = frames;
+
+    const std::string viewportType = config.server.mode == "local" ? "default" : "remote";
+    app.environment_ = std::make_unique<Environment>(std::move(config), viewportType);
+    Environment& env = *app.environment_;
+    app.Build(app.scene_);
+
+    using Clock = std::chrono::steady_clock;
+    std::vector<double> frameMs;
+    auto last = Clock::now();
+    PerformanceMonitor& performance = env.Performance();
+    for (std::uint64_t n = 0; frames == 0 ? !env.ShouldClose() : n < frames; ++n) {
+      performance.BeginFrame();
+      const auto start = Clock::now();
+      Frame frame{app.scene_, env, env.Target()};
+      frame.number = n;
+      frame.dt = std::chrono::duration<double>(start - last).count();
+      frame.events = env.PollEvents();
+      last = start;
+      {
+        const PerfScope scope(&performance, "application");
+        for (const auto& e : frame.events) app.React(e);
+        app.Step(frame.dt);
+      }
+      env.GetViewport().Run(frame);
+      frameMs.push_back(std::chrono::duration<double, std::milli>(Clock::now() - start).count());
+      performance.EndFrame(n);
+    }
+    env.GetViewport().Finish();
+    performance.Flush();
+    std::cout << program << ": " << frameMs.size() << " frames, median " << median(frameMs)
+              << " ms per frame\n";
+  } catch (const std::exception& e) {
+    std::cerr << program << ": error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace aura

@@ -1,0 +1,80 @@
+#include "aura/Environment.h"
+
+#include "aura/Error.h"
+#include "aura/Viewport.h"
+#include "aura/sdk/Processor.h"
+#include "core/cluster/ClusterSession.h"
+#include "core/perf/PerformanceMonitor.h"
+#include "core/runtime/PluginLibraries.h"
+#include "core/gl/RenderContext.h"
+#include "processors/registration.h"
+
+namespace aura {
+namespace {
+
+// Used when aura.cfg has no <Viewport type="default">: render, then show or write.
+ViewportConfig defaultViewport() {
+  ViewportConfig v;
+  v.type = "default";
+  v.processors = {ProcessorConfig{"opengl", {}, "built-in default", 0},
+                  ProcessorConfig{"present", {}, "built-in default", 0}};
+  return v;
+}
+
+// The %s of <Performance output>: "slave3", "master" or "local".
+std::string performanceRole(const std::string& viewportType, const ClusterSession* cluster) {
+  if (cluster) return "slave" + std::to_string(cluster->Rank());
+  return viewportType == "remote" ? "master" : "local";
+}
+
+}  // namespace
+
+Environment::Environment(Config config, const std::string& viewportType, ClusterSession* cluster)
+    : config_(std::move(config)),
+      cluster_(cluster),
+      performance_(std::make_unique<PerformanceMonitor>(config_.performance, performanceRole(viewportType, cluster))),
+      plugins_(std::make_unique<PluginLibraries>()),
+      registry_(std::make_unique<ProcessorRegistry>()) {
+  RegisterBuiltinProcessors(*registry_);
+  for (const auto& path : config_.plugins) plugins_->Load(path, config_.file, *registry_);
+  ViewportConfig viewport;
+  if (const ViewportConfig* v = config_.FindViewport(viewportType)) {
+    viewport = *v;
+  } else if (viewportType == "default") {
+    viewport = defaultViewport();
+  } else {
+    throw ConfigError(config_.file.empty() ? "aura.cfg" : config_.file, 0, "Viewport", "",
+                      "no <Viewport type=\"" + viewportType + "\"> for this process");
+  }
+  // Check every name before creating the (slow) GL context.
+  for (const auto& p : viewport.processors)
+    if (!registry_->contains(p.name)) registry_->create(p);
+
+  context_ = RenderContext::Create(config_);
+  context_->MakeCurrent();
+
+  std::vector<std::unique_ptr<Processor>> chain;
+  for (const auto& p : viewport.processors) {
+    chain.push_back(registry_->create(p));
+    chain.back()->Configure(p, *this);
+  }
+  viewport_ = std::make_unique<Viewport>(viewport.type, std::move(chain));
+  if (cluster_ && performance_->Enabled()) cluster_->SetMonitor(performance_.get());
+}
+
+Environment::~Environment() {
+  // Processors may own GL objects: destroy them while the context lives.
+  if (context_) context_->MakeCurrent();
+  viewport_.reset();
+  context_.reset();
+  registry_.reset();
+  if (cluster_) cluster_->SetMonitor(nullptr);  // the session outlives the monitor
+}
+
+RenderTarget& Environment::Target() { return context_->Target(); }
+
+std::vector<InputEvent> Environment::PollEvents() { return context_->PollEvents(); }
+
+bool Environment::ShouldClose() const { return context_->ShouldClose(); }
+
+}  // namespace aura
