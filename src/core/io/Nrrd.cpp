@@ -12,6 +12,10 @@
 
 #include "aura/Error.h"
 #include "aura/Texture.h"
+#include "core/io/FieldText.h"
+#include "core/io/Inflater.h"
+#include "core/io/VolumeFile.h"
+#include "core/io/VoxelDecoding.h"
 
 namespace aura {
 namespace {
