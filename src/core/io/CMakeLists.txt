@@ -3,5 +3,5 @@
 # may include: base scene
 target_sources(aura PRIVATE
   VolumeIO.cpp MetaImage.cpp Nrrd.cpp Nifti.cpp
-  VoxelDecoding.cpp VolumeFile.cpp Inflater.cpp FieldText.cpp
+  HeaderReader.cpp VoxelDecoding.cpp VolumeFile.cpp Inflater.cpp FieldText.cpp
   TransferFunctionIO.cpp Png.cpp)

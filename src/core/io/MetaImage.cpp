@@ -6,11 +6,11 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
-#include <map>
 
 #include "aura/Error.h"
 #include "aura/Texture.h"
 #include "core/io/FieldText.h"
+#include "core/io/HeaderReader.h"
 #include "core/io/Inflater.h"
 #include "core/io/VolumeFile.h"
 #include "core/io/VoxelDecoding.h"
@@ -18,39 +18,22 @@
 namespace aura {
 namespace {
 
-struct Header {
-  std::map<std::string, std::string> fields;  // lower-case key -> trimmed value
-  std::size_t end = 0;                        // byte after the ElementDataFile line
+constexpr HeaderSyntax kSyntax{.separator = "=", .form = "\"Key = Value\"", .lastKey = "elementdatafile"};
 
-  const std::string* find(const std::string& key) const {
-    const auto it = fields.find(lowerCase(key));
-    return it == fields.end() ? nullptr : &it->second;
-  }
+struct Header {
+  HeaderFields fields;
+  std::size_t end = 0;  // byte after the ElementDataFile line
+
+  const std::string* find(const std::string& key) const { return fields.find(key); }
 };
 
 Header parseHeader(const std::string& path, std::span<const std::byte> bytes) {
+  HeaderReader reader(path, bytes);
   Header h;
-  std::size_t pos = 0;
-  int lineNo = 0;
-  while (pos < bytes.size()) {
-    std::size_t nl = pos;
-    while (nl < bytes.size() && bytes[nl] != std::byte{'\n'}) ++nl;
-    const std::string_view raw(reinterpret_cast<const char*>(bytes.data()) + pos, nl - pos);
-    pos = std::min(nl + 1, bytes.size());
-    ++lineNo;
-    const std::string_view line = trim(raw);
-    if (line.empty()) continue;
-    const std::size_t eq = line.find('=');
-    if (eq == std::string_view::npos)
-      throwFieldError(path, "line " + std::to_string(lineNo), "\"Key = Value\"", quote(line));
-    const std::string key = lowerCase(trim(line.substr(0, eq)));
-    h.fields[key] = std::string(trim(line.substr(eq + 1)));
-    if (key == "elementdatafile") {
-      h.end = pos;
-      return h;
-    }
-  }
-  throwFieldError(path, "ElementDataFile", "LOCAL or a file name", "nothing");
+  h.fields = reader.fields(kSyntax);
+  h.end = reader.position();
+  if (!h.find("ElementDataFile")) throwFieldError(path, "ElementDataFile", "LOCAL or a file name", "nothing");
+  return h;
 }
 
 bool parseBool(const std::string& path, const Header& h, const std::string& key, bool fallback) {

@@ -8,11 +8,11 @@
 #include <charconv>
 #include <cmath>
 #include <filesystem>
-#include <map>
 
 #include "aura/Error.h"
 #include "aura/Texture.h"
 #include "core/io/FieldText.h"
+#include "core/io/HeaderReader.h"
 #include "core/io/Inflater.h"
 #include "core/io/VolumeFile.h"
 #include "core/io/VoxelDecoding.h"
@@ -20,44 +20,33 @@
 namespace aura {
 namespace {
 
+// "#" starts a comment; "key:=value" lines are NRRD's key/value pairs, which no field reads.
+bool isComment(std::string_view line) { return line.front() == '#' || line.find(":=") != std::string_view::npos; }
+
+constexpr HeaderSyntax kSyntax{
+    .separator = ": ", .form = "\"field: value\"", .shownBytes = 80, .blankLineEnds = true, .isComment = isComment};
+
 struct Header {
-  std::map<std::string, std::string> fields;  // lower-case field -> trimmed value
-  std::size_t dataStart = 0;                  // byte after the blank line (attached data)
+  HeaderFields fields;
+  std::size_t dataStart = 0;  // byte after the blank line (attached data)
 
   // NRRD0001 spelled some fields without their space ("byteskip").
   const std::string* find(const std::string& field) const {
-    for (const std::string& key : {field, std::string(field).erase(std::min(field.find(' '), field.size()), 1)}) {
-      const auto it = fields.find(key);
-      if (it != fields.end()) return &it->second;
-    }
+    for (const std::string& key : {field, std::string(field).erase(std::min(field.find(' '), field.size()), 1)})
+      if (const std::string* v = fields.find(key)) return v;
     return nullptr;
   }
 };
 
 Header parseHeader(const std::string& path, std::span<const std::byte> bytes) {
+  HeaderReader reader(path, bytes);
+  const std::optional<std::string_view> magic = reader.line();
+  if (!magic) throwFieldError(path, "magic", "\"NRRD0001\" to \"NRRD0005\"", "an empty file");
+  if (magic->size() != 8 || magic->substr(0, 7) != "NRRD000" || (*magic)[7] < '1' || (*magic)[7] > '5')
+    throwFieldError(path, "magic", "\"NRRD0001\" to \"NRRD0005\"", quote(magic->substr(0, 40)));
   Header h;
-  std::size_t pos = 0;
-  int lineNo = 0;
-  while (pos < bytes.size()) {
-    std::size_t nl = pos;
-    while (nl < bytes.size() && bytes[nl] != std::byte{'\n'}) ++nl;
-    const std::string_view raw(reinterpret_cast<const char*>(bytes.data()) + pos, nl - pos);
-    pos = std::min(nl + 1, bytes.size());
-    const std::string_view line = trim(raw);
-    if (++lineNo == 1) {
-      if (line.size() != 8 || line.substr(0, 7) != "NRRD000" || line[7] < '1' || line[7] > '5')
-        throwFieldError(path, "magic", "\"NRRD0001\" to \"NRRD0005\"", quote(line.substr(0, 40)));
-      continue;
-    }
-    if (line.empty()) break;
-    if (line.front() == '#' || line.find(":=") != std::string_view::npos) continue;  // comment, key/value
-    const std::size_t colon = line.find(": ");
-    if (colon == std::string_view::npos)
-      throwFieldError(path, "line " + std::to_string(lineNo), "\"field: value\"", quote(line.substr(0, 80)));
-    h.fields[lowerCase(trim(line.substr(0, colon)))] = std::string(trim(line.substr(colon + 2)));
-  }
-  if (lineNo == 0) throwFieldError(path, "magic", "\"NRRD0001\" to \"NRRD0005\"", "an empty file");
-  h.dataStart = pos;
+  h.fields = reader.fields(kSyntax);
+  h.dataStart = reader.position();
   return h;
 }
 
