@@ -5,9 +5,16 @@ add_executable(aura-ars aura-ars.cpp)
 target_link_libraries(aura-ars PRIVATE aura aura_warnings CLI11::CLI11 Boost::headers)
 target_include_directories(aura-ars PRIVATE ${PROJECT_SOURCE_DIR}/src)
 
-# The launcher's logic (process supervision, ssh host files) is aura-launch's
-# alone, so it is not part of libaura; LauncherTest links it too.
-add_library(aura_launch STATIC launch/Launcher.cpp)
+# The launcher's logic is aura-launch's alone, so it is not part of libaura;
+# the tests in tests/apps/launch link it too. One job per file: host files,
+# process specs and their (ssh) command lines, the session plan, child
+# process supervision, and the launch sequence that uses them all.
+add_library(aura_launch STATIC
+  launch/HostFile.cpp
+  launch/ProcessSpec.cpp
+  launch/LaunchPlan.cpp
+  launch/Supervisor.cpp
+  launch/Launcher.cpp)
 target_include_directories(aura_launch PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(aura_launch PUBLIC aura PRIVATE aura_warnings)
 

@@ -1,0 +1,156 @@
+#include "launch/LaunchPlan.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cstdlib>
+#include <filesystem>
+#include <map>
+#include <sstream>
+
+namespace aura {
+namespace {
+
+namespace fs = std::filesystem;
+
+bool isLocalHost(const std::string& host) { return host == "localhost" || host == "127.0.0.1"; }
+
+bool isWildcard(const std::string& host) {
+  return host.empty() || host == "0.0.0.0" || host == "::" || host == "[::]";
+}
+
+bool isExecutableFile(const fs::path& p) {
+  std::error_code ec;
+  return fs::is_regular_file(p, ec) && ::access(p.c_str(), X_OK) == 0;
+}
+
+}  // namespace
+
+std::optional<ArsEndpoint> ParseArsAddress(const std::string& hostPort) {
+  std::string s = hostPort;
+  while (!s.empty() && std::isspace(static_cast<unsigned char>(s.back()))) s.pop_back();
+  const auto colon = s.rfind(':');
+  if (colon == std::string::npos) return std::nullopt;
+  const std::string port = s.substr(colon + 1);
+  if (port.empty() || port.size() > 5 ||
+      !std::all_of(port.begin(), port.end(), [](char c) { return c >= '0' && c <= '9'; }))
+    return std::nullopt;
+  const unsigned long p = std::stoul(port);
+  if (p < 1 || p > 65535) return std::nullopt;
+  const std::string host = s.substr(0, colon);
+  return ArsEndpoint{isWildcard(host) ? "127.0.0.1" : host, std::to_string(p)};
+}
+
+ArsEndpoint ExpectedArsEndpoint(const LaunchOptions& o, const std::string& configBind) {
+  const std::string bind = o.hosts.empty() ? configBind : "0.0.0.0";
+  return {isWildcard(bind) ? "127.0.0.1" : bind, o.arsPort ? std::to_string(o.arsPort) : "<ars-port>"};
+}
+
+std::vector<ProcessSpec> BuildPlan(const LaunchOptions& o, const ArsEndpoint& ars, const ArsEndpoint& display) {
+  if (o.slaves < 1) throw LaunchError("-n must be at least 1 (got " + std::to_string(o.slaves) + ")");
+  if (o.master.empty()) throw LaunchError("no master command after --");
+  if (!o.outDir.empty() && !o.display) throw LaunchError("--out needs --display (the display server writes the frames)");
+  const auto n = unsigned(o.slaves);
+  const std::string localArs = "Server.ars=" + ars.host + ":" + ars.port;
+  const std::string remoteArs = "Server.ars=" + o.arsHost + ":" + ars.port;
+  const std::pair<std::string, std::string> token{"AURA_TOKEN", o.token};
+  std::vector<ProcessSpec> plan;
+  auto withOverrides = [&o](std::vector<std::string> argv) {
+    std::vector<std::string> sets;
+    for (const std::string& set : o.overrides) sets.insert(sets.end(), {"--set", set});
+    argv.insert(argv.begin() + 3, sets.begin(), sets.end());  // in the given order: a later one wins
+    return argv;
+  };
+
+  ProcessSpec arsSpec{"ars",
+                      withOverrides({"aura-ars", "--config", o.config, "--expect", std::to_string(n), "--port",
+                                     std::to_string(o.arsPort)}),
+                      {token},
+                      ""};
+  // Remote slaves must reach the ARS, so it listens on every interface.
+  if (!o.hosts.empty()) arsSpec.argv.insert(arsSpec.argv.end(), {"--set", "Server.bind=0.0.0.0"});
+  plan.push_back(arsSpec);
+
+  // The display comes second: slaves and master need its address.
+  const std::string localDisplay = "Server.display=" + display.host + ":" + display.port;
+  const std::string remoteDisplay = "Server.display=" + o.arsHost + ":" + display.port;
+  if (o.display) {
+    ProcessSpec d{"display",
+                  withOverrides({"aura-display", "--config", o.config, "--port", "0", "--expect", std::to_string(n)}),
+                  {token},
+                  ""};
+    if (!o.hosts.empty()) d.argv.insert(d.argv.end(), {"--set", "Server.bind=0.0.0.0"});
+    if (!o.outDir.empty()) d.argv.insert(d.argv.end(), {"--out", o.outDir});
+    plan.push_back(d);
+  }
+
+  // Slave i goes to slot i of the host file's slots (cycled), in file order.
+  std::vector<std::string> slotHosts;
+  for (const auto& h : o.hosts) slotHosts.insert(slotHosts.end(), h.slots, h.host);
+  std::vector<std::string> slaveHost(n);
+  std::map<std::string, unsigned> perHost;
+  for (unsigned i = 0; i < n; ++i) {
+    const std::string host = slotHosts.empty() ? "" : slotHosts[i % slotHosts.size()];
+    if (!isLocalHost(host)) slaveHost[i] = host;
+    ++perHost[slaveHost[i]];
+  }
+  // Remote configs are read on the remote host, whose shell starts in $HOME.
+  const std::string remoteConfig =
+      o.hosts.empty() ? o.config : fs::absolute(o.config).lexically_normal().string();
+  const std::string remoteSlave =
+      o.remoteBinDir.empty() ? "aura-slave" : (fs::path(o.remoteBinDir) / "aura-slave").string();
+  for (unsigned i = 0; i < n; ++i) {
+    const bool remote = !slaveHost[i].empty();
+    ProcessSpec s{"slave " + std::to_string(i),
+                  withOverrides({remote ? remoteSlave : "aura-slave", "--config", remote ? remoteConfig : o.config,
+                                 "--set", remote ? remoteArs : localArs, "--rank-hint", std::to_string(i)}),
+                  {token},
+                  slaveHost[i]};
+    if (o.display) s.argv.insert(s.argv.end(), {"--set", remote ? remoteDisplay : localDisplay});
+    if (!o.dumpDir.empty()) {
+      s.argv.push_back("--dump");
+      s.argv.push_back(remote ? o.dumpDir : fs::absolute(o.dumpDir).lexically_normal().string());
+    }
+    // llvmpipe uses every core for one context: share them among the slaves of a host.
+    if (!o.lpNumThreads.empty()) {
+      if (remote) s.env.emplace_back("LP_NUM_THREADS", o.lpNumThreads);
+    } else {
+      s.env.emplace_back("LP_NUM_THREADS", std::to_string(std::max(1u, o.cores / perHost[slaveHost[i]])));
+    }
+    plan.push_back(s);
+  }
+
+  ProcessSpec master{"master",
+                     withOverrides({o.master[0], "--config", o.config, "--set", "Server.mode=remote", "--set", localArs}),
+                     {token}, "", true};
+  if (o.display) master.argv.insert(master.argv.end(), {"--set", localDisplay});
+  master.argv.insert(master.argv.end(), o.master.begin() + 1, o.master.end());
+  plan.push_back(master);
+  return plan;
+}
+
+void ResolvePrograms(std::vector<ProcessSpec>& plan, const std::string& binDir) {
+  std::vector<fs::path> dirs;
+  if (!binDir.empty()) dirs.emplace_back(binDir);
+  if (const char* path = std::getenv("PATH")) {
+    std::istringstream parts(path);
+    std::string dir;
+    while (std::getline(parts, dir, ':')) dirs.emplace_back(dir.empty() ? "." : dir);
+  }
+  const std::string where = binDir.empty() ? "PATH" : binDir + " and PATH";
+  for (auto& spec : plan) {
+    if (!spec.host.empty()) continue;
+    std::string& program = spec.argv[0];
+    if (program.find('/') != std::string::npos) {
+      if (!isExecutableFile(program)) throw LaunchError("cannot find " + program);
+      continue;
+    }
+    const auto found = std::find_if(dirs.begin(), dirs.end(),
+                                    [&](const fs::path& d) { return isExecutableFile(d / program); });
+    if (found == dirs.end()) throw LaunchError("cannot find " + program + " (looked in " + where + ")");
+    program = (*found / program).string();
+  }
+}
+
+}  // namespace aura

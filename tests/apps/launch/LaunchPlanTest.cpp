@@ -1,0 +1,276 @@
+#include "launch/LaunchPlan.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "support/LaunchSupport.h"
+#include "support/TestSupport.h"
+
+namespace aura {
+namespace {
+
+namespace fs = std::filesystem;
+using Env = std::vector<std::pair<std::string, std::string>>;
+using test::PathGuard;
+using test::writeScript;
+
+LaunchOptions fourLocalSlaves() {
+  LaunchOptions o;
+  o.slaves = 4;
+  o.config = "cfg/aura.cfg";
+  o.token = "tok123";
+  o.cores = 8;
+  o.master = {"aura-volume", "--volume", "head.mhd", "--frames", "3"};
+  return o;
+}
+
+const ArsEndpoint kArs{"127.0.0.1", "4321"};
+
+TEST(LaunchPlan, fourLocalSlavesGetRankHintsThreadsAndTheArsAddress) {
+  const auto plan = BuildPlan(fourLocalSlaves(), kArs);
+  ASSERT_EQ(plan.size(), 6u);
+  EXPECT_EQ(plan[0], (ProcessSpec{"ars",
+                                  {"aura-ars", "--config", "cfg/aura.cfg", "--expect", "4", "--port", "0"},
+                                  {{"AURA_TOKEN", "tok123"}},
+                                  "",
+                                  false}));
+  for (int i = 0; i < 4; ++i)
+    EXPECT_EQ(plan[1 + i], (ProcessSpec{"slave " + std::to_string(i),
+                                        {"aura-slave", "--config", "cfg/aura.cfg", "--set",
+                                         "Server.ars=127.0.0.1:4321", "--rank-hint", std::to_string(i)},
+                                        {{"AURA_TOKEN", "tok123"}, {"LP_NUM_THREADS", "2"}},
+                                        "",
+                                        false}));
+  EXPECT_EQ(plan[5], (ProcessSpec{"master",
+                                  {"aura-volume", "--config", "cfg/aura.cfg", "--set", "Server.mode=remote", "--set",
+                                   "Server.ars=127.0.0.1:4321", "--volume", "head.mhd", "--frames", "3"},
+                                  {{"AURA_TOKEN", "tok123"}},
+                                  "",
+                                  true}));
+}
+
+TEST(LaunchPlan, localSlavesShareTheCoresWithAtLeastOneThreadEach) {
+  struct Case {
+    unsigned cores;
+    int slaves;
+    const char* threads;
+  };
+  for (const Case c : {Case{1, 4, "1"}, Case{2, 4, "1"}, Case{8, 4, "2"}, Case{9, 4, "2"}, Case{16, 3, "5"},
+                       Case{4, 1, "4"}}) {
+    LaunchOptions o = fourLocalSlaves();
+    o.cores = c.cores;
+    o.slaves = c.slaves;
+    const auto plan = BuildPlan(o, kArs);
+    for (int i = 0; i < c.slaves; ++i)
+      EXPECT_EQ(plan[1 + i].env, (Env{{"AURA_TOKEN", "tok123"}, {"LP_NUM_THREADS", c.threads}}))
+          << c.cores << " cores, " << c.slaves << " slaves";
+  }
+}
+
+TEST(LaunchPlan, userLpNumThreadsIsInheritedNotReplaced) {
+  LaunchOptions o = fourLocalSlaves();
+  o.lpNumThreads = "3";
+  const auto plan = BuildPlan(o, kArs);
+  EXPECT_EQ(plan[1].env, (Env{{"AURA_TOKEN", "tok123"}}));
+}
+
+TEST(LaunchPlan, displayComesSecondAndSlavesAndMasterGetItsAddress) {
+  LaunchOptions o = fourLocalSlaves();
+  o.slaves = 2;
+  o.display = true;
+  o.arsPort = 7700;
+  const auto plan = BuildPlan(o, {"10.0.0.5", "7700"}, {"10.0.0.5", "7801"});
+  ASSERT_EQ(plan.size(), 5u);
+  EXPECT_EQ(plan[0].argv.back(), "7700");
+  EXPECT_EQ(plan[1], (ProcessSpec{"display",
+                                  {"aura-display", "--config", "cfg/aura.cfg", "--port", "0", "--expect", "2"},
+                                  {{"AURA_TOKEN", "tok123"}},
+                                  "",
+                                  false}));
+  EXPECT_EQ(plan[2].argv[4], "Server.ars=10.0.0.5:7700");
+  for (std::size_t i : {2u, 3u, 4u}) {
+    const auto& argv = plan[i].argv;
+    EXPECT_NE(std::find(argv.begin(), argv.end(), "Server.display=10.0.0.5:7801"), argv.end()) << plan[i].label;
+  }
+  EXPECT_EQ(plan[4].label, "master");
+}
+
+TEST(LaunchPlan, overridesGoToEveryProcessRightAfterItsConfig) {
+  LaunchOptions o = fourLocalSlaves();
+  o.slaves = 2;
+  o.display = true;
+  o.overrides = {"SortLast.mode=pipeline", "Display.width=512"};
+  const auto plan = BuildPlan(o, {"10.0.0.5", "7700"}, {"10.0.0.5", "7801"});
+  ASSERT_EQ(plan.size(), 5u);
+  for (const ProcessSpec& p : plan) {
+    ASSERT_GE(p.argv.size(), 7u) << p.label;
+    EXPECT_EQ(p.argv[1], "--config") << p.label;
+    EXPECT_EQ(std::vector<std::string>(p.argv.begin() + 3, p.argv.begin() + 7),
+              (std::vector<std::string>{"--set", "SortLast.mode=pipeline", "--set", "Display.width=512"}))
+        << p.label;
+  }
+}
+
+TEST(LaunchPlan, theExpectedArsEndpointIsTheBindAddressAndThePortOrAPlaceholder) {
+  LaunchOptions o = fourLocalSlaves();
+  const ArsEndpoint local = ExpectedArsEndpoint(o, "10.1.2.3");
+  EXPECT_EQ(local.host, "10.1.2.3");
+  EXPECT_EQ(local.port, "<ars-port>");
+  EXPECT_EQ(ExpectedArsEndpoint(o, "0.0.0.0").host, "127.0.0.1");
+  o.arsPort = 7700;
+  o.hosts = {{"node1", 1}};  // remote slaves: the ARS listens on every interface
+  const ArsEndpoint remote = ExpectedArsEndpoint(o, "10.1.2.3");
+  EXPECT_EQ(remote.host, "127.0.0.1");
+  EXPECT_EQ(remote.port, "7700");
+}
+
+TEST(LaunchPlan, badSlaveCountAndMissingMasterAreErrors) {
+  LaunchOptions o = fourLocalSlaves();
+  o.slaves = 0;
+  try {
+    BuildPlan(o, kArs);
+    FAIL() << "no error";
+  } catch (const LaunchError& e) {
+    EXPECT_STREQ(e.what(), "-n must be at least 1 (got 0)");
+  }
+  o.slaves = 1;
+  o.master.clear();
+  try {
+    BuildPlan(o, kArs);
+    FAIL() << "no error";
+  } catch (const LaunchError& e) {
+    EXPECT_STREQ(e.what(), "no master command after --");
+  }
+}
+
+TEST(LaunchPlan, hostFileStartsSlavesOverSshRoundRobinOverTheSlots) {
+  LaunchOptions o = fourLocalSlaves();
+  o.config = "/etc/aura.cfg";
+  o.slaves = 5;
+  o.cores = 6;
+  o.arsHost = "head";
+  o.hosts = {{"a", 2}, {"b", 1}};
+  const auto plan = BuildPlan(o, kArs);
+  ASSERT_EQ(plan.size(), 7u);
+  EXPECT_EQ(plan[0].argv, (std::vector<std::string>{"aura-ars", "--config", "/etc/aura.cfg", "--expect", "5",
+                                                    "--port", "0", "--set", "Server.bind=0.0.0.0"}));
+  // Slots a a b, cycled: a a b a a. Host a gets 4 slaves (6/4 -> 1 thread), b one (6).
+  const char* hostOf[] = {"a", "a", "b", "a", "a"};
+  for (int i = 0; i < 5; ++i) EXPECT_EQ(plan[1 + i].host, hostOf[i]) << i;
+  EXPECT_EQ(CommandLine(plan[1]),
+            "ssh -o BatchMode=yes a env AURA_TOKEN=tok123 LP_NUM_THREADS=1 aura-slave --config /etc/aura.cfg "
+            "--set Server.ars=head:4321 --rank-hint 0");
+  EXPECT_EQ(CommandLine(plan[3]),
+            "ssh -o BatchMode=yes b env AURA_TOKEN=tok123 LP_NUM_THREADS=6 aura-slave --config /etc/aura.cfg "
+            "--set Server.ars=head:4321 --rank-hint 2");
+  EXPECT_EQ(ExecArgv(plan[3]),
+            (std::vector<std::string>{"ssh", "-o", "BatchMode=yes", "b", "env", "AURA_TOKEN=tok123",
+                                      "LP_NUM_THREADS=6", "aura-slave", "--config", "/etc/aura.cfg", "--set",
+                                      "Server.ars=head:4321", "--rank-hint", "2"}));
+  // The master stays local and talks to the ARS as it reported itself.
+  EXPECT_EQ(plan[6].host, "");
+  EXPECT_EQ(plan[6].argv[6], "Server.ars=127.0.0.1:4321");
+}
+
+TEST(LaunchPlan, remoteSlavesGetAnAbsoluteConfigTheUsersThreadsAndTheBinDir) {
+  LaunchOptions o = fourLocalSlaves();
+  o.slaves = 1;
+  o.config = "cfg/aura.cfg";
+  o.arsHost = "head";
+  o.lpNumThreads = "7";
+  o.remoteBinDir = "/opt/aura/bin";
+  o.hosts = {{"node1", 1}};
+  const auto plan = BuildPlan(o, kArs);
+  const std::string config = (fs::current_path() / "cfg/aura.cfg").string();
+  EXPECT_EQ(plan[1].argv, (std::vector<std::string>{"/opt/aura/bin/aura-slave", "--config", config, "--set",
+                                                    "Server.ars=head:4321", "--rank-hint", "0"}));
+  EXPECT_EQ(plan[1].env, (Env{{"AURA_TOKEN", "tok123"}, {"LP_NUM_THREADS", "7"}}));
+}
+
+TEST(LaunchPlan, localhostInTheHostFileRunsWithoutSsh) {
+  LaunchOptions o = fourLocalSlaves();
+  o.arsHost = "head";
+  o.cores = 8;
+  o.hosts = {{"localhost", 2}, {"node1", 2}};
+  const auto plan = BuildPlan(o, kArs);
+  EXPECT_EQ(plan[1].host, "");
+  EXPECT_EQ(plan[2].host, "");
+  EXPECT_EQ(plan[3].host, "node1");
+  EXPECT_EQ(plan[1].argv[4], "Server.ars=127.0.0.1:4321");
+  EXPECT_EQ(plan[3].argv[4], "Server.ars=head:4321");
+  EXPECT_EQ(plan[1].env.back().second, "4");  // 8 cores over the 2 local slaves
+}
+
+TEST(LaunchArsAddress, parsesHostAndPortAndMapsWildcardsToLoopback) {
+  EXPECT_EQ(ParseArsAddress("127.0.0.1:4321")->host, "127.0.0.1");
+  EXPECT_EQ(ParseArsAddress("127.0.0.1:4321")->port, "4321");
+  EXPECT_EQ(ParseArsAddress("0.0.0.0:80\r")->host, "127.0.0.1");
+  EXPECT_EQ(ParseArsAddress("0.0.0.0:80\r")->port, "80");
+  EXPECT_EQ(ParseArsAddress("node7:65535")->host, "node7");
+  for (const char* bad : {"", "nonsense", "h:", "h:0", "h:65536", "h:12x", ":"})
+    EXPECT_FALSE(ParseArsAddress(bad).has_value()) << bad;
+}
+
+TEST(LaunchResolvePrograms, looksInTheBinDirThenInPath) {
+  const std::string dir = test::TempDir("ResolveBin");
+  const std::string pathDir = test::TempDir("ResolvePath");
+  writeScript(dir, "aura-ars", "exit 0");
+  writeScript(dir, "aura-slave", "exit 0");
+  writeScript(pathDir, "aura-slave", "exit 0");
+  writeScript(pathDir, "aura-volume", "exit 0");
+  std::ofstream(dir + "/aura-volume") << "not executable\n";
+  PathGuard path(pathDir + ":/bin");
+  LaunchOptions o = fourLocalSlaves();
+  o.slaves = 1;
+  auto plan = BuildPlan(o, kArs);
+  ResolvePrograms(plan, dir);
+  EXPECT_EQ(plan[0].argv[0], dir + "/aura-ars");
+  EXPECT_EQ(plan[1].argv[0], dir + "/aura-slave");
+  EXPECT_EQ(plan[2].argv[0], pathDir + "/aura-volume");
+}
+
+TEST(LaunchResolvePrograms, missingProgramNamesWhereItLooked) {
+  const std::string dir = test::TempDir("ResolveMissing");
+  writeScript(dir, "aura-ars", "exit 0");
+  PathGuard path("/nonexistent");
+  LaunchOptions o = fourLocalSlaves();
+  auto plan = BuildPlan(o, kArs);
+  try {
+    ResolvePrograms(plan, dir);
+    FAIL() << "no error";
+  } catch (const LaunchError& e) {
+    EXPECT_EQ(std::string(e.what()), "cannot find aura-slave (looked in " + dir + " and PATH)");
+  }
+  o.master = {"./no/such/master"};
+  plan = BuildPlan(o, kArs);
+  plan.erase(plan.begin() + 1, plan.end() - 1);
+  try {
+    ResolvePrograms(plan, dir);
+    FAIL() << "no error";
+  } catch (const LaunchError& e) {
+    EXPECT_STREQ(e.what(), "cannot find ./no/such/master");
+  }
+}
+
+TEST(LaunchResolvePrograms, remoteSlavesAreNotLookedUpHere) {
+  PathGuard path("/nonexistent");
+  const std::string dir = test::TempDir("ResolveRemote");
+  writeScript(dir, "aura-ars", "exit 0");
+  writeScript(dir, "master", "exit 0");
+  LaunchOptions o = fourLocalSlaves();
+  o.slaves = 1;
+  o.master = {dir + "/master"};
+  o.hosts = {{"node1", 1}};
+  auto plan = BuildPlan(o, kArs);
+  ResolvePrograms(plan, dir);
+  EXPECT_EQ(plan[1].argv[0], "aura-slave");
+  EXPECT_EQ(plan[2].argv[0], dir + "/master");
+}
+
+}  // namespace
+}  // namespace aura
