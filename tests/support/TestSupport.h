@@ -2,6 +2,7 @@
 #pragma once
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <chrono>
@@ -73,15 +74,21 @@ CommandResult RunCommand(const std::string& commandLine);
 Config RenderConfig(const std::string& framebuffer, unsigned width, unsigned height);
 Image Render(Environment& env, Scene& scene);
 
-// The text of the NetError f throws, or "no error".
-template <class F>
-std::string NetErrorOf(F&& f) {
+// The text of the Error (ConfigError, UsageError, ...) f throws, or "no error".
+template <class Error, class F>
+std::string ErrorOf(F&& f) {
   try {
     f();
-  } catch (const net::NetError& e) {
+  } catch (const Error& e) {
     return e.what();
   }
   return "no error";
+}
+
+// The text of the NetError f throws, or "no error".
+template <class F>
+std::string NetErrorOf(F&& f) {
+  return ErrorOf<net::NetError>(std::forward<F>(f));
 }
 
 inline std::chrono::milliseconds Since(std::chrono::steady_clock::time_point t) {

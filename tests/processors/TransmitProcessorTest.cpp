@@ -1,0 +1,162 @@
+// transmit as the master of a one-slave loopback session: the slave's
+// session shows what arrived and sends the acknowledgements.
+#include <gtest/gtest.h>
+
+#include <iostream>
+
+#include "aura/Camera.h"
+#include "aura/Environment.h"
+#include "aura/Error.h"
+#include "aura/Scene.h"
+#include "aura/Viewport.h"
+#include "aura/sdk/Frame.h"
+#include "core/cluster/FramePackets.h"
+#include "core/cluster/SceneCodec.h"
+#include "support/LoopbackCluster.h"
+#include "support/SceneSupport.h"
+#include "support/TestSupport.h"
+
+namespace aura {
+namespace {
+
+constexpr std::size_t kTextureBytes = 16 * 16 * 16;
+using Params = std::map<std::string, std::string>;
+
+// A one-slave session whose master chain is `transmit` (with `params`): its
+// Configure connects to rank 0, whose session the test then plays.
+struct Transmitting {
+  test::LoopbackCluster cluster{1, test::LoopbackConfig()};
+  Environment env;
+  ClusterSession& slave;
+  Scene scene;
+
+  explicit Transmitting(const Params& params = {}, unsigned framesInFlight = 2, unsigned timeoutMs = 3000)
+      : env(masterConfig(cluster.GetConfig(), params, framesInFlight, timeoutMs), "remote"),
+        slave(cluster.Session(0)) {
+    scene.AddGraph(test::VolumeGeometry("volume", 16, 16, 16, Box(-1, -1, -1, 1, 1, 1)));
+    scene.GetCamera()->LookAt({0, 0, 5}, {0, 0, 0}, {0, 1, 0});
+  }
+  static Config masterConfig(const Config& cluster, const Params& params,
+                             unsigned framesInFlight, unsigned timeoutMs) {
+    Config config = cluster;
+    config.server.framesInFlight = framesInFlight;
+    config.server.timeoutMs = timeoutMs;  // the master's waits only
+    config.viewports = {ViewportConfig{"remote", {ProcessorConfig{"transmit", params, "test.cfg", 2}}, 0}};
+    return config;
+  }
+
+  // Runs the master's chain on frame `number` of the scene.
+  void transmit(std::uint64_t number, std::vector<InputEvent> events = {}) {
+    Frame frame{scene, env, env.Target()};
+    frame.number = number;
+    frame.events = std::move(events);
+    env.GetViewport().Run(frame);
+  }
+  // The end of the run, and what transmit printed about it (when it ends well).
+  std::string finish() {
+    testing::internal::CaptureStdout();
+    env.GetViewport().Finish();
+    std::cout.flush();
+    return testing::internal::GetCapturedStdout();
+  }
+  // rank 0's listening address as the master's errors name it.
+  std::string rankZero() const { return "127.0.0.1:" + std::to_string(slave.Table().at(0).port) + " (slave)"; }
+};
+
+TEST(TransmitProcessor, sendsTheWholeSceneFirstThenOnlyWhatChanged) {
+  Transmitting master;
+  Scene replicaScene;
+  SceneReplica replica(replicaScene);
+
+  InputEvent key;
+  key.key = 32;
+  key.action = 1;
+  master.transmit(0, {key});
+  const net::Message first = master.slave.ReceiveFromUpstream();
+  EXPECT_EQ(first.type, net::MessageType::SceneUpdate);
+  EXPECT_EQ(first.frame, 0u);
+  const FrameUpdate full = UnpackFrameUpdate(first);
+  EXPECT_FALSE(full.verify);
+  ASSERT_EQ(full.events.size(), 1u);
+  EXPECT_EQ(full.events[0].key, 32);
+  EXPECT_GT(full.scene.size(), kTextureBytes);  // the texture goes with the first frame
+  replica.Apply(full.scene);
+  EXPECT_EQ(SceneHash(replicaScene), SceneHash(master.scene));
+  master.slave.FinishFrame(0);
+
+  master.scene.GetCamera()->LookAt({4, 2, 3}, {0, 0, 0}, {0, 1, 0});
+  master.transmit(1);
+  const FrameUpdate delta = UnpackFrameUpdate(master.slave.ReceiveFromUpstream());
+  EXPECT_LT(delta.scene.size(), 200u);  // the camera only
+  EXPECT_TRUE(delta.events.empty());
+  replica.Apply(delta.scene);
+  EXPECT_EQ(SceneHash(replicaScene), SceneHash(master.scene));
+  master.slave.FinishFrame(1);
+
+  master.transmit(2);
+  // Nothing changed: the header only.
+  EXPECT_EQ(UnpackFrameUpdate(master.slave.ReceiveFromUpstream()).scene.size(), 6u);
+  master.slave.FinishFrame(2);
+
+  const std::string summary = master.finish();
+  EXPECT_EQ(summary.rfind("transmit: 1 slaves; initial scene " + std::to_string(first.payload.size()) + " bytes (" +
+                              std::to_string(kTextureBytes) + " of texture), sent in ",
+                          0),
+            0u)
+      << summary;
+  EXPECT_NE(summary.find(" bytes over 2 frames\n"), std::string::npos) << summary;
+  EXPECT_EQ(master.slave.ReceiveFromUpstream().type, net::MessageType::Bye);
+}
+
+TEST(TransmitProcessor, waitsForTheAcknowledgementBeyondFramesInFlight) {
+  Transmitting master(Params{}, 1, 300);
+  master.slave.FinishFrame(0);  // acknowledged ahead: frame 0 need not wait
+  master.transmit(0);
+  EXPECT_EQ(master.slave.ReceiveFromUpstream().frame, 0u);
+  EXPECT_EQ(test::NetErrorOf([&] { master.transmit(1); }), master.rankZero() + ": receive timed out after 300 ms");
+}
+
+TEST(TransmitProcessor, verifyComparesEveryReplicaWithTheMastersScene) {
+  Transmitting master(Params{{"verify", "on"}});
+  master.transmit(0);
+  EXPECT_TRUE(UnpackFrameUpdate(master.slave.ReceiveFromUpstream()).verify);
+  master.slave.SetReplicaHash(SceneHash(master.scene));
+  master.slave.FinishFrame(0);
+  master.scene.GetCamera()->LookAt({1, 2, 3}, {0, 0, 0}, {0, 1, 0});
+  master.transmit(1);  // two in flight: waits for frame 0's report, which is right
+  master.slave.ReceiveFromUpstream();
+  master.slave.SetReplicaHash(12345);  // a replica that went wrong
+  master.slave.FinishFrame(1);
+  EXPECT_EQ(test::NetErrorOf([&] { master.env.GetViewport().Finish(); }),
+            "frame 1: the replica of slave 0 differs from the master's scene");
+}
+
+TEST(TransmitProcessor, verifiedFramesAreCountedInTheSummary) {
+  Transmitting master(Params{{"verify", "on"}});
+  master.transmit(0);
+  master.slave.ReceiveFromUpstream();
+  master.slave.SetReplicaHash(SceneHash(master.scene));
+  master.slave.FinishFrame(0);
+  const std::string summary = master.finish();
+  EXPECT_NE(summary.find("; 1 frames verified: every replica equals the master\n"), std::string::npos) << summary;
+}
+
+TEST(TransmitProcessor, anAcknowledgementOfAnotherFrameIsANetError) {
+  Transmitting master;
+  master.transmit(0);
+  master.slave.ReceiveFromUpstream();
+  master.slave.FinishFrame(5);
+  EXPECT_EQ(test::NetErrorOf([&] { master.env.GetViewport().Finish(); }),
+            master.rankZero() + ": expected FrameDone of frame 0, got FrameDone of frame 5");
+}
+
+TEST(TransmitProcessor, badVerifyValueIsAConfigError) {
+  test::LoopbackCluster cluster(1, test::LoopbackConfig());
+  const Config config = Transmitting::masterConfig(cluster.GetConfig(), {{"verify", "yes"}}, 2, 3000);
+  EXPECT_EQ(test::ErrorOf<ConfigError>([&] { Environment env(config, "remote"); }),
+            "test.cfg:2: transmit.verify: bad value \"yes\" (expected one of: on, off)");
+  cluster.ConnectMaster();  // lets the slave's join end
+}
+
+}  // namespace
+}  // namespace aura
