@@ -34,6 +34,8 @@ aura_add_test(processors/PresentProcessorTest.cpp)
 aura_add_test(processors/ReceiveProcessorTest.cpp)
 aura_add_test(processors/ForwardProcessorTest.cpp)
 aura_add_test(processors/TransmitProcessorTest.cpp)
+aura_add_test(processors/SortLastProcessorTest.cpp)
+aura_add_test(processors/SendBufferProcessorTest.cpp)
 aura_add_test(core/cluster/SceneCodecTest.cpp)
 aura_add_test(core/runtime/PluginTest.cpp)
 target_compile_definitions(PluginTest PRIVATE
