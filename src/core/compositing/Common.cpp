@@ -703,13 +703,6 @@ bool Overlaps(const Region& a, const Region& b) {
          std::uint64_t(a.y) < std::uint64_t(b.y) + b.h && std::uint64_t(b.y) < std::uint64_t(a.y) + a.h;
 }
 
-Sparse ParseSparse(std::string_view name) {
-  if (name == "off") return Sparse::Off;
-  if (name == "rect") return Sparse::Rect;
-  if (name == "rle") return Sparse::Rle;
-  throw UsageError("aura::ParseSparse(): unknown sparse setting \"" + std::string(name) + "\" (known: off, rect, rle)");
-}
-
 Region ActiveBounds(const Image& image, const Region& region) {
   checkInside(image, region, "aura::ActiveBounds()");
   return image.GetFormat() == Image::Format::RGBA8 ? activeBounds<Alpha8>(image, region)

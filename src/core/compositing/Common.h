@@ -14,6 +14,7 @@
 
 #include "aura/Image.h"
 #include "core/base/Bytes.h"
+#include "core/compositing/StrategyTable.h"
 
 namespace aura {
 
@@ -174,11 +175,7 @@ Tile ReadTile(ByteReader& r);
 // is transparent black, which `over` leaves unchanged bit for bit) and
 // nothing visible for straight ones (eq. 4.4 weighs colour by alpha).
 // docs/compositing/sparse.md has the wire format and the rules.
-enum class Sparse : std::uint8_t { Off, Rect, Rle };
-
-// "off", "rect" or "rle" (SortLast sparse); UsageError naming the known
-// values otherwise.
-Sparse ParseSparse(std::string_view name);
+// The Sparse setting and its names are in StrategyTable.h.
 
 Region BoundingUnion(const Region& a, const Region& b);  // the smallest rectangle holding both; either may be empty
 bool Overlaps(const Region& a, const Region& b);         // they share a pixel (false if either is empty)

@@ -1,23 +1,10 @@
 #include "core/compositing/CompositingStrategy.h"
 
-#include <array>
-
 #include "aura/Error.h"
 #include "core/perf/PerformanceMonitor.h"
 
 namespace aura {
 namespace {
-
-// The one place that knows every strategy. Adding one: a file with its
-// Make*Strategy(), a declaration in the header and a row here.
-constexpr std::array kStrategies{
-    //          name          ordered tiles  depth  swapPlan
-    StrategyInfo{"normal",     true,   false, false, false, &MakeNormalStrategy},
-    StrategyInfo{"binaryswap", true,   true,  false, true,  &MakeBinarySwapStrategy},
-    StrategyInfo{"directsend", true,   true,  false, false, &MakeDirectSendStrategy},
-    StrategyInfo{"pipeline",   true,   true,  false, false, &MakePipelineStrategy},
-    StrategyInfo{"stencil",    false,  false, true,  false, &MakeStencilStrategy},
-};
 
 void checkOrder(std::span<const int> order, int size) {
   const std::string where = "aura::CompositingStrategy::Composite(): ";
@@ -90,20 +77,6 @@ int PositionOf(std::span<const int> order, int rank) {
     if (order[q] == rank) return int(q);
   AURA_ASSERT(false, "aura::PositionOf(): rank " + std::to_string(rank) + " is not in the order");
   return -1;
-}
-
-std::span<const StrategyInfo> Strategies() { return kStrategies; }
-
-const StrategyInfo* FindStrategy(std::string_view name) {
-  for (const StrategyInfo& s : kStrategies)
-    if (s.name == name) return &s;
-  return nullptr;
-}
-
-std::string StrategyNames() {
-  std::string names;
-  for (const StrategyInfo& s : kStrategies) names += (names.empty() ? "" : ", ") + std::string(s.name);
-  return names;
 }
 
 std::unique_ptr<CompositingStrategy> CreateStrategy(std::string_view name) {

@@ -1,5 +1,5 @@
-// The sort-last compositing strategies behind one interface, and the one
-// table that lists them with their capabilities. A strategy runs on every
+// The sort-last compositing strategies behind one interface (the table that
+// lists them with their capabilities: StrategyTable.h). A strategy runs on every
 // rank with that rank's partial image and ends with what the rank sends to
 // the display (tiles, see Common.h); AssembleFinalImage turns what the
 // display receives into the final image. docs/compositing/ has a page per
@@ -14,6 +14,7 @@
 
 #include "core/compositing/Common.h"
 #include "core/compositing/Communicator.h"
+#include "core/compositing/StrategyTable.h"
 
 namespace aura {
 
@@ -64,19 +65,6 @@ class CompositingStrategy {
   virtual CompositeResult doComposite(Image& image, const CompositeContext& ctx, const Compositor& compositor) const = 0;
 };
 
-// The strategy table: one entry per strategy, capabilities as fields.
-struct StrategyInfo {
-  std::string_view name;   // the aura.cfg SortLast mode
-  bool orderedBlending;    // blends with `over` in visibility order (needs the order)
-  bool producesTiles;      // ends with tiles of the final image; false: whole images the display composites
-  bool needsDepth;         // needs each rank's depth buffer
-  bool usesSwapPlan;       // reads CompositeContext::swapPlan
-  std::unique_ptr<CompositingStrategy> (*create)();
-};
-
-std::span<const StrategyInfo> Strategies();
-const StrategyInfo* FindStrategy(std::string_view name);  // null if unknown
-std::string StrategyNames();                               // "normal, binaryswap, directsend, pipeline, stencil"
 // UsageError "aura::CreateStrategy(): unknown compositing strategy "x"
 // (known: ...)" for a name not in the table.
 std::unique_ptr<CompositingStrategy> CreateStrategy(std::string_view name);

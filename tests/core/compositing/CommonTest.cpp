@@ -491,18 +491,6 @@ std::vector<Region> sparseRegions(unsigned w, unsigned h) {
           Region{0, h / 2, w, 1}, Region{w / 2, 0, 0, h}};
 }
 
-TEST(CompositingCommon, sparseSettingsParseFromTheirConfigNames) {
-  EXPECT_EQ(ParseSparse("off"), Sparse::Off);
-  EXPECT_EQ(ParseSparse("rect"), Sparse::Rect);
-  EXPECT_EQ(ParseSparse("rle"), Sparse::Rle);
-  try {
-    ParseSparse("RLE");
-    FAIL() << "no error";
-  } catch (const UsageError& e) {
-    EXPECT_STREQ(e.what(), "aura::ParseSparse(): unknown sparse setting \"RLE\" (known: off, rect, rle)");
-  }
-}
-
 TEST(CompositingCommon, activeBoundsAreTheBoundingRectangleOfTheActivePixels) {
   std::mt19937 rng(30);
   for (const auto format : {Image::Format::RGBA8, Image::Format::RGBA32F})

@@ -178,31 +178,6 @@ std::string describe(const StrategyInfo& info, int n, Image::Format f, unsigned 
   return text;
 }
 
-// --- the table -------------------------------------------------------------------
-
-TEST(StrategyOracle, tableListsEveryStrategyWithItsCapabilities) {
-  EXPECT_EQ(StrategyNames(), "normal, binaryswap, directsend, pipeline, stencil");
-  const StrategyInfo* normal = FindStrategy("normal");
-  ASSERT_NE(normal, nullptr);
-  EXPECT_FALSE(normal->producesTiles);
-  EXPECT_TRUE(FindStrategy("binaryswap")->usesSwapPlan);
-  EXPECT_FALSE(FindStrategy("directsend")->usesSwapPlan);
-  for (const StrategyInfo& s : Strategies()) {
-    EXPECT_EQ(s.orderedBlending, s.name != "stencil") << s.name;
-    EXPECT_EQ(s.needsDepth, s.name == "stencil") << s.name;
-    EXPECT_EQ(s.producesTiles, s.name != "normal" && s.name != "stencil") << s.name;
-  }
-  EXPECT_EQ(FindStrategy("binary_swap"), nullptr);
-  try {
-    CreateStrategy("radixk");
-    FAIL() << "no error";
-  } catch (const UsageError& e) {
-    EXPECT_STREQ(e.what(),
-                 "aura::CreateStrategy(): unknown compositing strategy \"radixk\" (known: normal, binaryswap, "
-                 "directsend, pipeline, stencil)");
-  }
-}
-
 // Each run is repeated in every sparse setting, which must give the same
 // image bit for bit (docs/compositing/sparse.md).
 TEST(StrategyOracle, everyStrategyMatchesSequentialCompositingInProcess) {

@@ -1,0 +1,48 @@
+// The one table of the names aura.cfg uses for compositing: the strategies
+// (SortLast mode), each with its capabilities and its factory, and the
+// forms of the pixel messages between ranks (SortLast sparse). It includes
+// only the standard library, so that the config layer can check names
+// against it. docs/compositing/common.md lists the entries.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+#include <string_view>
+
+namespace aura {
+
+class CompositingStrategy;
+
+// One entry per strategy, capabilities as fields.
+struct StrategyInfo {
+  std::string_view name;   // the aura.cfg SortLast mode
+  bool orderedBlending;    // blends with `over` in visibility order (needs the order)
+  bool producesTiles;      // ends with tiles of the final image; false: whole images the display composites
+  bool needsDepth;         // needs each rank's depth buffer
+  bool usesSwapPlan;       // reads CompositeContext::swapPlan
+  std::unique_ptr<CompositingStrategy> (*create)();
+};
+
+std::span<const StrategyInfo> Strategies();
+const StrategyInfo* FindStrategy(std::string_view name);  // null if unknown
+std::string StrategyNames();                               // "normal, binaryswap, directsend, pipeline, stencil"
+
+// The form of every pixel message between ranks: dense rows, or only the
+// pixels with alpha != 0 (Sparse.h has the encodings).
+enum class Sparse : std::uint8_t { Off, Rect, Rle };
+
+struct SparseInfo {
+  std::string_view name;  // the aura.cfg SortLast sparse value
+  Sparse sparse;
+};
+
+std::span<const SparseInfo> SparseModes();
+const SparseInfo* FindSparse(std::string_view name);  // null if unknown
+std::string SparseNames();                             // "off, rect, rle"
+// FindSparse for a name the caller has checked: UsageError
+// "aura::ParseSparse(): unknown sparse setting "x" (known: off, rect, rle)".
+Sparse ParseSparse(std::string_view name);
+
+}  // namespace aura
