@@ -3,6 +3,6 @@
 # strategy behind the strategy table (docs/compositing/).
 # may include: base config perf net gl
 target_sources(aura PRIVATE
-  OverKernels.cpp Common.cpp Communicator.cpp CompositingStrategy.cpp StrategyTable.cpp
+  OverKernels.cpp Region.cpp Tile.cpp Common.cpp Communicator.cpp CompositingStrategy.cpp StrategyTable.cpp
   NormalStrategy.cpp BinarySwapStrategy.cpp DirectSendStrategy.cpp PipelineStrategy.cpp
   StencilStrategy.cpp GlCompositor.cpp)

@@ -14,43 +14,13 @@
 #include "aura/Image.h"
 #include "core/base/Bytes.h"
 #include "core/compositing/OverKernels.h"
+#include "core/compositing/Region.h"
+#include "core/compositing/Tile.h"
 #include "core/compositing/StrategyTable.h"
 
 namespace aura {
 
 class PerformanceMonitor;
-
-// A rectangle of pixels, in storage coordinates of an Image: x counts
-// columns from the left, y counts rows as stored (bottom-up, see Image).
-struct Region {
-  unsigned x = 0, y = 0, w = 0, h = 0;
-
-  std::size_t Pixels() const { return std::size_t(w) * h; }
-  bool Empty() const { return w == 0 || h == 0; }
-  std::string ToString() const;  // "WxH+X+Y", e.g. "64x24+0+24"
-  friend bool operator==(const Region&, const Region&) = default;
-};
-
-Region FullRegion(const Image& image);
-bool Contains(const Region& outer, const Region& inner);  // an empty inner inside the bounds counts
-std::size_t BytesPerPixel(Image::Format format);          // 4 (RGBA8) or 16 (RGBA32F)
-std::size_t RegionBytes(const Region& region, Image::Format format);
-
-// Strip k of n of a width x height image: all columns, rows
-// [k*height/n, (k+1)*height/n). The n strips partition the image; some are
-// empty when height < n.
-Region StripRegion(unsigned k, unsigned n, unsigned width, unsigned height);
-
-// The pixels of `region` as packed rows (row after row, no padding).
-// `spareCapacity` extra bytes are reserved so a sender can append a trailer
-// without a copy (Communicator.h: kSendSpare). UsageError if the region is
-// not inside the image.
-std::vector<std::byte> PackRegion(const Image& image, const Region& region, std::size_t spareCapacity = 0);
-// Writes packed rows back into `region` of `image`. UsageError if the region
-// is not inside the image or `bytes` is not RegionBytes() long.
-void UnpackRegion(std::span<const std::byte> bytes, const Region& region, Image& image);
-Image CopyRegion(const Image& image, const Region& region);       // a region.w x region.h image
-void PasteRegion(const Image& pixels, const Region& region, Image& image);  // pixels is region-sized
 
 // --- the Compositor ------------------------------------------------------
 enum class AlphaMode : std::uint8_t { Premultiplied, Straight };
@@ -102,37 +72,6 @@ class CpuCompositor final : public Compositor {
   AlphaMode mode_;
 };
 
-// --- tiles and the display -----------------------------------------------
-// A piece of what a rank sends to the display: finished pixels of the final
-// image (layer kFinalLayer), or a partial image at a position of the
-// visibility order that the display composites (normal mode).
-struct Tile {
-  static constexpr int kFinalLayer = -1;
-  Region region;       // where the pixels go in the final image
-  Image pixels;        // region.w x region.h, the frame's format
-  int layer = kFinalLayer;  // kFinalLayer, or the position in the visibility order (0: farthest)
-  // Empty, or one window depth in [0, 1] per pixel, rows as the pixels'
-  // (stencil mode: the display keeps the nearest surface per pixel).
-  std::vector<float> depth{};
-};
-
-// The display's side: a width x height image, transparent black, into which
-// the finished tiles are copied, then the layered tiles are composited back
-// to front (ascending layer, nearer ones in front). DecodeError naming the
-// tile's index if a tile has another format, a pixel size that does not
-// match its region, a region outside the image or a layer below -1.
-Image AssembleFinalImage(unsigned width, unsigned height, Image::Format format, std::span<const Tile> tiles,
-                         const Compositor& compositor);
-
-// A tile on the wire: i32 layer, u32 x, y, w, h, u8 format (0 RGBA8, 1
-// RGBA32F; bit 7 set: a depth plane follows), then the packed pixels, then
-// with bit 7 one f32 depth per pixel. Tiles without depth are encoded as
-// before the flag existed. ReadTile throws DecodeError, also for a depth
-// that is not in [0, 1]; WriteTile a UsageError for a depth plane of the
-// wrong size.
-void WriteTile(ByteWriter& w, const Tile& tile);
-Tile ReadTile(ByteReader& r);
-
 // --- sparse images ---------------------------------------------------------
 // The thesis' SL-sparse, IceT's active pixels: of a mostly transparent
 // image only the pixels with alpha != 0 travel. Leaving the others out
@@ -141,15 +80,6 @@ Tile ReadTile(ByteReader& r);
 // nothing visible for straight ones (eq. 4.4 weighs colour by alpha).
 // docs/compositing/sparse.md has the wire format and the rules.
 // The Sparse setting and its names are in StrategyTable.h.
-
-Region BoundingUnion(const Region& a, const Region& b);  // the smallest rectangle holding both; either may be empty
-bool Overlaps(const Region& a, const Region& b);         // they share a pixel (false if either is empty)
-
-// The bounding rectangle, in image coordinates, of the pixels of `region`
-// with alpha != 0; empty, at the region's origin, if there are none. Reads
-// each pixel at most once, and of the rows between the first and the last
-// active one only the margins outside the bounds found so far.
-Region ActiveBounds(const Image& image, const Region& region);
 
 // The encoded form: a 4-byte header (u8 mode, 3 zero bytes), then
 //   mode 0, dense: the region's packed rows;

@@ -36,7 +36,7 @@ std::vector<std::byte> ReceiveRegion(Communicator& comm, int from, std::uint32_t
   if (bytes.size() != expected)
     throw net::NetError("rank " + std::to_string(comm.Rank()) + ": rank " + std::to_string(from) + " sent " +
                         std::to_string(bytes.size()) + " bytes for region " + region.ToString() + " (" +
-                        (format == Image::Format::RGBA8 ? "RGBA8" : "RGBA32F") + "), expected " +
+                        FormatName(format) + "), expected " +
                         std::to_string(expected));
   return bytes;
 }
