@@ -1,4 +1,4 @@
-// The CPU `over` kernels of compositing/Common.h and the sparse encodings,
+// The CPU `over` kernels of compositing/OverKernels.h and the sparse encodings,
 // next to a plain memcpy of the same image in the same run: the bandwidth
 // that bounds them. 512^2 and 1024^2 images (1 and 4 MiB in RGBA8, 4 and
 // 16 MiB in RGBA32F: each buffer at least the 1 MiB L2 of the machine the
@@ -14,7 +14,10 @@
 #include <string>
 #include <vector>
 
-#include "core/compositing/Common.h"
+#include "core/compositing/CpuCompositor.h"
+#include "core/compositing/OverKernels.h"
+#include "core/compositing/Region.h"
+#include "core/compositing/Sparse.h"
 
 namespace {
 

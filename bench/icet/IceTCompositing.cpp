@@ -40,6 +40,8 @@
 #include "aura/Image.h"
 #include "core/base/Allocator.h"
 #include "core/compositing/CompositingStrategy.h"
+#include "core/compositing/CpuCompositor.h"
+#include "core/compositing/OverKernels.h"
 #include "displayserver/FrameAssembly.h"
 
 namespace {

@@ -14,7 +14,8 @@
 
 #include "aura/Image.h"
 #include "aura/Math.h"
-#include "core/compositing/Common.h"
+#include "core/compositing/CpuCompositor.h"
+#include "core/compositing/Tile.h"
 #include "core/net/Message.h"
 #include "displayserver/StencilCompositor.h"
 

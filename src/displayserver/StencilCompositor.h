@@ -6,7 +6,7 @@
 #include <span>
 
 #include "aura/Image.h"
-#include "core/compositing/Common.h"
+#include "core/compositing/Tile.h"
 #include "core/gl/PixelCanvas.h"
 
 namespace aura {

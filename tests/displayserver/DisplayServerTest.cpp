@@ -12,6 +12,7 @@
 
 #include "aura/Config.h"
 #include "core/cluster/FramePackets.h"
+#include "core/compositing/OverKernels.h"
 #include "core/net/Connection.h"
 #include "displayserver/FrameAssembly.h"
 #include "support/TestSupport.h"

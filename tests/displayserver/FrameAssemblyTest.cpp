@@ -7,6 +7,7 @@
 #include <cstring>
 
 #include "core/base/Bytes.h"
+#include "core/compositing/OverKernels.h"
 #include "support/CompositingSupport.h"
 
 namespace aura {

@@ -3,6 +3,8 @@
 # strategy behind the strategy table (docs/compositing/).
 # may include: base config perf net gl
 target_sources(aura PRIVATE
-  OverKernels.cpp Region.cpp Tile.cpp Common.cpp Communicator.cpp CompositingStrategy.cpp StrategyTable.cpp
+  OverKernels.cpp Region.cpp Tile.cpp Compositor.cpp CpuCompositor.cpp GlCompositor.cpp
+  Sparse.cpp SparseRect.cpp SparseRle.cpp
+  Communicator.cpp CompositingStrategy.cpp StrategyTable.cpp
   NormalStrategy.cpp BinarySwapStrategy.cpp DirectSendStrategy.cpp PipelineStrategy.cpp
-  StencilStrategy.cpp GlCompositor.cpp)
+  StencilStrategy.cpp)

@@ -1,6 +1,9 @@
 #include "core/compositing/CompositingStrategy.h"
 
 #include "aura/Error.h"
+#include "core/base/Bytes.h"
+#include "core/compositing/CpuCompositor.h"
+#include "core/compositing/Sparse.h"
 #include "core/perf/PerformanceMonitor.h"
 
 namespace aura {

@@ -1,7 +1,7 @@
 // The sort-last compositing strategies behind one interface (the table that
 // lists them with their capabilities: StrategyTable.h). A strategy runs on every
 // rank with that rank's partial image and ends with what the rank sends to
-// the display (tiles, see Common.h); AssembleFinalImage turns what the
+// the display (tiles, see Tile.h); AssembleFinalImage turns what the
 // display receives into the final image. docs/compositing/ has a page per
 // strategy.
 #pragma once
@@ -12,9 +12,11 @@
 #include <string_view>
 #include <vector>
 
-#include "core/compositing/Common.h"
+#include "core/compositing/Compositor.h"
 #include "core/compositing/Communicator.h"
+#include "core/compositing/Region.h"
 #include "core/compositing/StrategyTable.h"
+#include "core/compositing/Tile.h"
 
 namespace aura {
 

@@ -2,6 +2,7 @@
 
 #include "aura/Config.h"
 #include "aura/Error.h"
+#include "core/compositing/CpuCompositor.h"
 
 namespace aura {
 

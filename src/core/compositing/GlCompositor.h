@@ -5,7 +5,7 @@
 
 #include <memory>
 
-#include "core/compositing/Common.h"
+#include "core/compositing/Compositor.h"
 #include "core/gl/PixelCanvas.h"
 
 namespace aura {

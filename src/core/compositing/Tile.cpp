@@ -5,7 +5,7 @@
 #include <string>
 
 #include "aura/Error.h"
-#include "core/compositing/Common.h"
+#include "core/compositing/Compositor.h"
 
 namespace aura {
 namespace {

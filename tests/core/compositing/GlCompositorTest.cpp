@@ -10,6 +10,7 @@
 
 #include "aura/Config.h"
 #include "aura/Error.h"
+#include "core/compositing/CpuCompositor.h"
 #include "core/gl/RenderContext.h"
 #include "core/gl/GL.h"
 #include "core/gl/GLRenderTarget.h"

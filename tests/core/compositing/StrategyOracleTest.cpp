@@ -16,6 +16,7 @@
 
 #include "aura/Error.h"
 #include "core/compositing/CompositingStrategy.h"
+#include "core/compositing/CpuCompositor.h"
 #include "support/CompositingSupport.h"
 
 namespace aura {

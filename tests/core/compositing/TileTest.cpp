@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "aura/Error.h"
-#include "core/compositing/Common.h"
+#include "core/compositing/CpuCompositor.h"
 #include "support/CompositingSupport.h"
 
 namespace aura {
