@@ -14,6 +14,7 @@
 #include "aura/Error.h"
 #include "core/gl/RenderContext.h"
 #include "core/compositing/CompositingStrategy.h"
+#include "core/compositing/InProcessGroup.h"
 #include "displayserver/FrameAssembly.h"
 
 namespace aura {

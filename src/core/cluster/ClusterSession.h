@@ -13,7 +13,7 @@
 #include "aura/Config.h"
 #include "core/cluster/FramePackets.h"
 #include "core/cluster/ArsClient.h"
-#include "core/compositing/Communicator.h"
+#include "core/compositing/TcpCommunicator.h"
 #include "core/net/Connection.h"
 
 namespace aura {

@@ -4,6 +4,7 @@
 #include "core/base/Bytes.h"
 #include "core/compositing/CpuCompositor.h"
 #include "core/compositing/Sparse.h"
+#include "core/net/Message.h"
 #include "core/perf/PerformanceMonitor.h"
 
 namespace aura {

@@ -12,6 +12,7 @@
 
 #include "aura/Error.h"
 #include "core/compositing/CompositingStrategy.h"
+#include "core/compositing/InProcessGroup.h"
 #include "core/sortlast/Decomposition.h"
 #include "support/CompositingSupport.h"
 

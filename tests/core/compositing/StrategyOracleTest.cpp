@@ -17,6 +17,8 @@
 #include "aura/Error.h"
 #include "core/compositing/CompositingStrategy.h"
 #include "core/compositing/CpuCompositor.h"
+#include "core/compositing/InProcessGroup.h"
+#include "core/compositing/TcpCommunicator.h"
 #include "support/CompositingSupport.h"
 
 namespace aura {

@@ -13,7 +13,7 @@
 
 #include "aura/Error.h"
 #include "core/perf/PerformanceMonitor.h"
-#include "core/compositing/Communicator.h"
+#include "core/compositing/TcpCommunicator.h"
 #include "core/net/Connection.h"
 #include "support/TestSupport.h"
 
