@@ -42,6 +42,7 @@
 #include "core/compositing/CompositingStrategy.h"
 #include "core/compositing/CpuCompositor.h"
 #include "core/compositing/OverKernels.h"
+#include "core/compositing/SwapPlan.h"
 #include "core/compositing/TcpCommunicator.h"
 #include "displayserver/FrameAssembly.h"
 

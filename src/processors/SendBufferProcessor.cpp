@@ -9,6 +9,7 @@
 #include "core/cluster/ClusterSession.h"
 #include "core/perf/PerformanceMonitor.h"
 #include "core/compositing/GlCompositor.h"
+#include "core/compositing/SwapPlan.h"
 #include "core/net/Connection.h"
 #include "displayserver/FrameAssembly.h"
 

@@ -6,6 +6,7 @@
 // nearest first, the nearer ones in front of it nearest last. `over` is
 // associative, so this equals the back-to-front composite.
 #include "core/compositing/CompositingStrategy.h"
+#include "core/compositing/PixelExchange.h"
 
 namespace aura {
 namespace {

@@ -21,6 +21,7 @@
 // `over` per message, and every incoming piece is composited on the side
 // where it belongs.
 #include "core/compositing/CompositingStrategy.h"
+#include "core/compositing/PixelExchange.h"
 
 namespace aura {
 namespace {

@@ -18,6 +18,7 @@
 #include "core/compositing/CompositingStrategy.h"
 #include "core/compositing/CpuCompositor.h"
 #include "core/compositing/InProcessGroup.h"
+#include "core/compositing/SwapPlan.h"
 #include "core/compositing/TcpCommunicator.h"
 #include "support/CompositingSupport.h"
 
