@@ -40,6 +40,10 @@
 #include "aura/Image.h"
 #include "core/base/Allocator.h"
 #include "core/compositing/CompositingStrategy.h"
+#include "core/compositing/CpuCompositor.h"
+#include "core/compositing/OverKernels.h"
+#include "core/compositing/SwapPlan.h"
+#include "core/compositing/TcpCommunicator.h"
 #include "displayserver/FrameAssembly.h"
 
 namespace {

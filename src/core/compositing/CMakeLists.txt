@@ -3,6 +3,9 @@
 # strategy behind the strategy table (docs/compositing/).
 # may include: base config perf net gl
 target_sources(aura PRIVATE
-  Common.cpp Communicator.cpp CompositingStrategy.cpp
+  OverKernels.cpp Region.cpp Tile.cpp Compositor.cpp CpuCompositor.cpp GlCompositor.cpp
+  Sparse.cpp SparseRect.cpp SparseRle.cpp
+  Communicator.cpp Mailbox.cpp InProcessGroup.cpp TcpCommunicator.cpp
+  CompositingStrategy.cpp StrategyTable.cpp PixelExchange.cpp SwapPlan.cpp
   NormalStrategy.cpp BinarySwapStrategy.cpp DirectSendStrategy.cpp PipelineStrategy.cpp
-  StencilStrategy.cpp GlCompositor.cpp)
+  StencilStrategy.cpp)

@@ -1,23 +1,11 @@
 #include "core/compositing/CompositingStrategy.h"
 
-#include <array>
-
 #include "aura/Error.h"
+#include "core/compositing/CpuCompositor.h"
 #include "core/perf/PerformanceMonitor.h"
 
 namespace aura {
 namespace {
-
-// The one place that knows every strategy. Adding one: a file with its
-// Make*Strategy(), a declaration in the header and a row here.
-constexpr std::array kStrategies{
-    //          name          ordered tiles  depth  swapPlan
-    StrategyInfo{"normal",     true,   false, false, false, &MakeNormalStrategy},
-    StrategyInfo{"binaryswap", true,   true,  false, true,  &MakeBinarySwapStrategy},
-    StrategyInfo{"directsend", true,   true,  false, false, &MakeDirectSendStrategy},
-    StrategyInfo{"pipeline",   true,   true,  false, false, &MakePipelineStrategy},
-    StrategyInfo{"stencil",    false,  false, true,  false, &MakeStencilStrategy},
-};
 
 void checkOrder(std::span<const int> order, int size) {
   const std::string where = "aura::CompositingStrategy::Composite(): ";
@@ -42,68 +30,11 @@ CompositeResult CompositingStrategy::Composite(Image image, const CompositeConte
   return doComposite(image, ctx, ctx.compositor ? *ctx.compositor : premultiplied);
 }
 
-std::vector<std::byte> ReceiveRegion(Communicator& comm, int from, std::uint32_t tag, const Region& region,
-                                     Image::Format format) {
-  std::vector<std::byte> bytes = comm.Receive(from, tag);
-  const std::size_t expected = RegionBytes(region, format);
-  if (bytes.size() != expected)
-    throw net::NetError("rank " + std::to_string(comm.Rank()) + ": rank " + std::to_string(from) + " sent " +
-                        std::to_string(bytes.size()) + " bytes for region " + region.ToString() + " (" +
-                        (format == Image::Format::RGBA8 ? "RGBA8" : "RGBA32F") + "), expected " +
-                        std::to_string(expected));
-  return bytes;
-}
-
-PixelExchange::PixelExchange(Image& image, const CompositeContext& ctx, const Compositor& compositor)
-    : image_(image), comm_(ctx.comm), compositor_(compositor), sparse_(ctx.sparse) {}
-
-void PixelExchange::Send(int rank, std::uint32_t tag, const Region& region) {
-  comm_.Send(rank, tag,
-             sparse_ == Sparse::Off ? PackRegion(image_, region, kSendSpare)
-                                    : EncodeRegion(image_, region, sparse_, kSendSpare));
-}
-
-void PixelExchange::Receive(int rank, std::uint32_t tag, const Region& region, Side side) {
-  if (sparse_ == Sparse::Off) {
-    compositor_.Over(image_, region, ReceiveRegion(comm_, rank, tag, region, image_.GetFormat()), side);
-    return;
-  }
-  const std::vector<std::byte> bytes = comm_.Receive(rank, tag);
-  // The strategies receive into nested regions or into each region once, so
-  // this scans each pixel at most once per frame.
-  if (known_.Empty() || !Contains(known_, region)) {
-    known_ = region;
-    active_ = ActiveBounds(image_, region);
-  }
-  try {
-    const Region arrived = Overlaps(active_, region) ? compositor_.OverEncoded(image_, region, bytes, side)
-                                                     : PasteEncoded(bytes, region, image_);
-    active_ = BoundingUnion(active_, arrived);
-  } catch (const DecodeError& e) {
-    throw net::NetError("rank " + std::to_string(comm_.Rank()) + ": rank " + std::to_string(rank) + " sent a bad " +
-                        e.what());
-  }
-}
-
 int PositionOf(std::span<const int> order, int rank) {
   for (std::size_t q = 0; q < order.size(); ++q)
     if (order[q] == rank) return int(q);
   AURA_ASSERT(false, "aura::PositionOf(): rank " + std::to_string(rank) + " is not in the order");
   return -1;
-}
-
-std::span<const StrategyInfo> Strategies() { return kStrategies; }
-
-const StrategyInfo* FindStrategy(std::string_view name) {
-  for (const StrategyInfo& s : kStrategies)
-    if (s.name == name) return &s;
-  return nullptr;
-}
-
-std::string StrategyNames() {
-  std::string names;
-  for (const StrategyInfo& s : kStrategies) names += (names.empty() ? "" : ", ") + std::string(s.name);
-  return names;
 }
 
 std::unique_ptr<CompositingStrategy> CreateStrategy(std::string_view name) {
