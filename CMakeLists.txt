@@ -32,6 +32,9 @@ find_package(Boost 1.74 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 
+# Headers made at build time (the embedded shaders), included as "core/...".
+set(AURA_GENERATED_DIR ${PROJECT_BINARY_DIR}/generated)
+
 add_subdirectory(src)
 add_subdirectory(apps)
 add_subdirectory(plugins)

@@ -5,7 +5,7 @@ add_subdirectory(processors)
 add_subdirectory(displayserver)
 target_include_directories(aura
   PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
-  PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  PRIVATE ${PROJECT_SOURCE_DIR}/src ${AURA_GENERATED_DIR})
 target_compile_definitions(aura PRIVATE AURA_DEFAULT_CONFIG="${PROJECT_SOURCE_DIR}/config/aura.cfg")
 target_link_libraries(aura
   PUBLIC glm::glm

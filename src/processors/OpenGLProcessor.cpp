@@ -26,6 +26,10 @@
 #include "core/gl/VolumeSlicer.h"
 #include "core/gl/GL.h"
 #include "core/gl/GLRenderTarget.h"
+#include "core/gl/shaders/mesh.frag.h"
+#include "core/gl/shaders/mesh.vert.h"
+#include "core/gl/shaders/slice.frag.h"
+#include "core/gl/shaders/slice.vert.h"
 
 namespace aura {
 namespace {
@@ -37,105 +41,6 @@ constexpr long long kMaxSlices = 1 << 20;
 // side, so rasterisation never misses a pixel whose sample lies on the box
 // boundary; the fragment shader's half-open test decides ownership exactly.
 constexpr float kPolygonMargin = 1e-3f;
-
-constexpr const char* kVolumeVertexShader = R"(#version 330 core
-layout(location = 0) in vec3 aPosition;
-layout(location = 1) in float aPlane;
-uniform mat4 uMVP;
-flat out float vPlane;
-void main() {
-  vPlane = aPlane;
-  gl_Position = uMVP * vec4(aPosition, 1.0);
-}
-)";
-
-// The sample point is rebuilt from the pixel centre and the slice's global
-// plane instead of taken from the interpolated polygon position: then every
-// brick of a volume computes the same point, bit for bit, for every pixel
-// and plane, and the half-open box test gives each sample to exactly one
-// brick. (Rasterised positions depend on the polygon, which differs per brick.)
-constexpr const char* kVolumeFragmentShader = R"(#version 330 core
-flat in float vPlane;
-uniform bool uOrthographic;
-uniform vec3 uRay0, uRayX, uRayY;  // ray direction (perspective) or plane-0 point (orthographic) at a pixel
-uniform vec3 uEye;
-uniform vec3 uViewDirection;
-uniform float uEyeDepth;           // dot(uViewDirection, uEye)
-uniform mat4 uWorldToObject;
-uniform vec3 uBoxMin, uBoxMax;
-uniform vec3 uTexMin, uTexScale;
-uniform sampler3D uVolume;
-uniform sampler1D uTransfer;
-uniform vec2 uTransferMap;         // value -> texture coordinate: scale, offset
-uniform float uExponent;           // slice spacing / opacity unit
-layout(location = 0) out vec4 fragColor;
-void main() {
-  vec3 r = uRay0 + gl_FragCoord.x * uRayX + gl_FragCoord.y * uRayY;
-  vec3 p;
-  float cosine;
-  if (uOrthographic) {
-    p = r + vPlane * uViewDirection;
-    cosine = 1.0;
-  } else {
-    float along = dot(uViewDirection, r);
-    p = uEye + ((vPlane - uEyeDepth) / along) * r;
-    cosine = along / length(r);
-  }
-  vec3 q = (uWorldToObject * vec4(p, 1.0)).xyz;
-  if (any(lessThan(q, uBoxMin)) || any(greaterThanEqual(q, uBoxMax))) discard;
-  float value = textureLod(uVolume, uTexMin + (q - uBoxMin) * uTexScale, 0.0).r;
-  vec4 c = textureLod(uTransfer, value * uTransferMap.x + uTransferMap.y, 0.0);
-  if (c.a <= 0.0) discard;
-  // Opacity correction for the distance between samples along this ray.
-  float alpha = 1.0 - pow(max(1.0 - c.a, 0.0), uExponent / cosine);
-  fragColor = c * (alpha / c.a);
-}
-)";
-
-constexpr const char* kMeshVertexShader = R"(#version 330 core
-layout(location = 0) in vec3 aPosition;
-layout(location = 1) in vec3 aNormal;
-uniform mat4 uMVP;
-uniform mat4 uModel;
-uniform mat3 uNormalMatrix;
-out vec3 vWorld;
-out vec3 vNormal;
-void main() {
-  vWorld = (uModel * vec4(aPosition, 1.0)).xyz;
-  vNormal = uNormalMatrix * aNormal;
-  gl_Position = uMVP * vec4(aPosition, 1.0);
-}
-)";
-
-constexpr const char* kMeshFragmentShader = R"(#version 330 core
-in vec3 vWorld;
-in vec3 vNormal;
-uniform bool uOrthographic;
-uniform vec3 uEye;
-uniform vec3 uViewDirection;
-uniform vec3 uDiffuse, uSpecular;
-uniform float uShininess;
-uniform int uLightCount;
-uniform vec4 uLightPosition[8];
-uniform vec3 uLightColor[8];
-uniform float uLightAmbient[8];
-layout(location = 0) out vec4 fragColor;
-void main() {
-  vec3 v = uOrthographic ? -uViewDirection : normalize(uEye - vWorld);
-  vec3 n = normalize(vNormal);
-  if (dot(n, v) < 0.0) n = -n;  // two-sided
-  vec3 c = vec3(0.0);
-  for (int i = 0; i < uLightCount; ++i) {
-    vec4 lp = uLightPosition[i];
-    vec3 l = normalize(lp.w == 0.0 ? lp.xyz : lp.xyz / lp.w - vWorld);
-    float diffuse = max(dot(n, l), 0.0);
-    c += uLightColor[i] * uDiffuse * (uLightAmbient[i] + diffuse);
-    if (diffuse > 0.0)
-      c += uLightColor[i] * uSpecular * pow(max(dot(n, normalize(l + v)), 0.0), uShininess);
-  }
-  fragColor = vec4(clamp(c, 0.0, 1.0), 1.0);
-}
-)";
 
 struct TextureFormat {
   GLenum internal, format, type;
@@ -335,9 +240,9 @@ class OpenGLProcessor::Renderer {
   explicit Renderer(RenderContext& context) : context_(context), gl_(context.gl()) {
     defaultTransfer_ = std::make_shared<TransferFunction>(TransferFunctionPreset("grayscale"));
     defaultTransfer_->SetNormalized(true);
-    volumeProgram_ = linkProgram(gl_, kVolumeVertexShader, kVolumeFragmentShader, "volume");
+    volumeProgram_ = linkProgram(gl_, shaders::kSliceVert, shaders::kSliceFrag, "volume");
     try {
-      meshProgram_ = linkProgram(gl_, kMeshVertexShader, kMeshFragmentShader, "mesh");
+      meshProgram_ = linkProgram(gl_, shaders::kMeshVert, shaders::kMeshFrag, "mesh");
     } catch (...) {
       gl_.DeleteProgram(volumeProgram_);
       throw;
@@ -630,6 +535,12 @@ class OpenGLProcessor::Renderer {
     gl_.DepthMask(GL_FALSE);
     // Planes outside near..far were dropped above; clamping keeps the rest whole.
     gl_.Enable(GL_DEPTH_CLAMP);
+    // shaders/slice.frag rebuilds the sample point from the pixel centre and
+    // the slice's global plane instead of taking the interpolated polygon
+    // position: then every brick of a volume computes the same point, bit for
+    // bit, for every pixel and plane, and the half-open box test gives each
+    // sample to exactly one brick. (Rasterised positions depend on the
+    // polygon, which differs per brick.)
     gl_.Uniform1i(vu_.orthographic, view.orthographic);
     gl_.Uniform3fv(vu_.ray0, 1, glm::value_ptr(view.ray0));
     gl_.Uniform3fv(vu_.rayX, 1, glm::value_ptr(view.rayX));
