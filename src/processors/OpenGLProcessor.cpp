@@ -26,6 +26,7 @@
 #include "core/gl/VolumeSlicer.h"
 #include "core/gl/GL.h"
 #include "core/gl/GLRenderTarget.h"
+#include "core/gl/GLStateGuard.h"
 #include "core/gl/shaders/mesh.frag.h"
 #include "core/gl/shaders/mesh.vert.h"
 #include "core/gl/shaders/slice.frag.h"
@@ -100,88 +101,6 @@ GLuint linkProgram(const GL& gl, const char* vertexSource, const char* fragmentS
   gl.DeleteProgram(program);
   throw RenderError(std::string("opengl: cannot link the ") + what + " program: " + log.c_str());
 }
-
-// Saves the GL state the renderer changes and puts it back, so processors
-// after it find the context as they left it.
-class StateGuard {
- public:
-  explicit StateGuard(const GL& gl) : gl_(gl) {
-    gl_.GetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &drawFramebuffer_);
-    gl_.GetIntegerv(GL_READ_FRAMEBUFFER_BINDING, &readFramebuffer_);
-    gl_.GetIntegerv(GL_VIEWPORT, viewport_);
-    gl_.GetIntegerv(GL_CURRENT_PROGRAM, &program_);
-    gl_.GetIntegerv(GL_VERTEX_ARRAY_BINDING, &vertexArray_);
-    gl_.GetIntegerv(GL_ARRAY_BUFFER_BINDING, &arrayBuffer_);
-    gl_.GetIntegerv(GL_ACTIVE_TEXTURE, &activeTexture_);
-    gl_.ActiveTexture(GL_TEXTURE0);
-    gl_.GetIntegerv(GL_TEXTURE_BINDING_3D, &texture3D_);
-    gl_.ActiveTexture(GL_TEXTURE1);
-    gl_.GetIntegerv(GL_TEXTURE_BINDING_1D, &texture1D_);
-    for (std::size_t i = 0; i < kCapabilities.size(); ++i) enabled_[i] = gl_.IsEnabled(kCapabilities[i]);
-    gl_.GetIntegerv(GL_BLEND_SRC_RGB, &blend_[0]);
-    gl_.GetIntegerv(GL_BLEND_DST_RGB, &blend_[1]);
-    gl_.GetIntegerv(GL_BLEND_SRC_ALPHA, &blend_[2]);
-    gl_.GetIntegerv(GL_BLEND_DST_ALPHA, &blend_[3]);
-    gl_.GetIntegerv(GL_BLEND_EQUATION_RGB, &blendEquation_[0]);
-    gl_.GetIntegerv(GL_BLEND_EQUATION_ALPHA, &blendEquation_[1]);
-    gl_.GetBooleanv(GL_DEPTH_WRITEMASK, &depthMask_);
-    gl_.GetIntegerv(GL_DEPTH_FUNC, &depthFunc_);
-    gl_.GetBooleanv(GL_COLOR_WRITEMASK, colorMask_);
-    gl_.GetIntegerv(GL_STENCIL_WRITEMASK, &stencilMask_);
-    gl_.GetFloatv(GL_COLOR_CLEAR_VALUE, clearColor_);
-    gl_.GetFloatv(GL_DEPTH_CLEAR_VALUE, &clearDepth_);
-    gl_.GetIntegerv(GL_STENCIL_CLEAR_VALUE, &clearStencil_);
-    gl_.GetIntegerv(GL_UNPACK_ALIGNMENT, &unpackAlignment_);
-  }
-
-  ~StateGuard() {
-    gl_.BindFramebuffer(GL_DRAW_FRAMEBUFFER, GLuint(drawFramebuffer_));
-    gl_.BindFramebuffer(GL_READ_FRAMEBUFFER, GLuint(readFramebuffer_));
-    gl_.Viewport(viewport_[0], viewport_[1], viewport_[2], viewport_[3]);
-    gl_.UseProgram(GLuint(program_));
-    gl_.BindVertexArray(GLuint(vertexArray_));
-    gl_.BindBuffer(GL_ARRAY_BUFFER, GLuint(arrayBuffer_));
-    gl_.ActiveTexture(GL_TEXTURE0);
-    gl_.BindTexture(GL_TEXTURE_3D, GLuint(texture3D_));
-    gl_.ActiveTexture(GL_TEXTURE1);
-    gl_.BindTexture(GL_TEXTURE_1D, GLuint(texture1D_));
-    gl_.ActiveTexture(GLenum(activeTexture_));
-    for (std::size_t i = 0; i < kCapabilities.size(); ++i)
-      enabled_[i] ? gl_.Enable(kCapabilities[i]) : gl_.Disable(kCapabilities[i]);
-    gl_.BlendFuncSeparate(GLenum(blend_[0]), GLenum(blend_[1]), GLenum(blend_[2]), GLenum(blend_[3]));
-    gl_.BlendEquationSeparate(GLenum(blendEquation_[0]), GLenum(blendEquation_[1]));
-    gl_.DepthMask(depthMask_);
-    gl_.DepthFunc(GLenum(depthFunc_));
-    gl_.ColorMask(colorMask_[0], colorMask_[1], colorMask_[2], colorMask_[3]);
-    gl_.StencilMask(GLuint(stencilMask_));
-    gl_.ClearColor(clearColor_[0], clearColor_[1], clearColor_[2], clearColor_[3]);
-    gl_.ClearDepth(clearDepth_);
-    gl_.ClearStencil(clearStencil_);
-    gl_.PixelStorei(GL_UNPACK_ALIGNMENT, unpackAlignment_);
-  }
-  StateGuard(const StateGuard&) = delete;
-  StateGuard& operator=(const StateGuard&) = delete;
-
- private:
-  static constexpr std::array<GLenum, 6> kCapabilities{GL_BLEND,     GL_DEPTH_TEST,   GL_DEPTH_CLAMP,
-                                                       GL_CULL_FACE, GL_SCISSOR_TEST, GL_STENCIL_TEST};
-  const GL& gl_;
-  GLint drawFramebuffer_ = 0, readFramebuffer_ = 0;
-  GLint viewport_[4] = {};
-  GLint program_ = 0, vertexArray_ = 0, arrayBuffer_ = 0;
-  GLint activeTexture_ = GL_TEXTURE0, texture3D_ = 0, texture1D_ = 0;
-  std::array<GLboolean, kCapabilities.size()> enabled_{};
-  GLint blend_[4] = {};
-  GLint blendEquation_[2] = {};
-  GLboolean depthMask_ = GL_TRUE;
-  GLint depthFunc_ = GL_LESS;
-  GLboolean colorMask_[4] = {};
-  GLint stencilMask_ = 0;
-  GLfloat clearColor_[4] = {};
-  GLfloat clearDepth_ = 1.0f;
-  GLint clearStencil_ = 0;
-  GLint unpackAlignment_ = 4;
-};
 
 struct SliceVertex {
   glm::vec3 position;  // object space
@@ -290,7 +209,7 @@ class OpenGLProcessor::Renderer {
     auto* target = dynamic_cast<GLRenderTarget*>(&frame.target);
     if (!target) throw RenderError("opengl: the frame's render target is not an OpenGL framebuffer");
     context_.MakeCurrent();
-    StateGuard guard(gl_);
+    GLStateGuard guard(gl_, 2);  // units 0 and 1: the volume and its transfer function
     prune();
 
     const Config& config = frame.environment.GetConfig();

@@ -10,21 +10,14 @@
 #include <cstring>
 #include <random>
 
-#include "aura/Config.h"
 #include "aura/Error.h"
 #include "core/gl/RenderContext.h"
 #include "core/compositing/CompositingStrategy.h"
 #include "displayserver/FrameAssembly.h"
+#include "support/TestSupport.h"
 
 namespace aura {
 namespace {
-
-std::unique_ptr<RenderContext> makeContext() {
-  Config config;
-  config.display.width = 8;
-  config.display.height = 8;
-  return RenderContext::Create(config);
-}
 
 // Any colour (the resolve copies pixels, it does not blend them) and depths
 // of every kind: 1.0 where nothing was drawn, exact ties across ranks from
@@ -68,7 +61,7 @@ TEST(StencilCompositor, theNearestSurfaceWinsAndTiesGoToTheLowerRank) {
   const std::vector<Tile> ranks{flatRank(0, {0.5f, 1.0f, 0.2f, 0.4f, 0.9f, 0.01f}),
                                 flatRank(1, {0.3f, 1.0f, 0.7f, 0.4f, 0.3f, below}),
                                 flatRank(2, {0.6f, 1.0f, 0.1f, 0.6f, 0.3f, 1.0f})};
-  auto context = makeContext();
+  auto context = test::HeadlessContext();
   const StencilCompositor gl(*context);
   const CpuDepthCompositor cpu;
   const std::vector<int> expected{1, 0, 2, 0, 1, 1};
@@ -77,7 +70,7 @@ TEST(StencilCompositor, theNearestSurfaceWinsAndTiesGoToTheLowerRank) {
 }
 
 TEST(StencilCompositor, glEqualsTheCpuReferenceBitForBit) {
-  auto context = makeContext();
+  auto context = test::HeadlessContext();
   const StencilCompositor gl(*context);  // one throughout: its framebuffer grows and changes format
   const CpuDepthCompositor cpu;
   std::mt19937 rng(51);
@@ -124,7 +117,7 @@ TEST(StencilCompositor, stencilStrategyNeedsTheDepthBuffer) {
 }
 
 TEST(StencilCompositor, stencilModeFromTheRanksThroughTheWireEqualsTheReference) {
-  auto context = makeContext();
+  auto context = test::HeadlessContext();
   const StencilCompositor gl(*context);
   FrameAssembly::Options options;
   options.depthCompositor = &gl;

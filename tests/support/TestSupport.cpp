@@ -24,6 +24,7 @@ extern char** environ;
 #include "aura/Viewport.h"
 #include "aura/sdk/Frame.h"
 #include "aura/sdk/RenderTarget.h"
+#include "core/gl/RenderContext.h"
 
 namespace aura::test {
 
@@ -157,6 +158,13 @@ Image Render(Environment& env, Scene& scene) {
   Frame frame{scene, env, env.Target()};
   env.GetViewport().Run(frame);
   return env.Target().ReadColor();
+}
+
+std::unique_ptr<RenderContext> HeadlessContext() {
+  Config config;
+  config.display.width = 8;
+  config.display.height = 8;
+  return RenderContext::Create(config);
 }
 
 }  // namespace aura::test

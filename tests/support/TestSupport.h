@@ -1,6 +1,7 @@
 // Helpers shared by the tests: data paths and image comparison.
 #pragma once
 
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -13,6 +14,7 @@
 
 namespace aura {
 class Environment;
+class RenderContext;
 class Scene;
 }  // namespace aura
 
@@ -73,6 +75,9 @@ CommandResult RunCommand(const std::string& commandLine);
 // viewport holds only `opengl`, and one frame of it read back.
 Config RenderConfig(const std::string& framebuffer, unsigned width, unsigned height);
 Image Render(Environment& env, Scene& scene);
+
+// The default (OSMesa) context with an 8x8 render target, current.
+std::unique_ptr<RenderContext> HeadlessContext();
 
 // The text of the Error (ConfigError, UsageError, ...) f throws, or "no error".
 template <class Error, class F>

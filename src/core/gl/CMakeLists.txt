@@ -2,7 +2,7 @@
 # framebuffer render targets, PixelCanvas, the volume slicer and the shaders.
 # may include: base scene config perf
 target_sources(aura PRIVATE
-  GL.cpp GLRenderTarget.cpp PixelCanvas.cpp RenderContext.cpp
+  GL.cpp GLRenderTarget.cpp GLStateGuard.cpp PixelCanvas.cpp RenderContext.cpp
   OSMesaContext.cpp EGLContext.cpp GlfwContext.cpp VolumeSlicer.cpp)
 
 # Each shaders/NAME.EXT becomes the header core/gl/shaders/NAME.EXT.h under

@@ -9,6 +9,7 @@
 
 #include "aura/Image.h"
 #include "core/gl/GL.h"
+#include "core/gl/GLStateGuard.h"
 
 namespace aura {
 
@@ -28,14 +29,13 @@ class PixelCanvas {
   PixelCanvas& operator=(const PixelCanvas&) = delete;
 
   // One use of the canvas, for width x height pixels of `format`: makes the
-  // context current, binds the framebuffer, saves the state that drawing
-  // pixels touches and sets a neutral one (no program; no blending, depth,
+  // context current, saves the GL state (GLStateGuard), binds the
+  // framebuffer and sets a neutral state (no program; no blending, depth,
   // stencil or scissor test, no dithering; every write mask on; tightly
-  // packed rows, no pixel buffer bound). The destructor restores the saved
-  // state. Callers set blending, depth and stencil through gl().
+  // packed rows, no pixel buffer bound). The saved state comes back when the
+  // Pass goes. Callers set blending, depth and stencil through gl().
   class Pass {
    public:
-    ~Pass();
     Pass(const Pass&) = delete;
     Pass& operator=(const Pass&) = delete;
 
@@ -51,8 +51,7 @@ class PixelCanvas {
     const GL& gl_;
     unsigned width_, height_;
     Image::Format format_;
-    struct Saved;
-    std::unique_ptr<Saved> saved_;
+    GLStateGuard guard_;
   };
 
   // RenderError if the context cannot make a framebuffer that large.

@@ -13,16 +13,10 @@
 #include "core/gl/RenderContext.h"
 #include "core/gl/GL.h"
 #include "core/gl/GLRenderTarget.h"
+#include "support/TestSupport.h"
 
 namespace aura {
 namespace {
-
-std::unique_ptr<RenderContext> makeContext() {
-  Config config;
-  config.display.width = 8;
-  config.display.height = 8;
-  return RenderContext::Create(config);
-}
 
 // Premultiplied pixels, fully transparent and opaque ones mixed in; for
 // RGBA8 also a few whose colour exceeds alpha, which both saturate.
@@ -54,7 +48,7 @@ double maxDifference(const Image& a, const Image& b) {
 }
 
 TEST(GlCompositor, agreesWithTheCpuCompositorInEveryFormatSideAndRegion) {
-  auto context = makeContext();
+  auto context = test::HeadlessContext();
   const GlCompositor gl(*context);
   const CpuCompositor cpu;
   std::mt19937 rng(41);
@@ -88,7 +82,7 @@ TEST(GlCompositor, agreesWithTheCpuCompositorInEveryFormatSideAndRegion) {
 }
 
 TEST(GlCompositor, leavesTheContextsStateAsItFoundIt) {
-  auto context = makeContext();
+  auto context = test::HeadlessContext();
   const GL& gl = context->gl();
   const auto& target = static_cast<GLRenderTarget&>(context->Target());
   gl.BindFramebuffer(GL_FRAMEBUFFER, target.Framebuffer());
@@ -136,7 +130,7 @@ TEST(GlCompositor, leavesTheContextsStateAsItFoundIt) {
 }
 
 TEST(GlCompositor, straightAlphaIsCpuOnly) {
-  auto context = makeContext();
+  auto context = test::HeadlessContext();
   try {
     GlCompositor compositor(*context, AlphaMode::Straight);
     FAIL() << "no error";
@@ -148,7 +142,7 @@ TEST(GlCompositor, straightAlphaIsCpuOnly) {
 }
 
 TEST(GlCompositor, createCompositorFollowsComposeAndPremultiplied) {
-  auto context = makeContext();
+  auto context = test::HeadlessContext();
   Config config;
   EXPECT_NE(dynamic_cast<CpuCompositor*>(CreateCompositor(config, nullptr).get()), nullptr);
   config.sortLast.premultiplied = false;
