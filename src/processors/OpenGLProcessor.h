@@ -1,4 +1,4 @@
-// The renderer: draws the scene into the frame's render target.
+// The opengl processor: draws the scene into the frame's render target.
 #pragma once
 
 #include <memory>
@@ -7,11 +7,11 @@
 
 namespace aura {
 
-// Clears the target to <Renderer background>, draws the opaque meshes with
-// Blinn-Phong lighting, then every volume by view-aligned 3D-texture slicing
-// on global slice planes, back to front with premultiplied "over". Textures
-// and transfer functions are uploaded once and again only when they change.
-// No parameters. docs/processors/opengl.md gives the details.
+class SceneRenderer;
+
+// Draws the frame's scene into its render target with a SceneRenderer
+// (src/core/gl), cleared to <Renderer background>. No parameters.
+// docs/processors/opengl.md gives the details.
 class OpenGLProcessor final : public Processor {
  public:
   OpenGLProcessor();
@@ -20,8 +20,7 @@ class OpenGLProcessor final : public Processor {
  private:
   void doProcess(Frame& frame) override;
 
-  class Renderer;  // GL objects and caches, created on the first frame
-  std::unique_ptr<Renderer> renderer_;
+  std::unique_ptr<SceneRenderer> renderer_;  // created on the first frame
 };
 
 }  // namespace aura

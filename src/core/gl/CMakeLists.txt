@@ -1,9 +1,10 @@
 # gl/: OpenGL: the function table, the render contexts (OSMesa, EGL, GLFW),
-# framebuffer render targets, PixelCanvas, the volume slicer and the shaders.
+# framebuffer render targets, PixelCanvas, the scene renderer (meshes and
+# volume slicing) and its shaders.
 # may include: base scene config perf
 target_sources(aura PRIVATE
   GL.cpp GLRenderTarget.cpp GLStateGuard.cpp PixelCanvas.cpp RenderContext.cpp
-  OSMesaContext.cpp EGLContext.cpp GlfwContext.cpp VolumeSlicer.cpp)
+  OSMesaContext.cpp EGLContext.cpp GlfwContext.cpp SceneRenderer.cpp VolumeSlicer.cpp)
 
 # Each shaders/NAME.EXT becomes the header core/gl/shaders/NAME.EXT.h under
 # AURA_GENERATED_DIR (shaders/Embed.cmake), made again when the shader changes.
