@@ -4,7 +4,9 @@
 # may include: base scene config perf
 target_sources(aura PRIVATE
   GL.cpp GLRenderTarget.cpp GLStateGuard.cpp PixelCanvas.cpp RenderContext.cpp
-  OSMesaContext.cpp EGLContext.cpp GlfwContext.cpp SceneRenderer.cpp VolumeSlicer.cpp)
+  OSMesaContext.cpp EGLContext.cpp GlfwContext.cpp
+  ShaderProgram.cpp View.cpp GpuCache.cpp SceneItems.cpp
+  SceneRenderer.cpp MeshRenderer.cpp SliceRenderer.cpp VolumeSlicer.cpp)
 
 # Each shaders/NAME.EXT becomes the header core/gl/shaders/NAME.EXT.h under
 # AURA_GENERATED_DIR (shaders/Embed.cmake), made again when the shader changes.

@@ -12,11 +12,11 @@ class GLRenderTarget;
 class RenderContext;
 class Scene;
 
-// Clears the target to the background, draws the opaque meshes with
-// Blinn-Phong lighting, then every volume by view-aligned 3D-texture slicing
-// on global slice planes, back to front with premultiplied "over". Textures
-// and transfer functions are uploaded once and again only when they change.
-// The GL state it changes is restored after every frame.
+// Per frame: clears the target to the background, collects the scene
+// (SceneItems), draws the opaque meshes (MeshRenderer), then the volumes
+// back to front (a VolumeRenderer: SliceRenderer). The GL copies of
+// textures, transfer functions and meshes live in a GpuCache. The GL state
+// it changes is restored after every frame (GLStateGuard).
 class SceneRenderer {
  public:
   // Compiles the shaders in context, which must be current.
@@ -25,14 +25,16 @@ class SceneRenderer {
   SceneRenderer(const SceneRenderer&) = delete;
   SceneRenderer& operator=(const SceneRenderer&) = delete;
 
-  RenderContext& Context() const;
+  RenderContext& Context() const { return context_; }
   // One frame of scene, seen by its camera, into target (a framebuffer of
   // the context), cleared to settings.background.
   void Render(Scene& scene, GLRenderTarget& target, const Config::Renderer& settings);
 
  private:
-  class Impl;
-  std::unique_ptr<Impl> impl_;
+  struct Parts;  // the GL objects and the per-frame lists
+
+  RenderContext& context_;
+  std::unique_ptr<Parts> parts_;
 };
 
 }  // namespace aura

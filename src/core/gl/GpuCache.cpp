@@ -1,0 +1,176 @@
+#include "core/gl/GpuCache.h"
+
+#include <algorithm>
+#include <string>
+#include <tuple>
+#include <vector>
+
+#include "aura/Error.h"
+#include "aura/Shape.h"
+
+namespace aura {
+namespace {
+
+struct TextureFormat {
+  GLenum internal, format, type;
+};
+
+TextureFormat glFormat(Texture::Format f) {
+  switch (f) {
+    case Texture::Format::R8:
+      return {GL_R8, GL_RED, GL_UNSIGNED_BYTE};
+    case Texture::Format::R16:
+      return {GL_R16, GL_RED, GL_UNSIGNED_SHORT};
+    case Texture::Format::R32F:
+      return {GL_R32F, GL_RED, GL_FLOAT};
+    case Texture::Format::RGBA8:
+      return {GL_RGBA8, GL_RGBA, GL_UNSIGNED_BYTE};
+    case Texture::Format::RGBA32F:
+      return {GL_RGBA32F, GL_RGBA, GL_FLOAT};
+  }
+  return {GL_R8, GL_RED, GL_UNSIGNED_BYTE};
+}
+
+std::string sizeText(const glm::uvec3& size) {
+  return std::to_string(size.x) + "x" + std::to_string(size.y) + "x" + std::to_string(size.z);
+}
+
+// Erases the entries whose owner is gone, once release(entry) has freed its GL objects.
+template <class Map, class Release>
+void pruneExpired(Map& map, Release release) {
+  for (auto it = map.begin(); it != map.end();) {
+    if (!it->second.owner.expired()) {
+      ++it;
+      continue;
+    }
+    release(it->second);
+    it = map.erase(it);
+  }
+}
+
+}  // namespace
+
+bool GpuCache::TransferKey::operator<(const TransferKey& o) const {
+  return std::tie(tf, lo, hi) < std::tie(o.tf, o.lo, o.hi);
+}
+
+GpuCache::GpuCache(const GL& gl) : gl_(gl) { gl_.GetIntegerv(GL_MAX_3D_TEXTURE_SIZE, &max3DSize_); }
+
+GpuCache::~GpuCache() {
+  for (auto& [key, t] : textures_) deleteTexture(t.id);
+  for (auto& [key, t] : transfers_) deleteTexture(t.id);
+  for (auto& [key, m] : meshes_) deleteMesh(m);
+}
+
+GLuint GpuCache::Texture3D(const std::shared_ptr<Texture>& texture) {
+  TextureEntry& cached = textures_[texture.get()];
+  const bool sameObject = !cached.owner.expired() && cached.owner.lock() == texture;
+  if (sameObject && cached.revision == texture->Revision() && cached.id != 0) return cached.id;
+
+  const glm::uvec3 size = texture->Size();
+  if (std::max({size.x, size.y, size.z}) > unsigned(max3DSize_))
+    throw RenderError("opengl: a " + sizeText(size) + " 3D texture exceeds GL_MAX_3D_TEXTURE_SIZE " +
+                      std::to_string(max3DSize_));
+  const TextureFormat f = glFormat(texture->GetFormat());
+  const bool reuse = sameObject && cached.id != 0 && cached.size == size && cached.format == texture->GetFormat();
+  if (!cached.id) gl_.GenTextures(1, &cached.id);
+  gl_.ActiveTexture(GL_TEXTURE0);
+  gl_.BindTexture(GL_TEXTURE_3D, cached.id);
+  gl_.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  if (reuse) {
+    gl_.TexSubImage3D(GL_TEXTURE_3D, 0, 0, 0, 0, GLsizei(size.x), GLsizei(size.y), GLsizei(size.z), f.format,
+                      f.type, texture->Data().data());
+  } else {
+    gl_.TexImage3D(GL_TEXTURE_3D, 0, GLint(f.internal), GLsizei(size.x), GLsizei(size.y), GLsizei(size.z), 0,
+                   f.format, f.type, texture->Data().data());
+    gl_.TexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+    gl_.TexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    gl_.TexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MAX_LEVEL, 0);
+    for (GLenum wrap : {GL_TEXTURE_WRAP_S, GL_TEXTURE_WRAP_T, GL_TEXTURE_WRAP_R})
+      gl_.TexParameteri(GL_TEXTURE_3D, wrap, GL_CLAMP_TO_EDGE);
+  }
+  CheckGLError(gl_, "opengl: uploading a " + sizeText(size) + " 3D texture");
+  cached.owner = texture;
+  cached.revision = texture->Revision();
+  cached.size = size;
+  cached.format = texture->GetFormat();
+  return cached.id;
+}
+
+GLuint GpuCache::TransferTable(const std::shared_ptr<TransferFunction>& tf, const glm::vec2& range) {
+  TransferEntry& cached = transfers_[TransferKey{tf.get(), range.x, range.y}];
+  const bool sameObject = !cached.owner.expired() && cached.owner.lock() == tf;
+  if (sameObject && cached.id != 0 && cached.revision == tf->Revision() && cached.copy == *tf) return cached.id;
+
+  const std::vector<Color> table = tf->Table(range.x, range.y, kTransferEntries);
+  const bool fresh = cached.id == 0;
+  if (fresh) gl_.GenTextures(1, &cached.id);
+  gl_.ActiveTexture(GL_TEXTURE1);
+  gl_.BindTexture(GL_TEXTURE_1D, cached.id);
+  if (fresh) {
+    gl_.TexImage1D(GL_TEXTURE_1D, 0, GL_RGBA32F, GLsizei(kTransferEntries), 0, GL_RGBA, GL_FLOAT, table.data());
+    gl_.TexParameteri(GL_TEXTURE_1D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+    gl_.TexParameteri(GL_TEXTURE_1D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    gl_.TexParameteri(GL_TEXTURE_1D, GL_TEXTURE_MAX_LEVEL, 0);
+    gl_.TexParameteri(GL_TEXTURE_1D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  } else {
+    gl_.TexSubImage1D(GL_TEXTURE_1D, 0, 0, GLsizei(kTransferEntries), GL_RGBA, GL_FLOAT, table.data());
+  }
+  CheckGLError(gl_, "opengl: uploading a transfer function");
+  cached.owner = tf;
+  cached.revision = tf->Revision();
+  cached.copy = *tf;
+  return cached.id;
+}
+
+GpuCache::MeshBuffers GpuCache::Buffers(const std::shared_ptr<Shape>& shape) {
+  MeshEntry& cached = meshes_[shape.get()];
+  if (cached.buffers.vertexArray != 0 && cached.owner.lock() == shape) return cached.buffers;
+  deleteMesh(cached);
+  const auto& mesh = static_cast<const Mesh&>(*shape);
+  std::vector<float> interleaved;
+  interleaved.reserve(mesh.Positions().size() * 6);
+  for (std::size_t i = 0; i < mesh.Positions().size(); ++i) {
+    const glm::vec3 &p = mesh.Positions()[i], &n = mesh.Normals()[i];
+    interleaved.insert(interleaved.end(), {p.x, p.y, p.z, n.x, n.y, n.z});
+  }
+  gl_.GenVertexArrays(1, &cached.buffers.vertexArray);
+  gl_.GenBuffers(1, &cached.vertices);
+  gl_.GenBuffers(1, &cached.indices);
+  gl_.BindVertexArray(cached.buffers.vertexArray);
+  gl_.BindBuffer(GL_ARRAY_BUFFER, cached.vertices);
+  gl_.BufferData(GL_ARRAY_BUFFER, GLsizeiptr(interleaved.size() * sizeof(float)), interleaved.data(),
+                 GL_STATIC_DRAW);
+  gl_.EnableVertexAttribArray(0);
+  gl_.VertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), nullptr);
+  gl_.EnableVertexAttribArray(1);
+  gl_.VertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float),
+                          reinterpret_cast<const void*>(3 * sizeof(float)));
+  gl_.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, cached.indices);
+  gl_.BufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(mesh.Indices().size() * sizeof(std::uint32_t)),
+                 mesh.Indices().data(), GL_STATIC_DRAW);
+  CheckGLError(gl_, "opengl: uploading a mesh");
+  cached.owner = shape;
+  cached.buffers.indexCount = GLsizei(mesh.Indices().size());
+  return cached.buffers;
+}
+
+void GpuCache::Prune() {
+  pruneExpired(textures_, [&](TextureEntry& t) { deleteTexture(t.id); });
+  pruneExpired(transfers_, [&](TransferEntry& t) { deleteTexture(t.id); });
+  pruneExpired(meshes_, [&](MeshEntry& m) { deleteMesh(m); });
+}
+
+void GpuCache::deleteTexture(GLuint& id) const {
+  gl_.DeleteTextures(1, &id);
+  id = 0;
+}
+
+void GpuCache::deleteMesh(MeshEntry& m) const {
+  if (m.buffers.vertexArray) gl_.DeleteVertexArrays(1, &m.buffers.vertexArray);
+  if (m.vertices) gl_.DeleteBuffers(1, &m.vertices);
+  if (m.indices) gl_.DeleteBuffers(1, &m.indices);
+  m = MeshEntry{};
+}
+
+}  // namespace aura
