@@ -36,6 +36,7 @@ struct Config {
     std::string mode = "local";           // local | remote
     std::string ars = "127.0.0.1:7700";   // host:port of the ARS
     std::string bind = "127.0.0.1";       // address services listen on
+    std::string advertise;                // address peers reach them at; "": from bind (docs/ars.md)
     std::string token;                    // session token (AURA_TOKEN wins)
     unsigned framesInFlight = 2;
     unsigned timeoutMs = 5000;            // every blocking network wait

@@ -32,8 +32,8 @@ std::string ms(Ms t) { return std::to_string(t.count()) + " ms"; }
 
 ArsRegistration ArsClient::Register(const Config& config, const std::string& host, std::uint16_t port, int rankHint,
                                     std::optional<Ms> wait, std::uint16_t pixelPort) {
-  const net::Endpoint self{host, port};
-  auto c = connectToArs(config, net::Role::Slave, "slave " + self.ToString());
+  auto c = connectToArs(config, net::Role::Slave, "slave " + (host.empty() ? "port " + std::to_string(port)
+                                                                           : net::Endpoint{host, port}.ToString()));
   c->Send(net::Pack(net::Register{host, port, rankHint, pixelPort}));
   const auto registered = expect<net::Registered>(*c, c->Receive(), ms(c->Timeout()));
 
@@ -42,7 +42,8 @@ ArsRegistration ArsClient::Register(const Config& config, const std::string& hos
       *c, c->Poll(limit),
       ms(limit) + " (registered as rank " + std::to_string(registered.rank) + " of " +
           std::to_string(registered.worldSize) + "; not every slave has registered)");
-  if (table.slaves.size() != registered.worldSize || table.slaves[registered.rank] != self)
+  const auto mismatch = [&](const net::Endpoint& e) { return e.port != port || (!host.empty() && e.host != host); };
+  if (table.slaves.size() != registered.worldSize || mismatch(table.slaves[registered.rank]))
     throw net::NetError(c->Describe() + ": the SessionTable does not match the registration as rank " +
                         std::to_string(registered.rank) + " of " + std::to_string(registered.worldSize));
   std::vector<net::Endpoint> pixels;

@@ -35,6 +35,8 @@ class ArsClient {
   // Registers a slave listening on host:port, its compositing peers on
   // host:pixelPort (0: none) (rankHint -1: any rank), and
   // waits up to `wait` (default: Server.timeoutMs) for the session table.
+  // An empty host asks the ARS to record the address this connection comes
+  // from (the table then says where this slave is reached).
   // NetError if the ARS cannot be reached, refuses ("127.0.0.1:7700
   // (aura-ars) refused us: session full: 4 of 4 slaves registered") or the
   // table does not come in time.

@@ -7,6 +7,7 @@
 
 #include "aura/Config.h"
 #include "aura/Error.h"
+#include "core/cluster/Advertise.h"
 #include "core/net/Server.h"
 
 namespace aura {
@@ -75,7 +76,14 @@ struct ArsService::Impl {
     }
     if (const auto it = rankOf.find(session->Id()); it != rankOf.end())
       return refuse(session, "Register", "this connection is already registered as rank " + std::to_string(it->second));
-    const net::Endpoint endpoint{r.host, r.port};
+    if (IsWildcardAddress(r.host))
+      return refuse(session, "Register of " + net::Endpoint{r.host, r.port}.ToString(),
+                    "advertised address " + r.host +
+                        " is a wildcard, which no peer can connect to (set Server.advertise to an address the "
+                        "peers reach, or leave it empty for the address this registration comes from)");
+    // No host: the slave bound a wildcard or loopback address, and the
+    // address it reached us from is the one its peers can reach it at.
+    const net::Endpoint endpoint{r.host.empty() ? PeerAddress(session->Peer()) : r.host, r.port};
     const std::string what = "Register of " + endpoint.ToString();
     if (registered == ranks.size())
       return refuse(session, what, "session full: " + std::to_string(registered) + " of " +

@@ -3,6 +3,8 @@
 #include <chrono>
 #include <iostream>
 
+#include "core/cluster/Advertise.h"
+
 namespace aura {
 namespace {
 
@@ -48,8 +50,8 @@ std::unique_ptr<ClusterSession> ClusterSession::Join(const Config& config, int r
   peerOptions.timeout = timeout;
   peerOptions.maxMessageBytes = config.server.maxMessageBytes;
   auto pixelListener = TcpCommunicator::ListenForPeers(peerOptions);
-  s->registration_ = ArsClient::Register(config, config.server.bind, s->listener_->Port(), rankHint, std::nullopt,
-                                         pixelListener->Port());
+  s->registration_ = ArsClient::Register(config, AdvertisedHost(config), s->listener_->Port(), rankHint,
+                                         std::nullopt, pixelListener->Port());
   s->rank_ = s->registration_.rank;
   s->table_ = s->registration_.table;
   s->peers_ = std::make_unique<TcpCommunicator>(int(s->rank_), int(s->WorldSize()), peerOptions,

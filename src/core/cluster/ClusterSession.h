@@ -32,8 +32,8 @@ class ClusterSession {
   };
 
   // Listens on Server.bind (two ephemeral ports: the forwarding tree and the
-  // compositing peers), registers both with the ARS (rank
-  // hint -1: any), waits for the session table, connects to its children and
+  // compositing peers), registers both with the ARS under AdvertisedHost()
+  // (rank hint -1: any), waits for the session table, connects to its children and
   // accepts its upstream: the master for rank 0, the parent slave otherwise.
   // Peers that fail the hello are logged and refused meanwhile. NetError on
   // any failure or timeout.

@@ -84,6 +84,8 @@ bool hostPort(std::string_view text) {
 
 bool noneOrHostPort(std::string_view text) { return text.empty() || hostPort(text); }
 
+bool noneOrAddress(std::string_view text) { return text.empty() || address(text); }
+
 // True if `pattern` holds exactly one printf conversion among `conversions`
 // (besides "%%"). The apps pass it straight to snprintf, so anything else
 // (a stray %s, a length modifier, a huge width) would be undefined behaviour
@@ -210,6 +212,8 @@ const std::vector<AttributeRule>& attributeRules() {
        text(&C::server, &C::Server::ars, "host:port with port in [1, 65535]", hostPort)},
       {"Server", "bind",
        text(&C::server, &C::Server::bind, "a host name or address without spaces", address)},
+      {"Server", "advertise",
+       text(&C::server, &C::Server::advertise, "empty or a host name or address without spaces", noneOrAddress)},
       {"Server", "token", text(&C::server, &C::Server::token, "any text", anyText)},
       {"Server", "framesInFlight", integer(&C::server, &C::Server::framesInFlight, 1, 64)},
       {"Server", "timeoutMs", integer(&C::server, &C::Server::timeoutMs, 1, 3600000)},

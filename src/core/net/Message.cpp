@@ -174,7 +174,7 @@ void Register::Write(ByteWriter& w) const {
 
 Register Register::Read(ByteReader& r) {
   Register m;
-  m.host = readHost(r);
+  m.host = r.GetString("host", kMaxHostLength);  // "": the address the registration comes from
   m.port = readPort(r);
   m.rankHint = r.Get<std::int32_t>("rank hint");
   if (m.rankHint < -1) r.Fail("rank hint: " + std::to_string(m.rankHint) + " (expected -1 for none, or a rank)");

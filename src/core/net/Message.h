@@ -115,7 +115,7 @@ struct Text {
 
 struct Register {
   static constexpr MessageType kType = MessageType::Register;
-  std::string host;  // where the slave listens
+  std::string host;  // where the slave's peers reach it; "": the address the ARS sees it come from
   std::uint16_t port = 0;
   std::int32_t rankHint = -1;  // -1: any rank
   std::uint16_t pixelPort = 0;  // where its compositing peers reach it, on `host`; 0: none

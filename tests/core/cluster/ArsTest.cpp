@@ -155,12 +155,41 @@ class Ars : public testing::Test {
   std::string arsName() const { return "127.0.0.1:" + std::to_string(port_) + " (aura-ars)"; }
 
   // A slave's connection with Register sent and Registered read.
-  std::unique_ptr<net::Connection> registerRaw(std::uint16_t port, int hint, net::Registered& out) {
+  std::unique_ptr<net::Connection> registerRaw(std::uint16_t port, int hint, net::Registered& out,
+                                               const std::string& host = "127.0.0.1") {
     auto c = net::Connection::Connect("127.0.0.1", port_, {net::kProtocolVersion, net::Role::Slave, config.server.token, "slave"},
                                       Ms(5000), 1 << 20);
-    c->Send(net::Pack(net::Register{"127.0.0.1", port, hint}));
+    c->Send(net::Pack(net::Register{host, port, hint}));
     out = net::Unpack<net::Registered>(c->Receive());
     return c;
+  }
+
+  // Registers `host`:`port` from the source address `source` (any of
+  // 127.0.0.0/8 reaches the ARS; net::Connection lets the kernel pick),
+  // by hand; returns the socket, open, and the first message after Registered.
+  struct RawSlave {
+    std::unique_ptr<boost::asio::io_context> io = std::make_unique<boost::asio::io_context>();
+    boost::asio::ip::tcp::socket socket{*io};
+    net::Decoder decoder{1 << 20};
+    net::Message next() {
+      net::Message m;
+      std::array<std::byte, 512> buf;
+      while (decoder.Next(m) == net::DecodeStatus::NeedMore)
+        decoder.Feed(std::span(buf.data(), socket.read_some(boost::asio::buffer(buf))));
+      return m;
+    }
+  };
+  std::unique_ptr<RawSlave> registerFrom(const std::string& source, const std::string& host, std::uint16_t port) {
+    auto s = std::make_unique<RawSlave>();
+    s->socket.open(boost::asio::ip::tcp::v4());
+    s->socket.bind({boost::asio::ip::make_address(source), 0});
+    s->socket.connect({boost::asio::ip::make_address("127.0.0.1"), port_});
+    for (const net::Message& m : {net::Pack(net::Hello{net::kProtocolVersion, net::Role::Slave, "", "slave"}),
+                                  net::Pack(net::Register{host, port, -1})})
+      boost::asio::write(s->socket, boost::asio::buffer(net::Encode(m)));
+    EXPECT_EQ(s->next().type, net::MessageType::Welcome);
+    EXPECT_EQ(s->next().type, net::MessageType::Registered);
+    return s;
   }
 
   unsigned timeoutMs = 2000;
@@ -230,6 +259,35 @@ TEST_F(Ars, rankHintsAreHonouredAndBadOnesRefused) {
   EXPECT_EQ(r.rank, 1u);
   const std::vector<Endpoint> expected = {{"127.0.0.1", 6001}, {"127.0.0.1", 6002}, {"127.0.0.1", 6000}};
   EXPECT_EQ(net::Unpack<net::SessionTable>(two->Receive()).slaves, expected);
+}
+
+TEST_F(Ars, aSlaveWithoutAHostIsRecordedAtTheAddressItRegistersFrom) {
+  auto& ars = start(3);
+  const auto fromSeven = registerFrom("127.0.0.7", "", 6000);
+  ASSERT_TRUE(ars.waitForLog("aura-ars: slave 0 registered: 127.0.0.7:6000 (1 of 3)\n")) << ars.log();
+  // An explicit address is kept, whatever the source.
+  const auto explicitHost = registerFrom("127.0.0.8", "10.1.2.3", 6001);
+  auto last = ArsClient::Register(config, "", 6002);
+  const std::vector<Endpoint> expected = {{"127.0.0.7", 6000}, {"10.1.2.3", 6001}, {"127.0.0.1", 6002}};
+  EXPECT_EQ(last.table, expected);
+  EXPECT_EQ(last.pixels[0], (Endpoint{"127.0.0.7", 0}));
+  EXPECT_EQ(net::Unpack<net::SessionTable>(fromSeven->next()).slaves, expected);
+  EXPECT_EQ(ArsClient::QueryAccessPoint(config).endpoint, (Endpoint{"127.0.0.7", 6000}));
+}
+
+TEST_F(Ars, aWildcardAdvertisedAddressIsRefusedWithTheReason) {
+  auto& ars = start(1);
+  net::Registered r;
+  const std::string reason =
+      " is a wildcard, which no peer can connect to (set Server.advertise to an address the peers reach, or leave "
+      "it empty for the address this registration comes from)";
+  for (const std::string wildcard : {"0.0.0.0", "::", "[::]"})
+    EXPECT_EQ(NetErrorOf([&] { registerRaw(6000, -1, r, wildcard); }),
+              arsName() + " refused us: advertised address " + wildcard + reason);
+  EXPECT_TRUE(ars.waitForLog("aura-ars: refused Register of 0.0.0.0:6000 from 127.0.0.1:")) << ars.log();
+  EXPECT_NE(ars.log().find(" (slave): advertised address 0.0.0.0" + reason + "\n"), std::string::npos) << ars.log();
+  // The session is not affected.
+  EXPECT_EQ(ArsClient::Register(config, "127.0.0.1", 6000).worldSize, 1u);
 }
 
 TEST_F(Ars, theMasterGetsRankZerosAddressOnceTheSessionIsComplete) {

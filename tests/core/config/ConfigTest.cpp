@@ -50,6 +50,7 @@ void expectSameSettings(const Config& a, const Config& b) {
   EXPECT_EQ(a.server.mode, b.server.mode);
   EXPECT_EQ(a.server.ars, b.server.ars);
   EXPECT_EQ(a.server.bind, b.server.bind);
+  EXPECT_EQ(a.server.advertise, b.server.advertise);
   EXPECT_EQ(a.server.token, b.server.token);
   EXPECT_EQ(a.server.framesInFlight, b.server.framesInFlight);
   EXPECT_EQ(a.server.timeoutMs, b.server.timeoutMs);
@@ -89,6 +90,7 @@ TEST(ConfigTest, defaultConfigFileHasTheDocumentedValues) {
   EXPECT_EQ(config.server.mode, "local");
   EXPECT_EQ(config.server.ars, "127.0.0.1:7700");
   EXPECT_EQ(config.server.bind, "127.0.0.1");
+  EXPECT_EQ(config.server.advertise, "");
   EXPECT_EQ(config.server.token, "");
   EXPECT_EQ(config.server.framesInFlight, 2u);
   EXPECT_EQ(config.server.timeoutMs, 5000u);
@@ -146,7 +148,8 @@ TEST(ConfigTest, everyAttributeIsReadFromTheFile) {
       "<Aura>\n"
       "  <Display width=\"640\" height=\"480\" mode=\"window\" output=\"out/f%%_%-3d.png\"\n"
       "           title=\"Head &amp; neck\"/>\n"
-      "  <Server mode=\"remote\" ars=\"render01:7800\" bind=\"0.0.0.0\" token=\"s3cret\"\n"
+      "  <Server mode=\"remote\" ars=\"render01:7800\" bind=\"0.0.0.0\" advertise=\"10.1.2.3\"\n"
+      "          token=\"s3cret\"\n"
       "          framesInFlight=\"64\" timeoutMs=\"3600000\" maxMessageBytes=\"2147483648\"\n"
       "          forward=\"chain\"/>\n"
       "  <Renderer context=\"egl\" framebuffer=\"rgba16f\" slices=\"8192\"\n"
@@ -163,6 +166,7 @@ TEST(ConfigTest, everyAttributeIsReadFromTheFile) {
   EXPECT_EQ(config.server.mode, "remote");
   EXPECT_EQ(config.server.ars, "render01:7800");
   EXPECT_EQ(config.server.bind, "0.0.0.0");
+  EXPECT_EQ(config.server.advertise, "10.1.2.3");
   EXPECT_EQ(config.server.token, "s3cret");
   EXPECT_EQ(config.server.framesInFlight, 64u);
   EXPECT_EQ(config.server.timeoutMs, 3600000u);
@@ -200,7 +204,7 @@ TEST(ConfigTest, badInputGivesExactMessage) {
        "output, title)"},
       {"unknown attribute of a tag written over lines", "<Aura>\n<Server\n  mode=\"local\"\n"
        "  port=\"1\"/>\n</Aura>",
-       "aura.cfg:2: Server.port: unknown attribute (expected one of: mode, ars, bind, token, "
+       "aura.cfg:2: Server.port: unknown attribute (expected one of: mode, ars, bind, advertise, token, "
        "framesInFlight, timeoutMs, maxMessageBytes, forward, display)"},
       {"attribute of the root", "<Aura version=\"1\"/>",
        "aura.cfg:1: Aura.version: unknown attribute (Aura has no attributes)"},
@@ -293,6 +297,9 @@ TEST(ConfigTest, badInputGivesExactMessage) {
        "[1, 65535])"},
       {"empty bind", "<Aura><Server bind=\"\"/></Aura>",
        "aura.cfg:1: Server.bind: empty value (expected a host name or address without spaces)"},
+      {"advertise with a space", "<Aura><Server advertise=\"node 1\"/></Aura>",
+       "aura.cfg:1: Server.advertise: bad value \"node 1\" (expected empty or a host name or address without "
+       "spaces)"},
       {"background with three numbers", "<Aura><Renderer background=\"0 0 0\"/></Aura>",
        "aura.cfg:1: Renderer.background: bad value \"0 0 0\" (expected 4 numbers in [0, 1]"
        ": red green blue alpha)"},

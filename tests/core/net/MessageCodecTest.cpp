@@ -267,6 +267,10 @@ TEST(MessageCodec, badPayloadsNameTheMessageAndField) {
             "Register message: rank hint: -2 (expected -1 for none, or a rank)");
   EXPECT_EQ(what([] { Unpack<Registered>(Pack(Registered{4, 4})); }),
             "Registered message: rank 4 is not below the world size 4");
+  // A Register may leave its host empty (the ARS takes the source address);
+  // a table or an access point may not.
+  EXPECT_EQ(Unpack<Register>(Pack(Register{"", 1, -1})).host, "");
+  EXPECT_EQ(what([] { Unpack<AccessPoint>(Pack(AccessPoint{{"", 1}, 1})); }), "AccessPoint message: host: empty");
   Message hugeTable = Pack(SessionTable{{{"a", 1}}, {}});
   hugeTable.payload[3] = std::byte{0x7F};
   EXPECT_EQ(what([&] { Unpack<SessionTable>(hugeTable); }),
