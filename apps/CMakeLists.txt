@@ -8,12 +8,14 @@ target_include_directories(aura-ars PRIVATE ${PROJECT_SOURCE_DIR}/src)
 # The launcher's logic is aura-launch's alone, so it is not part of libaura;
 # the tests in tests/apps/launch link it too. One job per file: host files,
 # process specs and their (ssh) command lines, the session plan, child
-# process supervision, and the launch sequence that uses them all.
+# process supervision, the --ars-host check, and the launch sequence that
+# uses them all.
 add_library(aura_launch STATIC
   launch/HostFile.cpp
   launch/ProcessSpec.cpp
   launch/LaunchPlan.cpp
   launch/Supervisor.cpp
+  launch/ArsHost.cpp
   launch/Launcher.cpp)
 target_include_directories(aura_launch PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(aura_launch PUBLIC aura PRIVATE aura_warnings)

@@ -100,13 +100,17 @@ std::vector<ProcessSpec> BuildPlan(const LaunchOptions& o, const ArsEndpoint& ar
       o.hosts.empty() ? o.config : fs::absolute(o.config).lexically_normal().string();
   const std::string remoteSlave =
       o.remoteBinDir.empty() ? "aura-slave" : (fs::path(o.remoteBinDir) / "aura-slave").string();
+  // Across hosts every slave listens on all its interfaces and reaches the
+  // ARS by --ars-host, so the ARS records the address it comes from, which
+  // its peers on the other hosts reach too (docs/ars.md).
+  const bool spread = std::any_of(slaveHost.begin(), slaveHost.end(), [](const auto& h) { return !h.empty(); });
   for (unsigned i = 0; i < n; ++i) {
     const bool remote = !slaveHost[i].empty();
-    ProcessSpec s{"slave " + std::to_string(i),
-                  withOverrides({remote ? remoteSlave : "aura-slave", "--config", remote ? remoteConfig : o.config,
-                                 "--set", remote ? remoteArs : localArs, "--rank-hint", std::to_string(i)}),
-                  {token},
-                  slaveHost[i]};
+    std::vector<std::string> argv = {remote ? remoteSlave : "aura-slave", "--config", remote ? remoteConfig : o.config,
+                                     "--set", spread ? remoteArs : localArs};
+    if (spread) argv.insert(argv.end(), {"--set", "Server.bind=0.0.0.0"});
+    argv.insert(argv.end(), {"--rank-hint", std::to_string(i)});
+    ProcessSpec s{"slave " + std::to_string(i), withOverrides(std::move(argv)), {token}, slaveHost[i]};
     if (o.display) s.argv.insert(s.argv.end(), {"--set", remote ? remoteDisplay : localDisplay});
     if (!o.dumpDir.empty()) {
       s.argv.push_back("--dump");

@@ -8,6 +8,7 @@
 #include <fstream>
 
 #include "aura/Config.h"
+#include "launch/ArsHost.h"
 #include "launch/Supervisor.h"
 
 namespace aura {
@@ -33,6 +34,8 @@ int Launch(const LaunchOptions& options, const std::string& binDir, std::ostream
     const Config config = LoadConfig(options.config);
     plan = BuildPlan(options, ExpectedArsEndpoint(options, config.server.bind));
     ResolvePrograms(plan, binDir);
+    if (std::any_of(plan.begin(), plan.end(), [](const ProcessSpec& p) { return !p.host.empty(); }))
+      CheckArsHost(options.arsHost);
   } catch (const std::exception& e) {
     err << "aura-launch: " << e.what() << "\n";
     return 1;

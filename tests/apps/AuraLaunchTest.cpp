@@ -72,7 +72,8 @@ TEST_F(AuraLaunch, dryRunWithHostFileShowsTheSshCommands) {
                            " --bin-dir " + bin_ + " --dry-run -- master");
   ASSERT_EQ(r.status, 0) << r.output;
   const std::string remote = "ssh -o BatchMode=yes node1 env AURA_TOKEN=tok LP_NUM_THREADS=4 " + bin_ +
-                             "/aura-slave --config " + kConfig + " --set Server.ars=head:7700 --rank-hint ";
+                             "/aura-slave --config " + kConfig +
+                             " --set Server.ars=head:7700 --set Server.bind=0.0.0.0 --rank-hint ";
   const std::string display = " --set \"'Server.display=head:<display-port>'\"";
   EXPECT_EQ(r.output,
             "AURA_TOKEN=tok " + bin_ + "/aura-ars --config " + kConfig +
@@ -81,7 +82,7 @@ TEST_F(AuraLaunch, dryRunWithHostFileShowsTheSshCommands) {
                 " --port 0 --expect 3 --set Server.bind=0.0.0.0\n" +
                 remote + "0" + display + "\n" + remote + "1" + display + "\n" +
                 "ssh -o BatchMode=yes node2 env AURA_TOKEN=tok LP_NUM_THREADS=4 " + bin_ + "/aura-slave --config " +
-                kConfig + " --set Server.ars=head:7700 --rank-hint 2" + display + "\n"
+                kConfig + " --set Server.ars=head:7700 --set Server.bind=0.0.0.0 --rank-hint 2" + display + "\n"
                 "AURA_TOKEN=tok " + master_ + " --config " + kConfig +
                 " --set Server.mode=remote --set Server.ars=127.0.0.1:7700 --set 'Server.display=127.0.0.1:<display-port>'\n");
 }
@@ -140,6 +141,16 @@ TEST_F(AuraLaunch, badConfigIsReportedOnceBeforeAnythingStarts) {
   EXPECT_EQ(r.status, 1);
   EXPECT_EQ(r.output.rfind("aura-launch: " + bin_ + "/bad.cfg:2: Server.mode", 0), 0u) << r.output;
   EXPECT_EQ(r.output.find("[ars]"), std::string::npos) << r.output;
+}
+
+TEST_F(AuraLaunch, aWrongArsHostIsReportedBeforeAnythingStarts) {
+  std::ofstream(bin_ + "/hosts") << "node1\n";
+  const Result r = run("", "--host-file " + bin_ + "/hosts --ars-host 198.51.100.7 --config " + kConfig +
+                               " --bin-dir " + bin_ + " -- master");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_EQ(r.output,
+            "aura-launch: --ars-host 198.51.100.7 is not an address of this machine; the remote slaves reach the ARS "
+            "and the display there (give --ars-host this machine's address on the slaves' network)\n");
 }
 
 TEST_F(AuraLaunch, helpDocumentsEveryOption) {

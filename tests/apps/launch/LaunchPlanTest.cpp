@@ -164,14 +164,15 @@ TEST(LaunchPlan, hostFileStartsSlavesOverSshRoundRobinOverTheSlots) {
   for (int i = 0; i < 5; ++i) EXPECT_EQ(plan[1 + i].host, hostOf[i]) << i;
   EXPECT_EQ(CommandLine(plan[1]),
             "ssh -o BatchMode=yes a env AURA_TOKEN=tok123 LP_NUM_THREADS=1 aura-slave --config /etc/aura.cfg "
-            "--set Server.ars=head:4321 --rank-hint 0");
+            "--set Server.ars=head:4321 --set Server.bind=0.0.0.0 --rank-hint 0");
   EXPECT_EQ(CommandLine(plan[3]),
             "ssh -o BatchMode=yes b env AURA_TOKEN=tok123 LP_NUM_THREADS=6 aura-slave --config /etc/aura.cfg "
-            "--set Server.ars=head:4321 --rank-hint 2");
+            "--set Server.ars=head:4321 --set Server.bind=0.0.0.0 --rank-hint 2");
   EXPECT_EQ(ExecArgv(plan[3]),
             (std::vector<std::string>{"ssh", "-o", "BatchMode=yes", "b", "env", "AURA_TOKEN=tok123",
                                       "LP_NUM_THREADS=6", "aura-slave", "--config", "/etc/aura.cfg", "--set",
-                                      "Server.ars=head:4321", "--rank-hint", "2"}));
+                                      "Server.ars=head:4321", "--set", "Server.bind=0.0.0.0", "--rank-hint",
+                                      "2"}));
   // The master stays local and talks to the ARS as it reported itself.
   EXPECT_EQ(plan[6].host, "");
   EXPECT_EQ(plan[6].argv[6], "Server.ars=127.0.0.1:4321");
@@ -188,10 +189,13 @@ TEST(LaunchPlan, remoteSlavesGetAnAbsoluteConfigTheUsersThreadsAndTheBinDir) {
   const auto plan = BuildPlan(o, kArs);
   const std::string config = (fs::current_path() / "cfg/aura.cfg").string();
   EXPECT_EQ(plan[1].argv, (std::vector<std::string>{"/opt/aura/bin/aura-slave", "--config", config, "--set",
-                                                    "Server.ars=head:4321", "--rank-hint", "0"}));
+                                                    "Server.ars=head:4321", "--set", "Server.bind=0.0.0.0",
+                                                    "--rank-hint", "0"}));
   EXPECT_EQ(plan[1].env, (Env{{"AURA_TOKEN", "tok123"}, {"LP_NUM_THREADS", "7"}}));
 }
 
+// Local slaves of a session across hosts must be reachable from the other
+// hosts too: they listen on every interface and register through --ars-host.
 TEST(LaunchPlan, localhostInTheHostFileRunsWithoutSsh) {
   LaunchOptions o = fourLocalSlaves();
   o.arsHost = "head";
@@ -201,8 +205,11 @@ TEST(LaunchPlan, localhostInTheHostFileRunsWithoutSsh) {
   EXPECT_EQ(plan[1].host, "");
   EXPECT_EQ(plan[2].host, "");
   EXPECT_EQ(plan[3].host, "node1");
-  EXPECT_EQ(plan[1].argv[4], "Server.ars=127.0.0.1:4321");
-  EXPECT_EQ(plan[3].argv[4], "Server.ars=head:4321");
+  for (int i : {1, 3}) {
+    EXPECT_EQ(plan[i].argv[4], "Server.ars=head:4321") << i;
+    EXPECT_EQ(plan[i].argv[6], "Server.bind=0.0.0.0") << i;
+  }
+  EXPECT_EQ(plan[1].argv[0], "aura-slave");
   EXPECT_EQ(plan[1].env.back().second, "4");  // 8 cores over the 2 local slaves
 }
 
