@@ -95,11 +95,13 @@ std::vector<ProcessSpec> BuildPlan(const LaunchOptions& o, const ArsEndpoint& ar
     if (!isLocalHost(host)) slaveHost[i] = host;
     ++perHost[slaveHost[i]];
   }
-  // Remote configs are read on the remote host, whose shell starts in $HOME.
+  // Remote configs and programs are found on the remote host, whose shell
+  // starts in $HOME.
   const std::string remoteConfig =
       o.hosts.empty() ? o.config : fs::absolute(o.config).lexically_normal().string();
   const std::string remoteSlave =
-      o.remoteBinDir.empty() ? "aura-slave" : (fs::path(o.remoteBinDir) / "aura-slave").string();
+      o.remoteBinDir.empty() ? "aura-slave"
+                             : (fs::absolute(o.remoteBinDir) / "aura-slave").lexically_normal().string();
   // Across hosts every slave listens on all its interfaces and reaches the
   // ARS by --ars-host, so the ARS records the address it comes from, which
   // its peers on the other hosts reach too (docs/ars.md).

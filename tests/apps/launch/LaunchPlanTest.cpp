@@ -192,6 +192,9 @@ TEST(LaunchPlan, remoteSlavesGetAnAbsoluteConfigTheUsersThreadsAndTheBinDir) {
                                                     "Server.ars=head:4321", "--set", "Server.bind=0.0.0.0",
                                                     "--rank-hint", "0"}));
   EXPECT_EQ(plan[1].env, (Env{{"AURA_TOKEN", "tok123"}, {"LP_NUM_THREADS", "7"}}));
+  // A relative --bin-dir is this machine's; the remote shell starts in $HOME.
+  o.remoteBinDir = "build/./apps";
+  EXPECT_EQ(BuildPlan(o, kArs)[1].argv[0], (fs::current_path() / "build/apps/aura-slave").string());
 }
 
 // Local slaves of a session across hosts must be reachable from the other
