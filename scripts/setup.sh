@@ -11,6 +11,11 @@ packages=(
   libtinyxml2-dev libboost-dev libpng-dev zlib1g-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   invesalius-examples mricron-data libvolpack1-dev
+  # The cross-host tests (scripts/netns-cluster.sh, tests/apps/MultiHostTest):
+  # namespaces, an sshd per emulated host, and mpirun. libopenmpi-dev too,
+  # although nothing links MPI: with mpicc but no mpi.h, bench/'s
+  # find_package(MPI) fails the configure.
+  iproute2 openssh-server openssh-client openmpi-bin libopenmpi-dev
 )
 missing=()
 for p in "${packages[@]}"; do
