@@ -62,6 +62,10 @@ add_dependencies(SortLastOracleTest aura-launch aura-ars aura-slave aura-volume 
 aura_add_test(apps/StencilModeTest.cpp)
 target_sources(StencilModeTest PRIVATE support/SortLastOracle.cpp)
 add_dependencies(StencilModeTest aura-launch aura-ars aura-slave aura-volume aura-display)
+# Across emulated hosts (scripts/netns-cluster.sh); skipped without root.
+aura_add_test(apps/MultiHostTest.cpp)
+target_sources(MultiHostTest PRIVATE support/SortLastOracle.cpp support/NetnsCluster.cpp)
+add_dependencies(MultiHostTest aura-launch aura-ars aura-slave aura-volume aura-display)
 aura_add_test(core/sortlast/DecompositionTest.cpp)
 aura_add_test(core/sortlast/VisibilityOrderTest.cpp)
 aura_add_test(core/sortlast/BrickRenderOracleTest.cpp)

@@ -5,6 +5,7 @@
 #include <array>
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 #include <csignal>
 #include <filesystem>
 #include <fstream>
@@ -82,7 +83,14 @@ Process::Process(const std::vector<std::string>& argv, const std::string& logFil
   for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
   std::vector<std::string> envStrings;
-  for (char** e = environ; *e; ++e) envStrings.emplace_back(*e);
+  const auto replaced = [&](const char* entry) {  // by an entry of `env` with the same name
+    return std::any_of(env.begin(), env.end(), [&](const std::string& e) {
+      const auto eq = e.find('=');
+      return eq != std::string::npos && std::strncmp(entry, e.c_str(), eq + 1) == 0;
+    });
+  };
+  for (char** e = environ; *e; ++e)
+    if (!replaced(*e)) envStrings.emplace_back(*e);
   envStrings.insert(envStrings.end(), env.begin(), env.end());
   std::vector<char*> envp;
   for (auto& e : envStrings) envp.push_back(e.data());

@@ -40,7 +40,7 @@ std::string Program(const std::string& name);
 class Process {
  public:
   Process(const std::vector<std::string>& argv, const std::string& logFile,
-          const std::vector<std::string>& env = {});  // env: extra NAME=value entries
+          const std::vector<std::string>& env = {});  // env: NAME=value entries, added or replacing
   ~Process();
   Process(const Process&) = delete;
   Process& operator=(const Process&) = delete;
