@@ -19,6 +19,12 @@ struct VolumeOptions {
   // natural range (int16 -32768..32767, uint16 0..65535, float data min..max).
   std::optional<glm::vec2> window;
 
+  // A header's data file must lie in the header's folder (or below it): an
+  // absolute name, "..", or a symbolic link out of the folder is refused,
+  // so that a header from elsewhere cannot read any file the user can.
+  // Set this for headers you trust that name data files elsewhere.
+  bool allowDataOutsideHeaderFolder = false;
+
   // For headerless raw files (".raw" or any file given with raw = true).
   bool raw = false;
   glm::uvec3 rawSize{0};

@@ -114,7 +114,7 @@ std::shared_ptr<Texture> loadMetaImage(const std::string& path, const VolumeOpti
   if (skip != 0 && (local || compressed))
     throwFieldError(path, "HeaderSize", "0 for LOCAL or compressed data", quote(*h.find("HeaderSize")));
 
-  const std::string dataFile = local ? path : siblingPath(path, dataName);
+  const std::string dataFile = local ? path : dataFilePath(path, "ElementDataFile", dataName, options);
   const std::string referencedAs = path + ": ElementDataFile";
   if (!compressed) {
     if (local)

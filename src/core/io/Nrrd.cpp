@@ -193,7 +193,7 @@ std::shared_ptr<Texture> loadNrrd(const std::string& path, const VolumeOptions& 
   const std::string_view first = std::string_view(*dataName).substr(0, dataName->find_first_of(" \t"));
   if (first.empty() || lowerCase(first) == "list" || first.find('%') != std::string_view::npos)
     throwFieldError(path, "data file", "a single file name", quote(*dataName));
-  const std::string dataFile = siblingPath(path, *dataName);
+  const std::string dataFile = dataFilePath(path, "data file", *dataName, options);
   const std::string referencedAs = path + ": data file";
   if (!gzip) return decodeVoxelFile(layout, dataFile, byteSkip, options, referencedAs);
   const std::vector<std::byte> compressed = readFileBytes(dataFile, referencedAs);

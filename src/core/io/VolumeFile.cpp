@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "aura/Error.h"
+#include "core/io/FieldText.h"
 
 namespace aura {
 namespace {
@@ -18,8 +19,12 @@ namespace {
 }  // namespace
 
 std::ifstream openVolumeFile(const std::string& file, const std::string& referencedAs) {
+  // Checked before opening, as opening a FIFO waits for a writer.
   std::error_code ec;
-  if (std::filesystem::is_directory(file, ec)) throwCannotOpen(file, referencedAs, "is a directory");
+  const std::filesystem::file_status status = std::filesystem::status(file, ec);
+  if (std::filesystem::is_directory(status)) throwCannotOpen(file, referencedAs, "is a directory");
+  if (std::filesystem::exists(status) && !std::filesystem::is_regular_file(status))
+    throwCannotOpen(file, referencedAs, "not a regular file");
   errno = 0;
   std::ifstream in(file, std::ios::binary);
   if (!in) throwCannotOpen(file, referencedAs, errno != 0 ? std::strerror(errno) : "unknown error");
@@ -47,11 +52,22 @@ std::vector<std::byte> readFileBytes(const std::string& file, const std::string&
   return bytes;
 }
 
-std::string siblingPath(const std::string& header, const std::string& name) {
-  const std::filesystem::path p(name);
-  if (p.is_absolute()) return name;
-  const std::filesystem::path dir = std::filesystem::path(header).parent_path();
-  return dir.empty() ? name : (dir / p).string();
+std::string dataFilePath(const std::string& header, const std::string& field, const std::string& name,
+                         const VolumeOptions& options) {
+  namespace fs = std::filesystem;
+  const fs::path p(name);
+  const fs::path dir = fs::path(header).parent_path();
+  const std::string path = p.is_absolute() || dir.empty() ? name : (dir / p).string();
+  if (options.allowDataOutsideHeaderFolder) return path;
+  // Where the name really leads (links resolved) must lie inside the folder.
+  std::error_code ec;
+  const fs::path folder = fs::weakly_canonical(dir.empty() ? fs::path(".") : dir, ec);
+  const fs::path target = ec ? fs::path() : fs::weakly_canonical(path, ec);
+  const fs::path inside = ec ? fs::path() : target.lexically_relative(folder);
+  if (p.is_absolute() || inside.empty() || *inside.begin() == "..")
+    throwFieldError(header, field, "a file in the header's folder",
+                    quote(name) + " (set VolumeOptions::allowDataOutsideHeaderFolder to allow it)");
+  return path;
 }
 
 }  // namespace aura

@@ -36,15 +36,20 @@ std::string sizeText(const VoxelLayout& l) {
   return std::to_string(l.size.x) + " x " + std::to_string(l.size.y) + " x " + std::to_string(l.size.z);
 }
 
-void checkDataSize(const VoxelLayout& layout, std::size_t got, const std::string& file,
-                   std::size_t headerBytes, bool decompressed) {
-  const std::size_t expected = voxelDataBytes(layout, file, "data");
-  if (got == expected) return;
-  std::string what = std::to_string(expected) + " bytes (" + sizeText(layout) + " x " +
-                     std::to_string(voxelBytes(layout.type)) + ")";
+// "N bytes (X x Y x Z x B)[ after H header bytes][ once decompressed]"
+std::string dataSizeText(const VoxelLayout& layout, const std::string& file, std::size_t headerBytes,
+                         bool decompressed) {
+  std::string what = std::to_string(voxelDataBytes(layout, file, "data")) + " bytes (" + sizeText(layout) +
+                     " x " + std::to_string(voxelBytes(layout.type)) + ")";
   if (headerBytes > 0) what += " after " + std::to_string(headerBytes) + " header bytes";
   if (decompressed) what += " once decompressed";
-  throwFieldError(file, "data", what, std::to_string(got));
+  return what;
+}
+
+void checkDataSize(const VoxelLayout& layout, std::size_t got, const std::string& file,
+                   std::size_t headerBytes, bool decompressed) {
+  if (got == voxelDataBytes(layout, file, "data")) return;
+  throwFieldError(file, "data", dataSizeText(layout, file, headerBytes, decompressed), std::to_string(got));
 }
 
 // The data value range that texel 0 and 1 stand for, and how stored values
@@ -243,14 +248,19 @@ std::shared_ptr<Texture> decodeVoxelStream(const VoxelLayout& layout, Inflater& 
   if (stream.outputBytes() < headerBytes) checkDataSize(layout, 0, dataFile, headerBytes, true);
   // Deflate compresses at most 1032:1, so a header claiming more than that
   // is wrong before any texture memory is claimed for it: count what the
-  // stream holds instead.
+  // stream holds instead (less than the claim, as the ratio says).
   constexpr std::size_t kMaxDeflateRatio = 1032;
-  if (expected / kMaxDeflateRatio > stream.inputBytes() + 1) {
-    checkDataSize(layout, stream.skip(std::numeric_limits<std::size_t>::max()), dataFile, headerBytes, true);
-  }
+  if (expected / kMaxDeflateRatio > stream.inputBytes() + 1)
+    checkDataSize(layout, stream.skip(expected), dataFile, headerBytes, true);
   auto texture = makeTexture(layout);
   const std::size_t got = stream.read(texture->MutableData());
-  checkDataSize(layout, got + stream.skip(std::numeric_limits<std::size_t>::max()), dataFile, headerBytes, true);
+  checkDataSize(layout, got, dataFile, headerBytes, true);
+  // Inflation stops one byte past the claim: a stream that goes on (a
+  // deflate bomb behind a small header) is not inflated to count it.
+  if (stream.skip(1) > 0) {
+    throwFieldError(dataFile, "data", dataSizeText(layout, dataFile, headerBytes, true),
+                    "more than " + std::to_string(expected));
+  }
   convertVoxels(layout, options, *texture);
   return texture;
 }
