@@ -40,6 +40,17 @@ class Texture {
   // Physical size of one voxel (e.g. mm), kept from the file.
   const glm::vec3& Spacing() const { return spacing_; }
   void SetSpacing(const glm::vec3& s) { spacing_ = s; }
+  // Where a volume lies in physical (patient) space, in the LPS frame of
+  // DICOM and ITK (+x towards the patient's left, +y posterior, +z
+  // superior; docs/volumes.md): Direction()'s columns are the unit
+  // directions of the texel x, y and z axes, and Origin() is the centre of
+  // texel (0, 0, 0), in Spacing()'s unit. Texel (i, j, k) lies at
+  // Origin() + Direction() * (glm::vec3(i, j, k) * Spacing()). Defaults:
+  // identity and 0 (a volume in voxel order at the origin).
+  const glm::mat3& Direction() const { return direction_; }
+  void SetDirection(const glm::mat3& d) { direction_ = d; }
+  const glm::vec3& Origin() const { return origin_; }
+  void SetOrigin(const glm::vec3& o) { origin_ = o; }
   // The data values that texel values 0 and 1 stand for (e.g. Hounsfield
   // units after window/level), so transfer functions can be given in data units.
   const glm::vec2& ValueRange() const { return valueRange_; }
@@ -51,7 +62,9 @@ class Texture {
   std::uint64_t Id() const { return id_; }
   void AssignId(std::uint64_t id);
 
-  // A new 3D texture holding texels [lo, hi) of this one (spacing and value range kept).
+  // A new 3D texture holding texels [lo, hi) of this one. Spacing, value
+  // range and direction are kept; the origin moves to texel lo, so the crop
+  // lies where its texels lay in this one.
   Texture Crop(const glm::uvec3& lo, const glm::uvec3& hi) const;
 
  private:
@@ -61,6 +74,8 @@ class Texture {
   unsigned x_, y_, z_;
   std::vector<std::byte> data_;
   glm::vec3 spacing_{1.0f};
+  glm::mat3 direction_{1.0f};
+  glm::vec3 origin_{0.0f};
   glm::vec2 valueRange_{0.0f, 1.0f};
   std::uint64_t revision_ = 0;
   std::uint64_t id_;

@@ -66,6 +66,10 @@ struct NiftiHeader {
   std::int32_t sizeofHdr = 348;
   std::string magic{"n+1\0", 4};
   bool bigEndian = false;
+  float qfac = 0.0f;  // pixdim[0]
+  std::int16_t qformCode = 0, sformCode = 0;
+  glm::vec3 quatern{0.0f}, qoffset{0.0f};  // quatern_b, _c, _d; qoffset_x, _y, _z
+  glm::mat3x4 srow{0.0f};                  // srow_x, srow_y, srow_z
 };
 
 // A NIfTI-1 header (348 bytes) plus the 4-byte empty extension field.
@@ -79,7 +83,15 @@ inline std::string niftiBytes(const NiftiHeader& h, const std::string& data) {
   for (std::size_t i = 0; i < h.dim.size(); ++i) put(40 + 2 * i, h.dim[i]);
   put(70, h.datatype);
   put(72, h.bitpix);
+  put(76, h.qfac);
   for (int i = 0; i < 3; ++i) put(80 + 4 * std::size_t(i), h.pixdim[i]);
+  put(252, h.qformCode);
+  put(254, h.sformCode);
+  for (int i = 0; i < 3; ++i) {
+    put(256 + 4 * std::size_t(i), h.quatern[i]);
+    put(268 + 4 * std::size_t(i), h.qoffset[i]);
+    for (int j = 0; j < 4; ++j) put(280 + 16 * std::size_t(i) + 4 * std::size_t(j), h.srow[i][j]);
+  }
   put(108, h.voxOffset);
   put(112, h.slope);
   put(116, h.inter);

@@ -22,7 +22,13 @@ namespace {
 
 constexpr std::size_t kHeaderBytes = 348;
 constexpr std::size_t kDimOffset = 40, kDatatypeOffset = 70, kBitpixOffset = 72, kPixdimOffset = 76,
-                      kVoxOffsetOffset = 108, kSlopeOffset = 112, kInterOffset = 116, kMagicOffset = 344;
+                      kVoxOffsetOffset = 108, kSlopeOffset = 112, kInterOffset = 116, kQformCodeOffset = 252,
+                      kSformCodeOffset = 254, kQuaternOffset = 256, kQoffsetOffset = 268, kSrowOffset = 280,
+                      kMagicOffset = 344;
+
+// NIfTI's world space is RAS (+x right, +y anterior, +z superior); Aura's is
+// LPS, as DICOM's: x and y change sign.
+const glm::mat3 kRasToLps(glm::vec3(-1, 0, 0), glm::vec3(0, -1, 0), glm::vec3(0, 0, 1));
 
 // Reads the header's fields in its own byte order.
 class HeaderReader {
@@ -55,6 +61,57 @@ constexpr DataType kDataTypes[] = {{2, VoxelType::UInt8},
                                    {16, VoxelType::Float32},
                                    {256, VoxelType::Int8},
                                    {512, VoxelType::UInt16}};
+
+// "(a, b, c) (d, e, f) (g, h, i)": the columns of m.
+std::string columnsText(const glm::mat3& m) {
+  std::string s;
+  for (int c = 0; c < 3; ++c)
+    s += std::string(c ? " (" : "(") + numberText(m[c][0]) + ", " + numberText(m[c][1]) + ", " +
+         numberText(m[c][2]) + ")";
+  return s;
+}
+
+// The voxel-to-world mapping nifti1.h describes: the sform (srow_x/y/z)
+// when sform_code > 0, else the qform (quaternion, qfac in pixdim[0] and
+// qoffset) when qform_code > 0, else none (pixdim only: voxel order).
+void readOrientation(const std::string& path, const HeaderReader& r, VoxelLayout& layout) {
+  glm::mat3 axes(1.0f);
+  glm::vec3 origin(0.0f);
+  const char* field = "srow_x, srow_y, srow_z";
+  if (r.i16(kSformCodeOffset) > 0) {
+    for (int row = 0; row < 3; ++row) {
+      for (int col = 0; col < 3; ++col) axes[col][row] = r.f32(kSrowOffset + 16 * std::size_t(row) + 4 * std::size_t(col));
+      origin[row] = r.f32(kSrowOffset + 16 * std::size_t(row) + 12);
+    }
+  } else if (r.i16(kQformCodeOffset) > 0) {
+    field = "quatern_b, quatern_c, quatern_d";
+    double b = r.f32(kQuaternOffset), c = r.f32(kQuaternOffset + 4), d = r.f32(kQuaternOffset + 8);
+    double a = 1.0 - (b * b + c * c + d * d);
+    if (a < 1e-7) {  // b, c, d describe a 180-degree turn: normalize them, as nifti1_io does
+      const double n = 1.0 / std::sqrt(b * b + c * c + d * d);
+      b *= n, c *= n, d *= n, a = 0.0;
+    } else {
+      a = std::sqrt(a);
+    }
+    const float qfac = r.f32(kPixdimOffset) < 0.0f ? -1.0f : 1.0f;
+    axes = glm::mat3(glm::vec3(a * a + b * b - c * c - d * d, 2 * (b * c + a * d), 2 * (b * d - a * c)),
+                     glm::vec3(2 * (b * c - a * d), a * a + c * c - b * b - d * d, 2 * (c * d + a * b)),
+                     qfac * glm::vec3(2 * (b * d + a * c), 2 * (c * d - a * b), a * a + d * d - b * b - c * c));
+    for (int i = 0; i < 3; ++i) origin[i] = r.f32(kQoffsetOffset + 4 * std::size_t(i));
+  } else {
+    return;
+  }
+  for (int col = 0; col < 3; ++col) {
+    const float length = glm::length(axes[col]);
+    if (!std::isfinite(length) || !(length > 0.0f) || !std::isfinite(origin[col]))
+      throwFieldError(path, field, "3 finite, non-zero axes and a finite offset",
+                      columnsText(axes) + " at " + numberText(origin.x) + ", " + numberText(origin.y) + ", " +
+                          numberText(origin.z));
+  }
+  for (int col = 0; col < 3; ++col) axes[col] /= glm::length(axes[col]);
+  layout.direction = kRasToLps * axes;
+  layout.origin = kRasToLps * origin;
+}
 
 struct Parsed {
   VoxelLayout layout;
@@ -122,6 +179,8 @@ Parsed parseHeader(const std::string& path, std::span<const std::byte> file) {
     const float d = std::abs(r.f32(kPixdimOffset + 4 * std::size_t(i + 1)));
     p.layout.spacing[i] = std::isfinite(d) && d > 0.0f ? d : 1.0f;
   }
+
+  readOrientation(path, r, p.layout);
 
   const float voxOffset = r.f32(kVoxOffsetOffset);
   if (!(voxOffset >= float(kHeaderBytes) && voxOffset < 1e9f) || voxOffset != std::floor(voxOffset))

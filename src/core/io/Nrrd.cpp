@@ -76,18 +76,18 @@ VoxelType sampleType(const std::string& path, const Header& h) {
   throwFieldError(path, "type", kExpected, quote(v));
 }
 
-// "(1,0,0) (0,1,0) (0,0,1)": the spacing of each axis is its vector's length.
-std::optional<glm::vec3> spaceDirections(std::string_view text) {
-  glm::vec3 spacing(1.0f);
-  int axis = 0;
+// "(1,0,0) (0,1,0) (0,0,1)" or "(x,y,z)": n vectors of 3 numbers, or
+// "none" for an axis that has none (when noneAllowed); nullopt on other text.
+std::optional<std::vector<std::optional<glm::dvec3>>> vectors(std::string_view text, int n, bool noneAllowed) {
+  std::vector<std::optional<glm::dvec3>> out;
   std::size_t i = 0;
   while (true) {
     while (i < text.size() && (text[i] == ' ' || text[i] == '\t')) ++i;
     if (i == text.size()) break;
-    if (axis == 3) return std::nullopt;
-    if (text.substr(i, 4) == "none") {
+    if (int(out.size()) == n) return std::nullopt;
+    if (noneAllowed && text.substr(i, 4) == "none") {
       i += 4;
-      ++axis;
+      out.emplace_back();
       continue;
     }
     if (text[i] != '(') return std::nullopt;
@@ -97,37 +97,64 @@ std::optional<glm::vec3> spaceDirections(std::string_view text) {
     std::replace(inner.begin(), inner.end(), ',', ' ');
     const std::optional<std::vector<double>> v = parseNumbers(inner, 3);
     if (!v) return std::nullopt;
-    double len2 = 0.0;
-    for (double d : *v) len2 += d * d;
-    const double len = std::sqrt(len2);
-    if (!isSpacing(len)) return std::nullopt;
-    spacing[axis++] = float(len);
+    out.emplace_back(glm::dvec3((*v)[0], (*v)[1], (*v)[2]));
     i = close + 1;
   }
-  if (axis != 3) return std::nullopt;
-  return spacing;
+  if (int(out.size()) != n) return std::nullopt;
+  return out;
 }
 
-glm::vec3 spacing(const std::string& path, const Header& h) {
+// The sign that turns each coordinate of a NRRD space into LPS: right and
+// anterior are negative there. Other spaces (scanner-xyz, 3D-right-handed,
+// ...) have no anatomical frame and are taken as they are.
+glm::vec3 toLps(const std::string& path, const Header& h) {
+  const std::string* v = h.find("space");
+  if (!v) return glm::vec3(1.0f);
+  static const std::pair<const char*, glm::vec3> kSpaces[] = {
+      {"left-posterior-superior", {1, 1, 1}}, {"lps", {1, 1, 1}}, {"right-anterior-superior", {-1, -1, 1}},
+      {"ras", {-1, -1, 1}}, {"left-anterior-superior", {1, -1, 1}}, {"las", {1, -1, 1}},
+      {"scanner-xyz", {1, 1, 1}}, {"3d-right-handed", {1, 1, 1}}, {"3d-left-handed", {1, 1, 1}}};
+  for (const auto& [name, sign] : kSpaces)
+    if (lowerCase(*v) == name) return sign;
+  throwFieldError(path, "space", "a 3D space such as left-posterior-superior or right-anterior-superior",
+                  quote(*v));
+}
+
+// Spacing, direction and origin: "spacings" or the lengths of the "space
+// directions" vectors give the spacing, their directions and "space
+// origin" the orientation.
+void geometry(const std::string& path, const Header& h, VoxelLayout& layout) {
+  const glm::vec3 sign = toLps(path, h);
+  if (const std::string* v = h.find("space directions")) {
+    const auto axes = vectors(*v, 3, true);
+    bool ok = axes.has_value();
+    for (int i = 0; ok && i < 3; ++i) {
+      if (!(*axes)[i]) continue;  // "none": voxel order on that axis, spacing 1
+      const double length = glm::length(*(*axes)[i]);
+      ok = isSpacing(length);
+      if (!ok) break;
+      layout.spacing[i] = float(length);
+      layout.direction[i] = sign * glm::vec3(*(*axes)[i] / length);
+    }
+    if (!ok) throwFieldError(path, "space directions", "3 non-zero vectors such as (1,0,0)", quote(*v));
+  }
+  if (const std::string* v = h.find("space origin")) {
+    const auto origin = vectors(*v, 1, false);
+    if (!origin || !std::isfinite(glm::length((*origin)[0].value())))
+      throwFieldError(path, "space origin", "a point such as (0,0,0)", quote(*v));
+    layout.origin = sign * glm::vec3(*(*origin)[0]);
+  }
   if (const std::string* v = h.find("spacings")) {
     const auto s = parseNumbers(*v, 3);
-    glm::vec3 out(1.0f);
     bool ok = s.has_value();
     for (int i = 0; ok && i < 3; ++i) {
       const double d = std::abs((*s)[i]);
       if (std::isnan(d)) continue;  // NRRD's "unknown spacing"
       ok = isSpacing(d);
-      out[i] = float(d);
+      layout.spacing[i] = float(d);
     }
     if (!ok) throwFieldError(path, "spacings", "3 non-zero numbers (or nan)", quote(*v));
-    return out;
   }
-  if (const std::string* v = h.find("space directions")) {
-    const std::optional<glm::vec3> s = spaceDirections(*v);
-    if (!s) throwFieldError(path, "space directions", "3 non-zero vectors such as (1,0,0)", quote(*v));
-    return *s;
-  }
-  return glm::vec3(1.0f);
 }
 
 std::int64_t integerField(const std::string& path, const Header& h, const std::string& field,
@@ -155,7 +182,7 @@ std::shared_ptr<Texture> loadNrrd(const std::string& path, const VolumeOptions& 
   const std::optional<glm::uvec3> size = parseSize3(sizes);
   if (!size) throwFieldError(path, "sizes", "3 positive integers", quote(sizes));
   layout.size = *size;
-  layout.spacing = spacing(path, h);
+  geometry(path, h, layout);
 
   if (voxelBytes(layout.type) > 1) {
     const std::string& endian = required(path, h, "endian", "little or big");

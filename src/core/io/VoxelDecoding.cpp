@@ -164,6 +164,8 @@ std::shared_ptr<Texture> makeTexture(const VoxelLayout& layout) {
   if (layout.type == VoxelType::Float32) format = Texture::Format::R32F;
   auto texture = std::make_shared<Texture>(format, layout.size.x, layout.size.y, layout.size.z);
   texture->SetSpacing(layout.spacing);
+  texture->SetDirection(layout.direction);
+  texture->SetOrigin(layout.origin);
   return texture;
 }
 

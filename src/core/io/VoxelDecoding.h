@@ -28,6 +28,9 @@ struct VoxelLayout {
   VoxelType type = VoxelType::UInt8;
   bool bigEndian = false;
   glm::vec3 spacing{1.0f};
+  // Orientation in LPS, as Texture::Direction() and Origin() give it.
+  glm::mat3 direction{1.0f};
+  glm::vec3 origin{0.0f};
   // Data value = slope * stored + intercept (NIfTI's scl_slope/scl_inter).
   double slope = 1.0;
   double intercept = 0.0;

@@ -125,6 +125,8 @@ Texture Texture::Crop(const glm::uvec3& lo, const glm::uvec3& hi) const {
   Texture out(format_, n.x, n.y, n.z);
   out.spacing_ = spacing_;
   out.valueRange_ = valueRange_;
+  out.direction_ = direction_;
+  out.origin_ = origin_ + direction_ * (glm::vec3(lo) * spacing_);
   const std::size_t row = std::size_t(n.x) * BytesPerPixel();
   for (unsigned z = 0; z < n.z; ++z)
     for (unsigned y = 0; y < n.y; ++y)

@@ -92,5 +92,24 @@ TEST(Texture, cropKeepsVoxelsSpacingAndRange) {
   EXPECT_THROW(t.Crop({0, 0, 0}, {7, 1, 1}), UsageError);
 }
 
+TEST(Texture, orientationDefaultsToVoxelOrderAtTheOrigin) {
+  const Texture t(Texture::Format::R8, 2, 2, 2);
+  EXPECT_EQ(t.Direction(), glm::mat3(1.0f));
+  EXPECT_EQ(t.Origin(), glm::vec3(0.0f));
+}
+
+TEST(Texture, cropKeepsDirectionAndMovesOriginToItsFirstTexel) {
+  Texture t(Texture::Format::R8, 6, 5, 4);
+  t.SetSpacing({0.5f, 2.0f, 4.0f});
+  // x along -y, y along +x, z along -z (columns), first texel at (10, 20, 30).
+  const glm::mat3 d(glm::vec3(0, -1, 0), glm::vec3(1, 0, 0), glm::vec3(0, 0, -1));
+  t.SetDirection(d);
+  t.SetOrigin({10.0f, 20.0f, 30.0f});
+  const Texture c = t.Crop({2, 1, 3}, {4, 5, 4});
+  EXPECT_EQ(c.Direction(), d);
+  // texel (2, 1, 3) at 10 + 1*2 in x, 20 - 2*0.5 in y, 30 - 3*4 in z
+  EXPECT_EQ(c.Origin(), glm::vec3(12.0f, 19.0f, 18.0f));
+}
+
 }  // namespace
 }  // namespace aura
