@@ -1,9 +1,10 @@
-// Volume file loaders: MetaImage, NRRD, NIfTI-1 and headerless raw.
+// Volume file loaders: MetaImage, NRRD, NIfTI-1, DICOM series and headerless raw.
 #pragma once
 
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <glm/glm.hpp>
 
@@ -25,6 +26,10 @@ struct VolumeOptions {
   // Set this for headers you trust that name data files elsewhere.
   bool allowDataOutsideHeaderFolder = false;
 
+  // DICOM: the SeriesInstanceUID of the series to load when the files hold
+  // several; empty: the files must hold one.
+  std::string dicomSeries;
+
   // For headerless raw files (".raw" or any file given with raw = true).
   bool raw = false;
   glm::uvec3 rawSize{0};
@@ -35,10 +40,17 @@ struct VolumeOptions {
 };
 
 // Loads a volume as a 3D texture: 8-bit data as Texture::Format::R8,
-// 16-bit as R16, float as R32F; the spacing is kept and ValueRange() says
-// which data values texel 0 and 1 stand for. The format follows from the
-// extension: .mhd/.mha, .nrrd/.nhdr, .nii/.nii.gz, .raw (needs options).
-// Throws FileError naming the file, the field and what was expected.
+// 16-bit as R16, float as R32F; the spacing and orientation are kept and
+// ValueRange() says which data values texel 0 and 1 stand for. The format
+// follows from the extension: .mhd/.mha, .nrrd/.nhdr, .nii/.nii.gz, .raw
+// (needs options); a folder is read as a DICOM series (LoadDicomSeries of
+// the DICOM images in it). Throws FileError naming the file, the field and
+// what was expected (docs/volumes.md).
 std::shared_ptr<Texture> LoadTexture(const std::string& path, const VolumeOptions& options = {});
+
+// Loads the DICOM series in files (one slice per file, any order): sorted
+// along the slice normal, data values after RescaleSlope/Intercept (e.g.
+// Hounsfield units), spacing from PixelSpacing and the slice positions.
+std::shared_ptr<Texture> LoadDicomSeries(const std::vector<std::string>& files, const VolumeOptions& options = {});
 
 }  // namespace aura

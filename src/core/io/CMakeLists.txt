@@ -1,7 +1,10 @@
-# io/: files: the volume readers (MetaImage, NRRD, NIfTI, raw) behind
-# LoadTexture, transfer-function files and PNG images.
+# io/: files: the volume readers (MetaImage, NRRD, NIfTI, DICOM through
+# GDCM, raw) behind LoadTexture, transfer-function files and PNG images.
 # may include: base scene
 target_sources(aura PRIVATE
   VolumeIO.cpp MetaImage.cpp Nrrd.cpp Nifti.cpp
   HeaderReader.cpp VoxelDecoding.cpp VolumeFile.cpp Inflater.cpp FieldText.cpp
-  TransferFunctionIO.cpp Png.cpp)
+  DicomSlice.cpp DicomSeries.cpp TransferFunctionIO.cpp Png.cpp)
+# GDCM stays private to libaura: no GDCM type is in a public header.
+find_package(GDCM REQUIRED)
+target_link_libraries(aura PRIVATE gdcmMSFF)

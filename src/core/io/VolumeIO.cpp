@@ -1,5 +1,6 @@
-// LoadTexture: picks the reader by the file name, and reads headerless raw
-// volumes itself (the layout comes from the options).
+// LoadTexture: picks the reader by the file name (a folder is a DICOM
+// series), and reads headerless raw volumes itself (the layout comes from
+// the options); LoadDicomSeries.
 #include "aura/Volume.h"
 
 #include <algorithm>
@@ -44,20 +45,32 @@ std::shared_ptr<Texture> loadRaw(const std::string& path, const VolumeOptions& o
   return decodeVoxelFile(layout, path, std::int64_t(header), options);
 }
 
+void checkWindow(const std::string& function, const VolumeOptions& options) {
+  if (!options.window) return;
+  const glm::vec2 w = *options.window;
+  AURA_ASSERT(std::isfinite(w.x) && std::isfinite(w.y) && w.y > 0.0f,
+              function + ": window width must be positive and finite");
+}
+
 }  // namespace
 
 std::shared_ptr<Texture> LoadTexture(const std::string& path, const VolumeOptions& options) {
-  if (options.window) {
-    const glm::vec2 w = *options.window;
-    AURA_ASSERT(std::isfinite(w.x) && std::isfinite(w.y) && w.y > 0.0f,
-                "aura::LoadTexture(): window width must be positive and finite");
-  }
+  checkWindow("aura::LoadTexture()", options);
+  std::error_code ec;
+  if (!options.raw && std::filesystem::is_directory(path, ec)) return loadDicomFolder(path, options);
   const std::string name = lowerCase(std::filesystem::path(path).filename().string());
   if (options.raw || name.ends_with(".raw")) return loadRaw(path, options);
   if (name.ends_with(".mhd") || name.ends_with(".mha")) return loadMetaImage(path, options);
   if (name.ends_with(".nrrd") || name.ends_with(".nhdr")) return loadNrrd(path, options);
   if (name.ends_with(".nii") || name.ends_with(".nii.gz")) return loadNifti(path, options);
-  throw FileError(path + ": unknown volume format (expected .mhd, .mha, .nrrd, .nhdr, .nii, .nii.gz or .raw)");
+  throw FileError(path + ": unknown volume format (expected .mhd, .mha, .nrrd, .nhdr, .nii, .nii.gz, .raw or a "
+                         "folder of DICOM files)");
+}
+
+std::shared_ptr<Texture> LoadDicomSeries(const std::vector<std::string>& files, const VolumeOptions& options) {
+  checkWindow("aura::LoadDicomSeries()", options);
+  AURA_ASSERT(!files.empty(), "aura::LoadDicomSeries(): no files given");
+  return loadDicomFiles(files, options);
 }
 
 }  // namespace aura

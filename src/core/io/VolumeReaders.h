@@ -5,6 +5,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "aura/Volume.h"
 
@@ -13,5 +14,8 @@ namespace aura {
 std::shared_ptr<Texture> loadMetaImage(const std::string& path, const VolumeOptions& options);
 std::shared_ptr<Texture> loadNrrd(const std::string& path, const VolumeOptions& options);
 std::shared_ptr<Texture> loadNifti(const std::string& path, const VolumeOptions& options);
+// DICOM (DicomSeries.cpp): the series in a folder, or in the files given.
+std::shared_ptr<Texture> loadDicomFolder(const std::string& folder, const VolumeOptions& options);
+std::shared_ptr<Texture> loadDicomFiles(const std::vector<std::string>& files, const VolumeOptions& options);
 
 }  // namespace aura

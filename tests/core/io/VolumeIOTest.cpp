@@ -372,7 +372,8 @@ std::vector<BrokenCase> brokenCases() {
        "D/x.mhd: ElementDataFile: cannot open \"D/gone.raw\": No such file or directory"},
       {"missingHeaderFile", {}, "none.mhd", "D/none.mhd: cannot open: No such file or directory"},
       {"unknownExtension", {{"x.vol", k16}}, "x.vol",
-       "D/x.vol: unknown volume format (expected .mhd, .mha, .nrrd, .nhdr, .nii, .nii.gz or .raw)"},
+       "D/x.vol: unknown volume format (expected .mhd, .mha, .nrrd, .nhdr, .nii, .nii.gz, .raw or a folder of DICOM "
+       "files)"},
       {"badMetaImageByteOrder",
        {{"x.mha", kMhd + "ElementByteOrderMSB = maybe\nElementDataFile = LOCAL\n" + k2000}}, "x.mha",
        "D/x.mha: ElementByteOrderMSB: expected True or False, got \"maybe\""},
