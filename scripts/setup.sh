@@ -5,13 +5,14 @@
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 
-# libgdcm-dev reads DICOM; dcmtk's dump2dcm writes the tests' DICOM series.
+# libgdcm-dev reads DICOM, nlohmann-json3-dev ParaView presets; dcmtk's
+# dump2dcm writes the tests' DICOM series.
 packages=(
   build-essential cmake pkg-config
   libosmesa6-dev libegl-dev libegl1-mesa-dev libgl-dev libglfw3-dev libglm-dev
   libtinyxml2-dev libboost-dev libpng-dev zlib1g-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  libgdcm-dev dcmtk
+  libgdcm-dev dcmtk nlohmann-json3-dev
   invesalius-examples mricron-data libvolpack1-dev
 )
 missing=()

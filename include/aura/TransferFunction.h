@@ -50,11 +50,13 @@ class TransferFunction {
 TransferFunction TransferFunctionPreset(const std::string& name);
 std::vector<std::string> TransferFunctionPresetNames();
 
-// Loads a transfer function file (format in docs/transfer-functions.md);
-// errors name the file, the line and what was expected.
+// Loads a transfer function file (format in docs/transfer-functions.md), or
+// a ParaView preset file (.json; "file.json#Name" picks a preset by name,
+// else the first); errors name the file, the line or preset, and what was
+// expected.
 TransferFunction LoadTransferFunction(const std::string& path);
 
-// A preset name or a file path.
+// A preset name or a file path (as LoadTransferFunction takes it).
 TransferFunction TransferFunctionFromSpec(const std::string& presetOrPath);
 
 }  // namespace aura

@@ -78,7 +78,8 @@ std::optional<DicomSlice> readDicomSlice(const std::string& file) {
   s.positionText = values(ds, 0x0020, 0x0032);
   if (const auto p = parseNumbers(s.positionText, 3)) s.position = glm::dvec3((*p)[0], (*p)[1], (*p)[2]);
   s.orientationText = values(ds, 0x0020, 0x0037);
-  if (const auto o = parseNumbers(s.orientationText, 6)) std::copy(o->begin(), o->end(), s.orientation.emplace().begin());
+  if (const auto o = parseNumbers(s.orientationText, 6))
+    std::copy(o->begin(), o->end(), s.orientation.emplace().begin());
   s.pixelSpacingText = values(ds, 0x0028, 0x0030);
   if (const auto p = parseNumbers(s.pixelSpacingText, 2)) s.pixelSpacing = glm::dvec2((*p)[0], (*p)[1]);
   if (const auto v = parseNumbers(values(ds, 0x0028, 0x1053), 1)) s.slope = (*v)[0];

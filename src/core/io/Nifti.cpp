@@ -80,8 +80,9 @@ void readOrientation(const std::string& path, const HeaderReader& r, VoxelLayout
   const char* field = "srow_x, srow_y, srow_z";
   if (r.i16(kSformCodeOffset) > 0) {
     for (int row = 0; row < 3; ++row) {
-      for (int col = 0; col < 3; ++col) axes[col][row] = r.f32(kSrowOffset + 16 * std::size_t(row) + 4 * std::size_t(col));
-      origin[row] = r.f32(kSrowOffset + 16 * std::size_t(row) + 12);
+      const std::size_t srow = kSrowOffset + 16 * std::size_t(row);
+      for (int col = 0; col < 3; ++col) axes[col][row] = r.f32(srow + 4 * std::size_t(col));
+      origin[row] = r.f32(srow + 12);
     }
   } else if (r.i16(kQformCodeOffset) > 0) {
     field = "quatern_b, quatern_c, quatern_d";

@@ -1,5 +1,5 @@
-// Transfer-function presets and the text file format of
-// docs/transfer-functions.md.
+// Transfer-function presets, the text file format of
+// docs/transfer-functions.md, and ParaView's JSON presets (ParaViewPreset.cpp).
 #include "aura/TransferFunction.h"
 
 #include <algorithm>
@@ -13,6 +13,9 @@
 #include <optional>
 
 #include "aura/Error.h"
+#include "core/io/FieldText.h"
+#include "core/io/ParaViewPreset.h"
+#include "core/io/VolumeFile.h"
 
 namespace aura {
 namespace {
@@ -70,13 +73,6 @@ std::string knownNames() {
   return s;
 }
 
-std::string_view trim(std::string_view s) {
-  const auto space = [](char c) { return c == ' ' || c == '\t' || c == '\r'; };
-  while (!s.empty() && space(s.front())) s.remove_prefix(1);
-  while (!s.empty() && space(s.back())) s.remove_suffix(1);
-  return s;
-}
-
 // "value r g b a": 5 finite numbers, colour in [0, 1]; nullopt and the reason otherwise.
 std::optional<TransferFunction::Point> parsePoint(std::string_view line, std::string& expected) {
   float v[5];
@@ -116,6 +112,14 @@ std::vector<std::string> TransferFunctionPresetNames() {
 }
 
 TransferFunction LoadTransferFunction(const std::string& path) {
+  // "presets.json#Name" picks a preset of a ParaView file by its name.
+  const std::string lower = lowerCase(path);
+  const std::size_t json = lower.find(".json#");
+  if (json != std::string::npos || lower.ends_with(".json")) {
+    const std::string file = json == std::string::npos ? path : path.substr(0, json + 5);
+    const std::string name = json == std::string::npos ? "" : path.substr(json + 6);
+    return parseParaViewPreset(file, readFileBytes(file), name);
+  }
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) throw FileError(path + ": cannot open: is a directory");
   errno = 0;

@@ -88,8 +88,8 @@ void writeSeries(const std::string& dir, const std::vector<Slice>& slices) {
     writeFile(work, s.name + ".raw", encode(s.pixels, false));
     writeFile(work, s.name + ".dump", dumpText(s, s.name + ".raw"));
   }
-  const std::string command = "cd '" + work + "' && ls | sed -n 's/[.]dump$//p' | xargs -P 4 -I{} dump2dcm -q {}.dump '" +
-                              dir + "/{}'";
+  const std::string command =
+      "cd '" + work + "' && ls | sed -n 's/[.]dump$//p' | xargs -P 4 -I{} dump2dcm -q {}.dump '" + dir + "/{}'";
   ASSERT_EQ(std::system(command.c_str()), 0) << command;
   std::filesystem::remove_all(work);
 }
