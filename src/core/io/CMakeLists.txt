@@ -4,7 +4,7 @@
 target_sources(aura PRIVATE
   VolumeIO.cpp MetaImage.cpp Nrrd.cpp Nifti.cpp
   HeaderReader.cpp VoxelDecoding.cpp VolumeFile.cpp Inflater.cpp FieldText.cpp
-  DicomSlice.cpp DicomSeries.cpp TransferFunctionIO.cpp ParaViewPreset.cpp Png.cpp)
+  DicomSlice.cpp DicomSeries.cpp TransferFunctionIO.cpp ParaViewPreset.cpp ColorSpaces.cpp Png.cpp)
 # GDCM stays private to libaura: no GDCM type is in a public header.
 find_package(GDCM REQUIRED)
 target_link_libraries(aura PRIVATE gdcmMSFF)

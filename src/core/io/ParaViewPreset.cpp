@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "aura/Error.h"
+#include "core/io/ColorSpaces.h"
 #include "core/io/FieldText.h"
 
 namespace aura {
@@ -76,9 +77,16 @@ class PresetReader {
       c.emplace_back(v[i], glm::vec3(float(v[i + 1]), float(v[i + 2]), float(v[i + 3])));
     }
     std::stable_sort(c.begin(), c.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-    if (colorSpace() == "Step")
+    const std::string space = colorSpace();
+    if (space == "Step") {
       for (std::size_t i = 1; i < c.size(); i += 2)
         c.insert(c.begin() + std::ptrdiff_t(i), {c[i].first, c[i - 1].second});
+    } else if (space != "RGB") {
+      const ColorSpace cs = space == "HSV"         ? ColorSpace::Hsv
+                            : space == "Diverging" ? ColorSpace::Diverging
+                                                   : ColorSpace::Lab;  // Lab/CIEDE2000 too
+      c = resampled(c, cs, flag("HSVWrap"));
+    }
     return c;
   }
 
@@ -129,6 +137,23 @@ class PresetReader {
   // The points between two opacity nodes that are not at the default
   // midpoint 0.5 and sharpness 0 (a straight line): a kink at the midpoint
   // (sharpness 0), a step there (sharpness 1), or the curve sampled.
+  // Colours interpolated in another space than RGB, sampled at 32 points
+  // per segment: piecewise linear in RGB between the samples.
+  static Curve<glm::vec3> resampled(const Curve<glm::vec3>& c, ColorSpace space, bool hsvWrap) {
+    constexpr int kSamples = 32;
+    Curve<glm::vec3> out;
+    for (std::size_t i = 0; i + 1 < c.size(); ++i) {
+      const auto& [x1, c1] = c[i];
+      const auto& [x2, c2] = c[i + 1];
+      for (int k = 0; k < (x2 > x1 ? kSamples : 1); ++k) {
+        const double u = double(k) / kSamples;
+        out.emplace_back(x1 + u * (x2 - x1), interpolateColor(space, c1, c2, u, hsvWrap));
+      }
+    }
+    out.push_back(c.back());
+    return out;
+  }
+
   static void segment(double x1, double x2, double y1, double y2, double midpoint, double sharpness,
                       Curve<float>& c) {
     if (midpoint == 0.5 && sharpness == 0.0) return;

@@ -91,6 +91,29 @@ TEST_F(ParaViewPreset, midpointAndSharpnessShapeTheOpacity) {
   EXPECT_GT(curve.Evaluate(0.75f).a, 0.75f);
 }
 
+// Other colour spaces than RGB are interpolated as VTK does. ParaView's
+// "Cool to Warm" lists the grey Moreland's diverging map puts between its
+// blue and red ends: (0.865, 0.865, 0.865).
+TEST_F(ParaViewPreset, divergingPassesThroughItsGreyMidpoint) {
+  const TransferFunction tf = LoadTransferFunction(write(R"([{"ColorSpace": "Diverging", "RGBPoints": [
+      0, 0.23137254902, 0.298039215686, 0.752941176471, 1, 0.705882352941, 0.0156862745098, 0.149019607843]}])"));
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(tf.Evaluate(0.5f)[c], 0.865f, 0.002f) << c;
+  EXPECT_NEAR(tf.Evaluate(0.0f).b, 0.752941f, 1e-5f);
+}
+
+TEST_F(ParaViewPreset, labAndHsvInterpolation) {
+  // L* 50 halfway from black to white: sRGB 0.4663, not 0.5.
+  const TransferFunction lab =
+      LoadTransferFunction(write(R"([{"ColorSpace": "Lab", "RGBPoints": [0, 0, 0, 0, 1, 1, 1, 1]}])"));
+  EXPECT_NEAR(lab.Evaluate(0.5f).r, 0.4663f, 1e-3f);
+  // Red to blue: through green, or through magenta the short way round (HSVWrap).
+  const std::string hsv = R"("ColorSpace": "HSV", "RGBPoints": [0, 1, 0, 0, 1, 0, 0, 1])";
+  const Color direct = LoadTransferFunction(write("[{" + hsv + "}]")).Evaluate(0.5f);
+  const Color wrapped = LoadTransferFunction(write("[{" + hsv + R"(, "HSVWrap": 1}])")).Evaluate(0.5f);
+  EXPECT_NEAR(glm::distance(glm::vec3(direct), glm::vec3(0, 1, 0)), 0.0f, 1e-5f);
+  EXPECT_NEAR(glm::distance(glm::vec3(wrapped), glm::vec3(1, 0, 1)), 0.0f, 1e-5f);
+}
+
 TEST_F(ParaViewPreset, brokenPresetsNameFilePresetAndField) {
   const std::vector<std::pair<std::string, std::string>> cases = {
       {R"([{"Name": "x",}])", ":1:15: expected JSON (a ParaView preset file), got invalid syntax"},
