@@ -86,6 +86,13 @@ VoxelLayout checkSlices(const std::vector<DicomSlice>& slices) {
       throwFieldError(s.file, "ImageOrientationPatient", quote(a.orientationText) + as, quote(s.orientationText));
     if (!s.pixelSpacing || !near(a.pixelSpacing->x, s.pixelSpacing->x) || !near(a.pixelSpacing->y, s.pixelSpacing->y))
       throwFieldError(s.file, "PixelSpacing", quote(a.pixelSpacingText) + as, quote(s.pixelSpacingText));
+    // Before any voxel memory is claimed: an uncompressed file holds every pixel byte.
+    const std::size_t pixelBytes = std::size_t(s.rows) * s.columns * (s.bitsAllocated / 8);
+    if (uncompressedSyntax(s.transferSyntax) && s.fileBytes < pixelBytes)
+      throwFieldError(s.file, "pixel data",
+                      "at least " + std::to_string(pixelBytes) + " bytes (" + sizeText(s) + " x " +
+                          std::to_string(s.bitsAllocated / 8) + ")",
+                      "a file of " + std::to_string(s.fileBytes) + " bytes");
     if (s.slope != a.slope || s.intercept != a.intercept)
       throwFieldError(s.file, "RescaleSlope, RescaleIntercept",
                       numberText(float(a.slope)) + ", " + numberText(float(a.intercept)) + as,

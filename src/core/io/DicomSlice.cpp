@@ -1,6 +1,7 @@
 #include "core/io/DicomSlice.h"
 
 #include <algorithm>
+#include <filesystem>
 
 #include <gdcmAttribute.h>
 #include <gdcmImageReader.h>
@@ -67,6 +68,8 @@ std::optional<DicomSlice> readDicomSlice(const std::string& file) {
   s.seriesUid = text(ds, 0x0020, 0x000e);
   s.description = text(ds, 0x0008, 0x103e);
   s.transferSyntax = text(reader.GetFile().GetHeader(), 0x0002, 0x0010);
+  std::error_code ec;
+  s.fileBytes = std::size_t(std::filesystem::file_size(file, ec));
   s.rows = unsignedShort<0x0028, 0x0010>(ds, 0);
   s.columns = unsignedShort<0x0028, 0x0011>(ds, 0);
   s.bitsAllocated = unsignedShort<0x0028, 0x0100>(ds, 0);
@@ -88,6 +91,10 @@ std::optional<DicomSlice> readDicomSlice(const std::string& file) {
     if (const auto v = parseNumbers(values(ds, 0x0018, element), 1); v && isSpacing((*v)[0]) && !s.sliceSpacing)
       s.sliceSpacing = (*v)[0];
   return s;
+}
+
+bool uncompressedSyntax(const std::string& uid) {
+  return uid.empty() || uid == "1.2.840.10008.1.2" || uid == "1.2.840.10008.1.2.1" || uid == "1.2.840.10008.1.2.2";
 }
 
 std::string transferSyntaxName(const std::string& uid) {

@@ -17,6 +17,7 @@ struct DicomSlice {
   std::string seriesUid;       // (0020,000E) SeriesInstanceUID
   std::string description;     // (0008,103E) SeriesDescription
   std::string transferSyntax;  // (0002,0010) TransferSyntaxUID
+  std::size_t fileBytes = 0;
   unsigned rows = 0, columns = 0;
   unsigned bitsAllocated = 0, bitsStored = 0;
   unsigned pixelRepresentation = 0;  // 0 unsigned, 1 signed
@@ -40,6 +41,10 @@ std::optional<DicomSlice> readDicomSlice(const std::string& file);
 // into out; "<file>: pixel data: expected pixel data GDCM can decode, got
 // transfer syntax <uid> (<name>)" when GDCM cannot.
 void readDicomPixels(const DicomSlice& slice, std::span<std::byte> out);
+
+// Whether the transfer syntax stores pixels uncompressed (implicit or
+// explicit VR, either byte order), so the file holds all their bytes.
+bool uncompressedSyntax(const std::string& uid);
 
 // The name of a transfer syntax, e.g. "Explicit VR Little Endian"; "unknown".
 std::string transferSyntaxName(const std::string& uid);

@@ -211,6 +211,19 @@ TEST_F(Dicom, aSeriesIsPickedBySeriesInstanceUid) {
                    "1 file), got \"9.9\"");
 }
 
+// A header that claims more pixels than the file holds is refused before
+// the volume's memory is allocated (7.2 GB here).
+TEST_F(Dicom, pixelsBeyondTheFileAreRefusedBeforeAllocating) {
+  Slice s;
+  s.name = "a";
+  s.rows = s.columns = 60000;
+  writeSeries(dir_, {s});
+  const std::string file = dir_ + "/a";
+  EXPECT_EQ(fileError([&] { LoadTexture(dir_); }),
+            file + ": pixel data: expected at least 7200000000 bytes (60000 x 60000 x 2), got a file of " +
+                std::to_string(std::filesystem::file_size(file)) + " bytes");
+}
+
 // Each case: the slices (positions along z), what to change, and the message ("D" is the folder).
 struct BrokenSeries {
   const char* name;
