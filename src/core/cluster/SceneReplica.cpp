@@ -1,7 +1,7 @@
+// The replica's side of the scene codec: SceneReplica::Apply.
 #include "core/cluster/SceneCodec.h"
 
-#include <functional>
-#include <unordered_set>
+#include <algorithm>
 
 #include "aura/Camera.h"
 #include "aura/Error.h"
@@ -11,147 +11,10 @@
 #include "aura/Texture.h"
 #include "aura/TransferFunction.h"
 #include "aura/Transform.h"
+#include "core/cluster/SceneRecords.h"
 
 namespace aura {
 namespace {
-
-constexpr std::uint32_t kSceneMagic = 0x4e435341;  // "ASCN"
-
-enum class Record : std::uint8_t { Texture = 1, Create = 2, Update = 3, Children = 4, Delete = 5 };
-
-// --- node payloads: everything of a node but its children ---------------
-
-void putVec(ByteWriter& w, const float* v, std::size_t n) { w.PutArray(v, n); }
-void putBox(ByteWriter& w, const Box& b) {
-  putVec(w, &b.min[0], 3);
-  putVec(w, &b.max[0], 3);
-}
-glm::vec3 getVec3(ByteReader& r, const char* f) {
-  glm::vec3 v;
-  r.GetArray(&v[0], 3, f);
-  return v;
-}
-glm::vec4 getVec4(ByteReader& r, const char* f) {
-  glm::vec4 v;
-  r.GetArray(&v[0], 4, f);
-  return v;
-}
-Box getBox(ByteReader& r, const char* f) {
-  const glm::vec3 lo = getVec3(r, f);
-  return Box(lo, getVec3(r, f));
-}
-
-void putAppearance(ByteWriter& w, const Appearance* a) {
-  w.Put<std::uint8_t>(a != nullptr);
-  if (!a) return;
-  w.Put(std::uint32_t(a->Textures().size()));
-  for (const auto& t : a->Textures()) w.Put(t->Id());
-  const auto& tf = a->GetTransferFunction();
-  w.Put<std::uint8_t>(tf != nullptr);
-  if (tf) {
-    w.Put<std::uint8_t>(tf->Normalized());
-    w.Put(std::uint32_t(tf->Points().size()));
-    for (const auto& p : tf->Points()) {
-      w.Put(p.value);
-      putVec(w, &p.color[0], 4);
-    }
-  }
-  w.Put(a->GetBlending());
-  const Material& m = a->GetMaterial();
-  putVec(w, &m.diffuse[0], 4);
-  putVec(w, &m.specular[0], 4);
-  w.Put(m.shininess);
-}
-
-void putShape(ByteWriter& w, const Shape& s) {
-  w.Put(s.GetKind());
-  if (s.GetKind() == Shape::Kind::VolumeCube) {
-    const auto& v = static_cast<const VolumeCube&>(s);
-    w.Put(std::uint32_t(v.Slices()));
-    putBox(w, v.GetBox());
-    putBox(w, v.TextureBox());
-    w.Put(v.SliceSpacing());
-    w.Put(v.OpacityUnit());
-  } else {
-    const auto& m = static_cast<const Mesh&>(s);
-    w.Put(std::uint32_t(m.Positions().size()));
-    w.PutArray(&m.Positions().data()->x, 3 * m.Positions().size());
-    w.PutArray(&m.Normals().data()->x, 3 * m.Normals().size());
-    w.Put(std::uint32_t(m.Indices().size()));
-    w.PutArray(m.Indices().data(), m.Indices().size());
-  }
-}
-
-std::vector<std::byte> payloadOf(const Node& node) {
-  ByteWriter w;
-  switch (node.Type()) {
-    case NodeType::Scene: w.Put(static_cast<const Scene&>(node).GetCamera()->Id()); break;
-    case NodeType::Graph: break;
-    case NodeType::Transform: w.PutArray(&static_cast<const Transform&>(node).Matrix()[0][0], 16); break;
-    case NodeType::Camera: {
-      const auto& c = static_cast<const Camera&>(node);
-      w.Put(c.GetProjection());
-      putVec(w, &c.Eye()[0], 3);
-      putVec(w, &c.Center()[0], 3);
-      putVec(w, &c.Up()[0], 3);
-      for (float f : {c.FovY(), c.Height(), c.Near(), c.Far()}) w.Put(f);
-      break;
-    }
-    case NodeType::Light: {
-      const auto& l = static_cast<const Light&>(node);
-      putVec(w, &l.Position()[0], 4);
-      putVec(w, &l.GetColor()[0], 4);
-      w.Put(l.Ambient());
-      break;
-    }
-    case NodeType::Geometry: {
-      const auto& g = static_cast<const Geometry&>(node);
-      w.Put(std::uint32_t(g.Shapes().size()));
-      for (const auto& s : g.Shapes()) putShape(w, *s);
-      putAppearance(w, g.GetAppearance().get());
-      break;
-    }
-  }
-  return w.Take();
-}
-
-// --- visiting the master's scene ---------------------------------------
-
-// The camera first, then the tree in pre-order: a replica always knows a
-// node before anything refers to it.
-void forEachNode(const Scene& scene, const std::function<void(const Node&)>& visit) {
-  visit(*scene.GetCamera());
-  std::function<void(const Node&)> walk = [&](const Node& n) {
-    visit(n);
-    if (auto* g = dynamic_cast<const Graph*>(&n))
-      for (const auto& c : g->Children()) walk(*c);
-  };
-  walk(scene);
-}
-
-std::vector<NodeId> childIds(const Node& n) {
-  std::vector<NodeId> ids;
-  if (auto* g = dynamic_cast<const Graph*>(&n))
-    for (const auto& c : g->Children()) ids.push_back(c->Id());
-  return ids;
-}
-
-void forEachTexture(const Node& n, const std::function<void(const Texture&)>& visit) {
-  if (n.Type() != NodeType::Geometry) return;
-  if (const auto& a = static_cast<const Geometry&>(n).GetAppearance())
-    for (const auto& t : a->Textures()) visit(*t);
-}
-
-void putTexture(ByteWriter& w, const Texture& t) {
-  w.Put(t.GetFormat());
-  for (unsigned s : {t.SizeX(), t.SizeY(), t.SizeZ()}) w.Put(std::uint32_t(s));
-  putVec(w, &t.Spacing()[0], 3);
-  putVec(w, &t.ValueRange()[0], 2);
-  w.Put(std::uint64_t(t.Data().size()));
-  w.PutBytes(t.Data());
-}
-
-// --- applying payloads on the replica ------------------------------------
 
 std::shared_ptr<Node> makeNode(NodeType type, ByteReader& r) {
   switch (type) {
@@ -166,72 +29,6 @@ std::shared_ptr<Node> makeNode(NodeType type, ByteReader& r) {
 }
 
 }  // namespace
-
-std::vector<std::byte> SceneEncoder::Encode(const Scene& scene, SceneUpdateStats* stats) {
-  ByteWriter w;
-  w.Put(kSceneMagic);
-  w.Put(kSceneFormatVersion);
-  SceneUpdateStats local;
-  SceneUpdateStats& st = stats ? *stats : local;
-  st = {};
-
-  std::unordered_set<std::uint64_t> textureSeen;
-  std::vector<const Node*> nodes;
-  forEachNode(scene, [&](const Node& n) {
-    nodes.push_back(&n);
-    forEachTexture(n, [&](const Texture& t) {
-      if (!textureSeen.insert(t.Id()).second) return;
-      auto it = textureRevisions_.find(t.Id());
-      if (it != textureRevisions_.end() && it->second == t.Revision()) return;
-      w.Put(Record::Texture);
-      w.Put(t.Id());
-      putTexture(w, t);
-      textureRevisions_[t.Id()] = t.Revision();
-      st.textureBytes += t.Data().size();
-      ++st.records;
-    });
-  });
-
-  std::unordered_set<NodeId> present;
-  for (const Node* n : nodes) {
-    present.insert(n->Id());
-    std::vector<std::byte> payload = payloadOf(*n);
-    auto it = nodes_.find(n->Id());
-    if (it != nodes_.end() && it->second.payload == payload) continue;
-    w.Put(it == nodes_.end() ? Record::Create : Record::Update);
-    w.Put(n->Id());
-    w.Put(n->Type());
-    w.PutString(n->Name());
-    w.Put(std::uint64_t(payload.size()));
-    w.PutBytes(payload);
-    nodes_[n->Id()].payload = std::move(payload);
-    ++st.records;
-  }
-  for (const Node* n : nodes) {
-    std::vector<NodeId> children = childIds(*n);
-    Sent& sent = nodes_[n->Id()];
-    if (sent.children == children) continue;
-    w.Put(Record::Children);
-    w.Put(n->Id());
-    w.Put(std::uint32_t(children.size()));
-    w.PutArray(children.data(), children.size());
-    sent.children = std::move(children);
-    ++st.records;
-  }
-  for (auto it = nodes_.begin(); it != nodes_.end();) {
-    if (present.count(it->first)) {
-      ++it;
-      continue;
-    }
-    w.Put(Record::Delete);
-    w.Put(it->first);
-    it = nodes_.erase(it);
-    ++st.records;
-  }
-  for (auto it = textureRevisions_.begin(); it != textureRevisions_.end();)
-    it = textureSeen.count(it->first) ? std::next(it) : textureRevisions_.erase(it);
-  return w.Take();
-}
 
 SceneReplica::SceneReplica(Scene& scene) : scene_(scene) {}
 
@@ -450,30 +247,6 @@ void SceneReplica::Apply(std::span<const std::byte> update) {
         r.Fail("unknown record kind " + std::to_string(int(kind)));
     }
   }
-}
-
-std::uint64_t SceneHash(const Scene& scene) {
-  // FNV-1a: simple, deterministic, good enough to compare replicas.
-  std::uint64_t h = 1469598103934665603ull;
-  auto mix = [&](std::span<const std::byte> bytes) {
-    for (std::byte b : bytes) h = (h ^ std::uint64_t(b)) * 1099511628211ull;
-  };
-  auto mixValue = [&](auto v) { mix(std::as_bytes(std::span(&v, 1))); };
-  std::unordered_set<std::uint64_t> textures;
-  forEachNode(scene, [&](const Node& n) {
-    mixValue(n.Id());
-    mixValue(n.Type());
-    mix(std::as_bytes(std::span(n.Name().data(), n.Name().size())));
-    mix(payloadOf(n));
-    for (NodeId c : childIds(n)) mixValue(c);
-    forEachTexture(n, [&](const Texture& t) {
-      if (!textures.insert(t.Id()).second) return;
-      ByteWriter w;
-      putTexture(w, t);
-      mix(w.Bytes());
-    });
-  });
-  return h;
 }
 
 }  // namespace aura
