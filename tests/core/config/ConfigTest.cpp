@@ -238,7 +238,7 @@ TEST(ConfigTest, badInputGivesExactMessage) {
        "aura.cfg:1: Renderer.context: bad value \"vulkan\" (expected one of: osmesa, egl, glfw)"},
       {"enum in another case", "<Aura><SortLast mode=\"BinarySwap\"/></Aura>",
        "aura.cfg:1: SortLast.mode: bad value \"BinarySwap\" (expected one of: normal, "
-       "binaryswap, stencil, directsend, pipeline)"},
+       "binaryswap, directsend, pipeline, stencil)"},
       {"bad on/off", "<Aura><SortLast premultiplied=\"true\"/></Aura>",
        "aura.cfg:1: SortLast.premultiplied: bad value \"true\" (expected one of: on, off)"},
       {"on/off as a digit", "<Aura><Performance enabled=\"1\"/></Aura>",
