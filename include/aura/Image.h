@@ -29,11 +29,14 @@ class Image {
   Color At(unsigned x, unsigned y) const;  // normalized, premultiplied as stored
   void Set(unsigned x, unsigned y, const Color& c);
 
-  // RGBA PNG, top row first: 8-bit for RGBA8, 16-bit for RGBA32F (channels
-  // clamped to [0, 1] and rounded, so within 7.7e-6 of the float values).
+  // RGBA PNG, top row first, with straight alpha as the format means
+  // (viewers show translucent pixels right): 8-bit for RGBA8 (StraightByte
+  // per channel), 16-bit for RGBA32F (colour / alpha, clamped to [0, 1]
+  // and rounded to 1/65535).
   void WritePng(const std::string& path) const;
-  // RGBA8 from an 8-bit PNG, RGBA32F from a 16-bit one (grey, palette and
-  // opaque files are expanded to RGBA); throws FileError.
+  // RGBA8 from an 8-bit PNG (PremultipliedByte per channel: exactly the
+  // image WritePng wrote), RGBA32F from a 16-bit one, premultiplied again
+  // (grey, palette and opaque files are expanded to RGBA); throws FileError.
   static Image ReadPng(const std::string& path);
 
  private:
@@ -41,5 +44,11 @@ class Image {
   unsigned width_ = 0, height_ = 0;
   std::vector<std::byte> data_;
 };
+
+// 8-bit premultiplied <-> straight colour at alpha a, each rounded to
+// nearest: PremultipliedByte(StraightByte(c, a), a) == c for every c <= a,
+// so an RGBA8 frame survives a PNG round trip bit for bit.
+std::uint8_t StraightByte(std::uint8_t premultiplied, std::uint8_t alpha);
+std::uint8_t PremultipliedByte(std::uint8_t straight, std::uint8_t alpha);
 
 }  // namespace aura

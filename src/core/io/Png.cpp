@@ -21,6 +21,15 @@ using File = std::unique_ptr<std::FILE, FileCloser>;
 
 }  // namespace
 
+std::uint8_t StraightByte(std::uint8_t premultiplied, std::uint8_t alpha) {
+  if (alpha == 0) return 0;
+  return std::uint8_t(std::min(255u, (unsigned(premultiplied) * 255u + alpha / 2u) / alpha));
+}
+
+std::uint8_t PremultipliedByte(std::uint8_t straight, std::uint8_t alpha) {
+  return std::uint8_t((unsigned(straight) * alpha + 127u) / 255u);
+}
+
 // Classic libpng API throughout: the simplified one premultiplies 16-bit
 // ("linear") pixels with alpha on reading, which would change the values.
 void Image::WritePng(const std::string& path) const {
@@ -37,14 +46,19 @@ void Image::WritePng(const std::string& path) const {
   std::vector<std::uint8_t> rows(rowBytes * height_);
   for (unsigned y = 0; y < height_; ++y)
     for (unsigned x = 0; x < width_; ++x) {
-      const Color c = At(x, height_ - 1 - y);  // PNG is top row first
       std::uint8_t* p = rows.data() + std::size_t(y) * rowBytes + std::size_t(x) * (wide ? 8 : 4);
+      if (!wide) {
+        const auto* q = reinterpret_cast<const std::uint8_t*>(data_.data()) +
+                        (std::size_t(height_ - 1 - y) * width_ + x) * 4;  // PNG is top row first
+        for (int i = 0; i < 3; ++i) p[i] = StraightByte(q[i], q[3]);
+        p[3] = q[3];
+        continue;
+      }
+      const Color c = At(x, height_ - 1 - y);
+      const float a = std::clamp(c.a, 0.0f, 1.0f);
       for (int i = 0; i < 4; ++i) {
-        const long v = std::lround(std::clamp(c[i], 0.0f, 1.0f) * (wide ? 65535.0f : 255.0f));
-        if (!wide) {
-          p[i] = std::uint8_t(v);
-          continue;
-        }
+        const float straight = i == 3 ? a : (a > 0.0f ? std::clamp(c[i] / a, 0.0f, 1.0f) : 0.0f);
+        const long v = std::lround(straight * 65535.0f);
         p[2 * i] = std::uint8_t(v >> 8);  // PNG samples are big-endian
         p[2 * i + 1] = std::uint8_t(v & 0xFF);
       }
@@ -104,12 +118,20 @@ Image Image::ReadPng(const std::string& path) {
   for (unsigned y = 0; y < height; ++y) {
     const std::uint8_t* src = pointers[height - 1 - y];
     if (!wide) {
-      std::memcpy(out.Data() + std::size_t(y) * width * 4, src, std::size_t(width) * 4);
+      auto* dst = reinterpret_cast<std::uint8_t*>(out.Data()) + std::size_t(y) * width * 4;
+      for (std::size_t i = 0; i < std::size_t(width) * 4; i += 4) {
+        for (int c = 0; c < 3; ++c) dst[i + c] = PremultipliedByte(src[i + c], src[i + 3]);
+        dst[i + 3] = src[i + 3];
+      }
       continue;
     }
     auto* dst = reinterpret_cast<float*>(out.Data() + std::size_t(y) * width * 16);
-    for (std::size_t i = 0; i < std::size_t(width) * 4; ++i)
-      dst[i] = float((unsigned(src[2 * i]) << 8) | src[2 * i + 1]) / 65535.0f;
+    for (std::size_t i = 0; i < std::size_t(width) * 4; i += 4) {
+      const auto sample = [&](std::size_t k) { return float((unsigned(src[2 * k]) << 8) | src[2 * k + 1]) / 65535.0f; };
+      const float a = sample(i + 3);
+      for (std::size_t c = 0; c < 3; ++c) dst[i + c] = sample(i + c) * a;
+      dst[i + 3] = a;
+    }
   }
   return out;
 }

@@ -1,4 +1,7 @@
 #include <gtest/gtest.h>
+#include <png.h>
+
+#include <cstring>
 
 #include "aura/Error.h"
 #include "aura/Image.h"
@@ -10,7 +13,7 @@ namespace {
 TEST(Image, pngRoundTripKeepsPixelsAndOrientation) {
   Image img(Image::Format::RGBA8, 5, 3);
   img.Set(0, 0, Color(1, 0, 0, 1));        // bottom-left
-  img.Set(4, 2, Color(0, 0, 1, 0.5f));     // top-right
+  img.Set(4, 2, Color(0, 0, 0.5f, 0.5f));  // top-right: premultiplied blue at half alpha
   const std::string path = test::TempDir("ImageTest") + "/img.png";
   img.WritePng(path);
   const Image back = Image::ReadPng(path);
@@ -38,13 +41,46 @@ TEST(Image, floatImagesAreClampedWhenWritten) {
 TEST(Image, floatImagesRoundTripThrough16BitPngWithinHalfAStep) {
   Image img(Image::Format::RGBA32F, 7, 3);
   for (unsigned y = 0; y < 3; ++y)
-    for (unsigned x = 0; x < 7; ++x)
-      img.Set(x, y, Color(float(x) / 7.0f, float(y) / 3.0f, 0.123456f * float(x + y), float(x * y) / 12.0f));
+    for (unsigned x = 0; x < 7; ++x) {
+      const float a = float(x * y + 1) / 15.0f;  // premultiplied: colour <= alpha
+      img.Set(x, y, Color(a * float(x) / 7.0f, a * float(y) / 3.0f, a * 0.123456f * float(x + y) / 2.0f, a));
+    }
   const std::string path = test::TempDir("ImageTestFloat16") + "/f.png";
   img.WritePng(path);
   const Image back = Image::ReadPng(path);
   ASSERT_EQ(back.GetFormat(), Image::Format::RGBA32F);
-  EXPECT_LE(test::Compare(img, back).max, 0.5 / 65535.0 + 1e-7);
+  // Straight colour and alpha are each rounded to 1/65535; their product is
+  // then within a step of the premultiplied value.
+  EXPECT_LE(test::Compare(img, back).max, 1.0 / 65535.0 + 1e-7);
+}
+
+TEST(Image, straightAndPremultipliedBytesRoundTripExactly) {
+  for (unsigned a = 0; a < 256; ++a)
+    for (unsigned c = 0; c <= a; ++c)
+      ASSERT_EQ(PremultipliedByte(StraightByte(std::uint8_t(c), std::uint8_t(a)), std::uint8_t(a)), c)
+          << "colour " << c << " alpha " << a;
+  EXPECT_EQ(StraightByte(13, 0), 0);
+  EXPECT_EQ(StraightByte(200, 200), 255);
+}
+
+TEST(Image, pngFilesHoldStraightAlpha) {
+  // The PNG format means straight alpha: a viewer must see the colour itself.
+  Image img(Image::Format::RGBA8, 1, 1);
+  const std::uint8_t premultiplied[4] = {8, 4, 2, 16};
+  std::memcpy(img.Data(), premultiplied, 4);
+  const std::string path = test::TempDir("ImageTestStraight") + "/s.png";
+  img.WritePng(path);
+  png_image file{};
+  file.version = PNG_IMAGE_VERSION;
+  ASSERT_TRUE(png_image_begin_read_from_file(&file, path.c_str()));
+  file.format = PNG_FORMAT_RGBA;
+  std::uint8_t raw[4] = {};
+  ASSERT_TRUE(png_image_finish_read(&file, nullptr, raw, 0, nullptr));
+  EXPECT_EQ(raw[0], 128);  // 8 / 16 of full scale
+  EXPECT_EQ(raw[1], 64);
+  EXPECT_EQ(raw[2], 32);
+  EXPECT_EQ(raw[3], 16);
+  EXPECT_EQ(test::Compare(Image::ReadPng(path), img).max, 0.0);
 }
 
 TEST(Image, readingAMissingPngNamesTheFile) {
