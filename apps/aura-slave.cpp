@@ -67,6 +67,9 @@ int main(int argc, char** argv) {
       std::filesystem::create_directories(dumpDir);
       aura::ApplyOverride(config, "Display.output=" + (std::filesystem::path(dumpDir) /
                                                         ("rank" + std::to_string(rank) + "-frame_%04d.png")).string());
+      // A dumped brick is a partial image: over a background it could not
+      // be composited with the others any more.
+      aura::ApplyOverride(config, "Renderer.background=0 0 0 0");
       for (auto& v : config.viewports)
         if (v.type == "slave") v.processors.push_back(aura::ProcessorConfig{"present", {}, "--dump", 0});
     }

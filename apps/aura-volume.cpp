@@ -63,12 +63,8 @@ class VolumeApp : public aura::Application {
     auto texture = aura::LoadTexture(volumePath_, options_);
 
     // The box keeps the physical aspect ratio; its largest side is 2.
-    const glm::vec3 extent = glm::vec3(texture->Size()) * texture->Spacing();
-    const glm::vec3 half = extent / std::max({extent.x, extent.y, extent.z});
-    const unsigned slices = GetEnvironment().GetConfig().renderer.slices;
-
     auto volume = std::make_shared<aura::Geometry>("volume");
-    volume->AddShape(std::make_shared<aura::VolumeCube>(slices, aura::Box(-half, half)));
+    volume->AddShape(std::make_shared<aura::VolumeCube>(aura::VolumeBox(*texture, 2.0f)));
     volume->SetAppearance(std::make_shared<aura::Appearance>());
     volume->GetAppearance()->AddTexture(texture);
     volume->GetAppearance()->SetTransferFunction(

@@ -64,7 +64,7 @@ std::unique_ptr<aura::Scene> volumeScene() {
   auto& data = texture->MutableData();
   for (std::size_t i = 0; i < data.size(); ++i) data[i] = std::byte(i * 13 >> 3);
   auto volume = std::make_shared<aura::Geometry>("volume");
-  volume->AddShape(std::make_shared<aura::VolumeCube>(256, aura::Box(-0.5f, -0.5f, -0.5f, 0.5f, 0.5f, 0.5f)));
+  volume->AddShape(std::make_shared<aura::VolumeCube>(aura::Box(-0.5f, -0.5f, -0.5f, 0.5f, 0.5f, 0.5f)));
   volume->SetAppearance(std::make_shared<aura::Appearance>());
   volume->GetAppearance()->AddTexture(texture);
   volume->GetAppearance()->SetTransferFunction(

@@ -38,10 +38,8 @@ void renderCtHead(benchmark::State& state) {
 
   aura::Scene scene;
   auto texture = aura::LoadTexture(path);
-  const glm::vec3 extent = glm::vec3(texture->Size()) * texture->Spacing();
-  const glm::vec3 half = extent / std::max({extent.x, extent.y, extent.z});
   auto volume = std::make_shared<aura::Geometry>("head");
-  volume->AddShape(std::make_shared<aura::VolumeCube>(config.renderer.slices, aura::Box(-half, half)));
+  volume->AddShape(std::make_shared<aura::VolumeCube>(aura::VolumeBox(*texture, 2.0f)));
   volume->SetAppearance(std::make_shared<aura::Appearance>());
   volume->GetAppearance()->AddTexture(texture);
   volume->GetAppearance()->SetTransferFunction(

@@ -47,8 +47,14 @@ struct Config {
   struct Renderer {
     std::string context = "osmesa";       // osmesa | egl | glfw
     std::string framebuffer = "rgba8";    // rgba8 | rgba16f | rgba32f
-    unsigned slices = 256;
-    float background[4] = {0, 0, 0, 0};
+    std::string method = "raycast";       // raycast | slicing (docs/rendering.md)
+    float sampling = 1.0f;                // samples per voxel spacing: the quality knob
+    unsigned slices = 0;                  // > 0: samples across the box diagonal instead of sampling
+    bool shading = true;                  // Blinn-Phong from the gradient, lit by the scene's lights
+    bool preIntegration = true;           // pre-integrated transfer function (no wood grain)
+    float earlyTermination = 0.99f;       // a ray stops at this opacity; 1: never
+    bool emptySpaceSkipping = true;       // rays skip blocks the transfer function leaves clear
+    float background[4] = {0, 0, 0, 1};   // composited under the finished frame
   } renderer;
   struct SortLast {
     std::string mode = "binaryswap";      // normal | binaryswap | stencil | directsend | pipeline

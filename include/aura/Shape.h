@@ -9,6 +9,10 @@
 #include "aura/Math.h"
 
 namespace aura {
+class Texture;
+}
+
+namespace aura {
 
 class Shape {
  public:
@@ -17,38 +21,46 @@ class Shape {
   virtual Kind GetKind() const = 0;
 };
 
-// A box filled by the first 3D texture of its Appearance, rendered by
-// view-aligned slicing. Box is the part of object space that is drawn;
-// TextureBox holds the texture coordinates at Box.min and Box.max (default
-// [0,1]^3), so a brick can draw a sub-box of a cropped texture. Slice planes
-// are global: perpendicular to the view direction at multiples of
-// SliceSpacing from the origin, so bricks of one volume draw exactly the
-// planes the whole volume would. Samples inside [Box.min, Box.max) belong
-// to this shape (half-open, so neighbouring bricks share no sample).
+// A box filled by the first 3D texture of its Appearance. Box is the part of
+// object space that is drawn; TextureBox holds the texture coordinates at
+// Box.min and Box.max (default [0,1]^3), so a brick can draw a sub-box of a
+// cropped texture. Samples lie at global positions: multiples of the sample
+// distance along every ray (ray casting) or on planes at multiples of it
+// (slicing), the same for every brick of a volume. A sample inside
+// [Box.min, Box.max) belongs to this shape (half-open, so neighbouring bricks
+// share no sample). docs/rendering.md.
 class VolumeCube : public Shape {
  public:
-  VolumeCube(unsigned slices, const Box& box);  // SliceSpacing = |box diagonal| / slices
+  explicit VolumeCube(const Box& box);
   Kind GetKind() const override { return Kind::VolumeCube; }
 
-  unsigned Slices() const { return slices_; }
   const Box& GetBox() const { return box_; }
-  void SetBox(const Box& box) { box_ = box; }                // keeps the slice spacing
+  void SetBox(const Box& box);
   const Box& TextureBox() const { return textureBox_; }
   void SetTextureBox(const Box& box) { textureBox_ = box; }
-  float SliceSpacing() const { return sliceSpacing_; }
-  void SetSliceSpacing(float s);
-  // The distance over which the transfer function's alpha holds (default:
-  // the slice spacing given at construction).
-  float OpacityUnit() const { return opacityUnit_; }
-  void SetOpacityUnit(float d);
+  // Distance between samples along a ray in object units (world units
+  // scaled by the model's ModelScale); 0 (the default): the renderer's,
+  // VoxelSpacing() / <Renderer sampling>.
+  float SampleDistance() const { return sampleDistance_; }
+  void SetSampleDistance(float d);  // d >= 0
+  // The smallest voxel spacing in object units, which sampling and the
+  // default opacity unit derive from; 0 (the default): from the Box, the
+  // TextureBox and the texture's size. Bricks set their whole volume's.
+  float VoxelSpacing() const { return voxelSpacing_; }
+  void SetVoxelSpacing(float s);  // s >= 0
 
  private:
-  unsigned slices_;
   Box box_;
   Box textureBox_{glm::vec3(0.0f), glm::vec3(1.0f)};
-  float sliceSpacing_;
-  float opacityUnit_;
+  float sampleDistance_ = 0.0f;
+  float voxelSpacing_ = 0.0f;
 };
+
+// The physical box of a texture's voxel grid, centred on the origin and
+// scaled so that its largest side is largestSide: size x spacing, so the
+// volume keeps its aspect ratio (a 256x256x108 scan of 1.5 mm slices is
+// not stretched into a cube).
+Box VolumeBox(const Texture& texture, float largestSide = 1.0f);
 
 // Opaque triangles with per-vertex normals (indices into the vertex arrays).
 class Mesh : public Shape {

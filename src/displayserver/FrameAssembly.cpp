@@ -21,17 +21,6 @@ std::string sizeText(unsigned w, unsigned h) { return std::to_string(w) + "x" + 
 // A piece carries depth if its first tile does; check() holds the rest to it.
 bool hasDepth(const DisplayPiece& piece) { return !piece.tiles.empty() && !piece.tiles[0].depth.empty(); }
 
-// The background as packed pixels of the whole image, in the image's format,
-// with the values stored as given (as glClear would write them).
-std::vector<std::byte> backgroundPixels(const Color& background, const Image& like) {
-  Image one(like.GetFormat(), 1, 1);
-  one.Set(0, 0, background);
-  const std::size_t bpp = one.ByteSize();
-  std::vector<std::byte> bytes(std::size_t(like.Width()) * like.Height() * bpp);
-  for (std::size_t at = 0; at < bytes.size(); at += bpp) std::memcpy(bytes.data() + at, one.Data(), bpp);
-  return bytes;
-}
-
 }  // namespace
 
 net::Message PackDisplayTiles(const DisplayPiece& piece, std::uint64_t frame) {
@@ -184,10 +173,7 @@ Image FrameAssembly::assemble(Pending& pending) {
   const DepthCompositor& depth = options_.depthCompositor ? *options_.depthCompositor : cpuDepthCompositor_;
   Image image = pending.depth ? depth.Resolve(pending.width, pending.height, pending.format, tiles)
                               : AssembleFinalImage(pending.width, pending.height, pending.format, tiles, compositor);
-  if (options_.background != Color(0.0f)) {
-    const std::vector<std::byte> back = backgroundPixels(options_.background, image);
-    compositor.Over(image, FullRegion(image), back, Side::Behind);
-  }
+  compositor.OverBackground(image, options_.background);
   return image;
 }
 

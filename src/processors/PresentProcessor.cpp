@@ -8,6 +8,7 @@
 #include "aura/Environment.h"
 #include "aura/Config.h"
 #include "aura/Error.h"
+#include "core/compositing/CpuCompositor.h"
 #include "aura/sdk/Frame.h"
 #include "aura/sdk/RenderTarget.h"
 #include "core/gl/RenderContext.h"
@@ -40,6 +41,8 @@ void PresentProcessor::doConfigure(ProcessorParams&, Environment& environment) {
   const Config& config = environment.GetConfig();
   window_ = config.display.mode == "window";
   pattern_ = config.display.output;
+  const float* bg = config.renderer.background;
+  background_ = Color(bg[0], bg[1], bg[2], bg[3]);
   if (!window_ && !framePattern(pattern_))
     throw ConfigError(config.file.empty() ? "aura.cfg" : config.file, 0, "Display.output", pattern_,
                       "a file pattern with exactly one integer conversion such as %04d");
@@ -47,6 +50,8 @@ void PresentProcessor::doConfigure(ProcessorParams&, Environment& environment) {
 
 void PresentProcessor::doProcess(Frame& frame) {
   if (!frame.image) frame.image = frame.target.ReadColor();
+  // The finished frame goes over the background here, as at the display.
+  CpuCompositor().OverBackground(*frame.image, background_);
   if (window_) {
     frame.environment.Context().Present(*frame.image);
     return;

@@ -3,6 +3,7 @@
 
 #include <string>
 
+#include "aura/Math.h"
 #include "aura/sdk/Processor.h"
 
 namespace aura {
@@ -21,6 +22,7 @@ class PresentProcessor final : public Processor {
 
   bool window_ = false;
   std::string pattern_;
+  Color background_{0.0f};  // <Renderer background>, under every frame
 };
 
 }  // namespace aura

@@ -22,6 +22,8 @@ void SortLastProcessor::doConfigure(ProcessorParams& params, Environment& enviro
   order_ = OrderFromName(environment.GetConfig().sortLast.order).value_or(Order::Bsp);
   const StrategyInfo* strategy = FindStrategy(environment.GetConfig().sortLast.mode);
   byDepth_ = strategy && strategy->needsDepth;
+  const Config::Renderer& renderer = environment.GetConfig().renderer;
+  sampling_ = SamplingSettings{renderer.sampling, renderer.slices};
 }
 
 void SortLastProcessor::doProcess(Frame& frame) {
@@ -44,7 +46,7 @@ void SortLastProcessor::doProcess(Frame& frame) {
     session_->SetVisibility(std::move(ranks));
     return;
   }
-  const auto volumes = CropSceneToBrick(frame.scene, session_->Rank(), session_->WorldSize());
+  const auto volumes = CropSceneToBrick(frame.scene, session_->Rank(), session_->WorldSize(), sampling_);
   if (volumes.empty()) {
     // Nothing to split (opaque meshes only): every rank renders the whole
     // scene, and the order is only a convention.

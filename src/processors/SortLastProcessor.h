@@ -3,6 +3,7 @@
 #pragma once
 
 #include "aura/sdk/Processor.h"
+#include "core/scene/Sampling.h"
 #include "core/sortlast/VisibilityOrder.h"
 
 namespace aura {
@@ -26,6 +27,7 @@ class SortLastProcessor : public Processor {
   ClusterSession* session_ = nullptr;
   Order order_ = Order::Bsp;
   bool byDepth_ = false;  // the SortLast mode's strategy needs depth
+  SamplingSettings sampling_;  // <Renderer sampling, slices>: the bricks' ghost voxels and sample distance
 };
 
 }  // namespace aura

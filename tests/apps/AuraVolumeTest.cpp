@@ -26,21 +26,23 @@ TEST(AuraVolume, rendersTheCtHeadToNonBlankPngs) {
     const Image img = Image::ReadPng(out + "/" + name);
     ASSERT_EQ(img.Width(), 160u);
     ASSERT_EQ(img.Height(), 128u);
-    // The skull covers a good part of the image; the corners stay empty.
+    // The skull covers a good part of the image; the corners show the
+    // default background, opaque black, and so does every pixel's alpha.
     unsigned covered = 0;
     float brightest = 0.0f;
     for (unsigned y = 0; y < img.Height(); ++y)
       for (unsigned x = 0; x < img.Width(); ++x) {
         const Color c = img.At(x, y);
-        if (c.a > 0.5f) ++covered;
+        ASSERT_EQ(c.a, 1.0f) << name << " (" << x << ", " << y << ")";
+        if (c.r + c.g + c.b > 0.3f) ++covered;
         brightest = std::max(brightest, c.r);
       }
     const double fraction = double(covered) / (img.Width() * img.Height());
     EXPECT_GT(fraction, 0.10) << name;
     EXPECT_LT(fraction, 0.90) << name;
     EXPECT_GT(brightest, 0.5f) << name;
-    EXPECT_EQ(img.At(0, 0), Color(0.0f)) << name;
-    EXPECT_EQ(img.At(img.Width() - 1, img.Height() - 1), Color(0.0f)) << name;
+    EXPECT_EQ(img.At(0, 0), Color(0.0f, 0.0f, 0.0f, 1.0f)) << name;
+    EXPECT_EQ(img.At(img.Width() - 1, img.Height() - 1), Color(0.0f, 0.0f, 0.0f, 1.0f)) << name;
   }
   EXPECT_NE(r.output.find("2 frames, median"), std::string::npos) << r.output;
 }

@@ -37,7 +37,7 @@ std::string writeConfig(const std::string& dir, const std::string& forward, bool
   cfg << "<Aura>\n"
          "  <Display width=\"40\" height=\"32\"/>\n"
          "  <Server timeoutMs=\"4000\" forward=\"" << forward << "\"/>\n"
-         "  <Renderer slices=\"48\"/>\n"
+         "  <Renderer slices=\"48\" earlyTermination=\"1\"/>\n"
       << "  <SortLast mode=\"" << mode << "\"/>\n"
       << "  <Viewport type=\"remote\"><Processor name=\"transmit\" verify=\"" << (sortLast ? "off" : "on")
       << "\"/></Viewport>\n"

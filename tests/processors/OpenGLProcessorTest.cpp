@@ -49,19 +49,30 @@ void lookAlongMinusZ(Scene& scene) {
   scene.GetCamera()->SetOrthographic(2.0f, 0.5f, 10.0f);
 }
 
-// A slab z in [-0.5, 0.5) of constant density: 64 global planes at spacing 1/64 lie in it.
-Color renderSlab(Environment& env, const Color& tfColor, float spacing, float opacityUnit) {
+// Both methods must pass every test of the volume renderer.
+struct OpenGLProcessorMethod : ::testing::TestWithParam<std::string> {
+  Config config(const std::string& format, unsigned width, unsigned height) const {
+    return test::RenderConfig(format, width, height, GetParam());
+  }
+};
+
+std::shared_ptr<TransferFunction> withUnit(std::shared_ptr<TransferFunction> tf, float unit) {
+  tf->SetOpacityUnit(unit);
+  return tf;
+}
+
+// A slab z in [-0.5, 0.5) of constant density: 64 global samples at distance 1/64 lie in it.
+Color renderSlab(Environment& env, const Color& tfColor, float distance, float opacityUnit) {
   Scene scene;
   lookAlongMinusZ(scene);
-  auto cube = std::make_shared<VolumeCube>(64, Box(-0.5f, -0.5f, -0.5f, 0.5f, 0.5f, 0.5f));
-  cube->SetSliceSpacing(spacing);
-  cube->SetOpacityUnit(opacityUnit);
-  scene.AddGraph(volumeGeometry(cube, constantTexture(1.0f), constantTransfer(tfColor)));
+  auto cube = std::make_shared<VolumeCube>(Box(-0.5f, -0.5f, -0.5f, 0.5f, 0.5f, 0.5f));
+  cube->SetSampleDistance(distance);
+  scene.AddGraph(volumeGeometry(cube, constantTexture(1.0f), withUnit(constantTransfer(tfColor), opacityUnit)));
   const Image image = test::Render(env, scene);
   return image.At(image.Width() / 2, image.Height() / 2);
 }
 
-TEST(OpenGLProcessor, uniformSlabAccumulatesAnalyticOpacity) {
+TEST_P(OpenGLProcessorMethod, uniformSlabAccumulatesAnalyticOpacity) {
   const Color tf(0.2f, 0.6f, 1.0f, 0.05f);
   // Thickness L = 1 at opacity unit Delta: 1 - (1 - a)^(L / Delta), the colour scaled alike.
   // rgba8 only where each slice's alpha is a itself: at Delta = 1/16 every one of the 64
@@ -73,7 +84,7 @@ TEST(OpenGLProcessor, uniformSlabAccumulatesAnalyticOpacity) {
   } cases[] = {{"rgba32f", 1.0f / 64, 1e-4}, {"rgba32f", 1.0f / 16, 1e-4}, {"rgba8", 1.0f / 64, 2.0 / 255}};
   for (const auto& c : cases) {
     SCOPED_TRACE(std::string(c.format) + " unit " + std::to_string(c.unit));
-    Environment env(test::RenderConfig(c.format, 64, 64), "default");
+    Environment env(config(c.format, 64, 64), "default");
     const double alpha = 1.0 - std::pow(1.0 - tf.a, 1.0 / c.unit);
     const Color pixel = renderSlab(env, tf, 1.0f / 64, c.unit);
     EXPECT_NEAR(pixel.a, alpha, c.tolerance);
@@ -81,8 +92,8 @@ TEST(OpenGLProcessor, uniformSlabAccumulatesAnalyticOpacity) {
   }
 }
 
-TEST(OpenGLProcessor, doublingTheSliceCountKeepsTheOpacity) {
-  Environment env(test::RenderConfig("rgba32f", 64, 64), "default");
+TEST_P(OpenGLProcessorMethod, halvingTheSampleDistanceKeepsTheOpacity) {
+  Environment env(config("rgba32f", 64, 64), "default");
   const Color tf(1.0f, 0.5f, 0.25f, 0.1f);
   const Color coarse = renderSlab(env, tf, 1.0f / 64, 1.0f / 64);
   const Color fine = renderSlab(env, tf, 1.0f / 128, 1.0f / 64);
@@ -90,48 +101,53 @@ TEST(OpenGLProcessor, doublingTheSliceCountKeepsTheOpacity) {
   for (int i = 0; i < 4; ++i) EXPECT_NEAR(coarse[i], fine[i], 1e-4) << "channel " << i;
 }
 
-TEST(OpenGLProcessor, perspectiveRaysCorrectOpacityForTheirObliqueSpacing) {
-  // A ray at angle theta to the view direction crosses the planes 1/cos(theta) apart, so a
-  // slab of thickness L along z still gives 1 - (1 - a)^(L / (unit cos(theta))) on that ray.
-  Environment env(test::RenderConfig("rgba32f", 64, 64), "default");
+TEST_P(OpenGLProcessorMethod, perspectiveRaysCorrectOpacityForTheirObliqueSpacing) {
+  // A ray at angle theta to the view direction crosses a slab of thickness L along z over
+  // L / cos(theta), so it gives 1 - (1 - a)^(L / (unit cos(theta))).
+  Environment env(config("rgba32f", 64, 64), "default");
   Scene scene;
   scene.GetCamera()->LookAt({0, 0, 2}, {0, 0, 0}, {0, 1, 0});
   scene.GetCamera()->SetPerspective(1.2f, 0.5f, 10.0f);
-  auto cube = std::make_shared<VolumeCube>(64, Box(-4.0f, -4.0f, -0.5f, 4.0f, 4.0f, 0.5f));
-  cube->SetSliceSpacing(1.0f / 64);
-  cube->SetOpacityUnit(1.0f / 64);
+  auto cube = std::make_shared<VolumeCube>(Box(-4.0f, -4.0f, -0.5f, 4.0f, 4.0f, 0.5f));
+  cube->SetSampleDistance(1.0f / 64);
   const float a = 0.02f;
-  scene.AddGraph(volumeGeometry(cube, constantTexture(1.0f), constantTransfer(Color(1, 1, 1, a))));
+  scene.AddGraph(
+      volumeGeometry(cube, constantTexture(1.0f), withUnit(constantTransfer(Color(1, 1, 1, a)), 1.0f / 64)));
   const Image image = test::Render(env, scene);
   // Pixel (56, 32): its ray direction in view space follows from the projection.
   const double ndcX = (56.5 / 64) * 2 - 1;
   const double tanHalf = std::tan(0.6);
   const double cosTheta =
       1.0 / std::sqrt(1.0 + ndcX * ndcX * tanHalf * tanHalf + (0.5 / 32 * tanHalf) * (0.5 / 32 * tanHalf));
-  // The samples along the ray are still the 64 planes; only the per-sample opacity changes.
   const double alpha = 1.0 - std::pow(1.0 - a, 64.0 / cosTheta);
-  EXPECT_NEAR(image.At(56, 32).a, alpha, 1e-4);
+  if (GetParam() == "slicing") {
+    // The samples along the ray are still the 64 planes; only their weight changes.
+    EXPECT_NEAR(image.At(56, 32).a, alpha, 1e-4);
+  } else {
+    // The ray holds L / (distance cos) samples, rounded either way: one sample's opacity.
+    EXPECT_NEAR(image.At(56, 32).a, alpha, 1.0 - std::pow(1.0 - a, 1.0 / cosTheta));
+  }
 }
 
-TEST(OpenGLProcessor, emptyTransferFunctionRendersNothing) {
-  Environment env(test::RenderConfig("rgba32f", 32, 32), "default");
+TEST_P(OpenGLProcessorMethod, emptyTransferFunctionRendersNothing) {
+  Environment env(config("rgba32f", 32, 32), "default");
   Scene scene;
   lookAlongMinusZ(scene);
-  auto cube = std::make_shared<VolumeCube>(64, Box(-0.5f, -0.5f, -0.5f, 0.5f, 0.5f, 0.5f));
+  auto cube = std::make_shared<VolumeCube>(Box(-0.5f, -0.5f, -0.5f, 0.5f, 0.5f, 0.5f));
   scene.AddGraph(volumeGeometry(cube, constantTexture(1.0f), std::make_shared<TransferFunction>()));
   const Image image = test::Render(env, scene);
   for (unsigned y = 0; y < image.Height(); ++y)
     for (unsigned x = 0; x < image.Width(); ++x) ASSERT_EQ(image.At(x, y), Color(0.0f)) << x << "," << y;
 }
 
-TEST(OpenGLProcessor, missingTransferFunctionMeansNormalizedGrayscale) {
-  // grayscale: value v -> (v, v, v, v / 2). Texel 0.5 -> (0.5, 0.5, 0.5, 0.25) per opacity unit.
-  Environment env(test::RenderConfig("rgba32f", 32, 32), "default");
+TEST_P(OpenGLProcessorMethod, missingTransferFunctionMeansNormalizedGrayscale) {
+  // grayscale: value v -> (v, v, v, v / 2). Texel 0.5 -> (0.5, 0.5, 0.5, 0.25) per opacity
+  // unit, by default the voxel spacing: 1/4 here.
+  Environment env(config("rgba32f", 32, 32), "default");
   Scene scene;
   lookAlongMinusZ(scene);
-  auto cube = std::make_shared<VolumeCube>(64, Box(-0.5f, -0.5f, -0.5f, 0.5f, 0.5f, 0.5f));
-  cube->SetSliceSpacing(1.0f / 64);
-  cube->SetOpacityUnit(0.25f);
+  auto cube = std::make_shared<VolumeCube>(Box(-0.5f, -0.5f, -0.5f, 0.5f, 0.5f, 0.5f));
+  cube->SetSampleDistance(1.0f / 64);
   scene.AddGraph(volumeGeometry(cube, constantTexture(0.5f), nullptr));
   const Color c = test::Render(env, scene).At(16, 16);
   const double alpha = 1.0 - std::pow(0.75, 4.0);
@@ -139,7 +155,9 @@ TEST(OpenGLProcessor, missingTransferFunctionMeansNormalizedGrayscale) {
   EXPECT_NEAR(c.r, 0.5 * alpha, 1e-4);
 }
 
-TEST(OpenGLProcessor, clearsToTheBackgroundColour) {
+TEST(OpenGLProcessor, rendersOverTransparentBlackWhateverTheBackground) {
+  // The background goes under the finished frame (present, the display), never under a
+  // brick, which would hide the bricks behind it.
   Config config = test::RenderConfig("rgba32f", 16, 8);
   const float background[4] = {0.25f, 0.5f, 0.75f, 1.0f};
   std::copy(background, background + 4, config.renderer.background);
@@ -147,7 +165,7 @@ TEST(OpenGLProcessor, clearsToTheBackgroundColour) {
   Scene scene;
   const Image image = test::Render(env, scene);
   for (unsigned y = 0; y < image.Height(); ++y)
-    for (unsigned x = 0; x < image.Width(); ++x) ASSERT_EQ(image.At(x, y), Color(0.25f, 0.5f, 0.75f, 1.0f));
+    for (unsigned x = 0; x < image.Width(); ++x) ASSERT_EQ(image.At(x, y), Color(0.0f));
 }
 
 // ---------------------------------------------------------------------------
@@ -235,10 +253,11 @@ struct Bricks {
   std::shared_ptr<Texture> texture[2];
 };
 
+// The whole's sampling, set explicitly as CropSceneToBrick does.
 std::shared_ptr<VolumeCube> brickCube(const VolumeCube& whole, const Box& box, const Box& textureBox) {
-  auto cube = std::make_shared<VolumeCube>(whole.Slices(), box);
-  cube->SetSliceSpacing(whole.SliceSpacing());
-  cube->SetOpacityUnit(whole.OpacityUnit());
+  auto cube = std::make_shared<VolumeCube>(box);
+  cube->SetSampleDistance(whole.SampleDistance());
+  cube->SetVoxelSpacing(whole.VoxelSpacing());
   cube->SetTextureBox(textureBox);
   return cube;
 }
@@ -255,27 +274,32 @@ Bricks uncroppedBricks(const VolumeCube& whole, const std::shared_ptr<Texture>& 
   return b;
 }
 
-// Each brick gets its own voxels plus one ghost layer on the inner face; the
-// texture box keeps every voxel centre where it was in the whole volume.
+// Each brick gets its own voxels plus two ghost layers on the inner face (a
+// sample's segment end and its gradient reach past it); the texture box keeps
+// every voxel centre where it was in the whole volume.
 Bricks croppedBricks(const VolumeCube& whole, const Texture& texture) {
-  const unsigned n0 = kSplit + 1, n1 = kGrid.x - kSplit + 1;
+  constexpr unsigned kGhost = 2;
+  const unsigned n0 = kSplit + kGhost, n1 = kGrid.x - kSplit + kGhost;
   Bricks b;
   b.texture[0] = std::make_shared<Texture>(texture.Crop({0, 0, 0}, {n0, kGrid.y, kGrid.z}));
-  b.texture[1] = std::make_shared<Texture>(texture.Crop({kSplit - 1, 0, 0}, kGrid));
+  b.texture[1] = std::make_shared<Texture>(texture.Crop({kSplit - kGhost, 0, 0}, kGrid));
   b.cube[0] = brickCube(whole, Box(kWhole.min, {kSplitX, kWhole.max.y, kWhole.max.z}),
                         Box({0, 0, 0}, {float(kSplit) / float(n0), 1, 1}));
   b.cube[1] = brickCube(whole, Box({kSplitX, kWhole.min.y, kWhole.min.z}, kWhole.max),
-                        Box({1.0f / float(n1), 0, 0}, {1, 1, 1}));
+                        Box({float(kGhost) / float(n1), 0, 0}, {1, 1, 1}));
   return b;
 }
 
-struct OpenGLProcessorBricks : ::testing::TestWithParam<std::tuple<std::string, bool>> {};
+struct OpenGLProcessorBricks : ::testing::TestWithParam<std::tuple<std::string, std::string, bool>> {};
 
 TEST_P(OpenGLProcessorBricks, twoBricksCompositedEqualTheWholeVolume) {
-  const auto& [format, cropped] = GetParam();
-  Environment env(test::RenderConfig(format, 96, 72), "default");
+  const auto& [method, format, cropped] = GetParam();
+  Environment env(test::RenderConfig(format, 96, 72, method), "default");
   const auto texture = smoothTexture(Texture::Format::R16);
-  const auto whole = std::make_shared<VolumeCube>(80, kWhole);
+  const auto whole = std::make_shared<VolumeCube>(kWhole);
+  // The whole volume's sampling, as a brick must share it.
+  whole->SetSampleDistance(glm::length(kWhole.Size()) / 80.0f);
+  whole->SetVoxelSpacing(kWhole.Size().x / float(kGrid.x));
   const Bricks bricks = cropped ? croppedBricks(*whole, *texture) : uncroppedBricks(*whole, texture);
   for (const View& view : kViews) {
     SCOPED_TRACE(view.name);
@@ -298,7 +322,8 @@ TEST_P(OpenGLProcessorBricks, twoBricksCompositedEqualTheWholeVolume) {
 
     const test::ImageDiff diff = test::Compare(composite, reference);
     // rgba8 rounds every slice in both renders, differently; at 80 slices the
-    // drift stays under 4/255 (at 112 slices one pixel reaches 5/255).
+    // drift stays under 4/255 (at 112 slices one pixel reaches 5/255). Ray
+    // casting accumulates in float and rounds once.
     if (format == "rgba32f") {
       EXPECT_LE(diff.max, 1e-4);
     } else {
@@ -309,24 +334,25 @@ TEST_P(OpenGLProcessorBricks, twoBricksCompositedEqualTheWholeVolume) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Formats, OpenGLProcessorBricks,
-                         ::testing::Combine(::testing::Values("rgba32f", "rgba8"), ::testing::Bool()),
+                         ::testing::Combine(::testing::Values("raycast", "slicing"),
+                                            ::testing::Values("rgba32f", "rgba8"), ::testing::Bool()),
                          [](const auto& info) {
-                           return std::get<0>(info.param) +
-                                  (std::get<1>(info.param) ? "_cropped" : "_uncropped");
+                           return std::get<0>(info.param) + "_" + std::get<1>(info.param) +
+                                  (std::get<2>(info.param) ? "_cropped" : "_uncropped");
                          });
 
 // ---------------------------------------------------------------------------
 // Meshes
 
-TEST(OpenGLProcessor, meshInFrontOccludesTheVolumeWithShadedColourAndDepth) {
-  Environment env(test::RenderConfig("rgba32f", 64, 64), "default");
+TEST_P(OpenGLProcessorMethod, meshInFrontOccludesTheVolumeWithShadedColourAndDepth) {
+  Environment env(config("rgba32f", 64, 64), "default");
   for (bool headlight : {false, true}) {
     SCOPED_TRACE(headlight ? "headlight" : "scene light");
     Scene scene;
     const glm::vec3 eye(0, 0, 3);
     scene.GetCamera()->LookAt(eye, {0, 0, 0}, {0, 1, 0});
     scene.GetCamera()->SetPerspective(0.8f, 0.5f, 10.0f);
-    auto cube = std::make_shared<VolumeCube>(64, Box(-0.5f, -0.5f, -0.5f, 0.5f, 0.5f, 0.5f));
+    auto cube = std::make_shared<VolumeCube>(Box(-0.5f, -0.5f, -0.5f, 0.5f, 0.5f, 0.5f));
     scene.AddGraph(volumeGeometry(cube, constantTexture(1.0f), constantTransfer(Color(1, 0, 0, 0.5f))));
 
     auto box = std::make_shared<Geometry>("box");
@@ -375,15 +401,15 @@ TEST(OpenGLProcessor, meshInFrontOccludesTheVolumeWithShadedColourAndDepth) {
   }
 }
 
-TEST(OpenGLProcessor, volumeInFrontOfMeshBlendsOverIt) {
-  Environment env(test::RenderConfig("rgba32f", 32, 32), "default");
+TEST_P(OpenGLProcessorMethod, volumeInFrontOfMeshBlendsOverIt) {
+  Environment env(config("rgba32f", 32, 32), "default");
   Scene scene;
   lookAlongMinusZ(scene);
-  auto cube = std::make_shared<VolumeCube>(64, Box(-0.5f, -0.5f, 0.0f, 0.5f, 0.5f, 0.5f));
-  cube->SetSliceSpacing(1.0f / 64);
-  cube->SetOpacityUnit(1.0f / 64);
+  auto cube = std::make_shared<VolumeCube>(Box(-0.5f, -0.5f, 0.0f, 0.5f, 0.5f, 0.5f));
+  cube->SetSampleDistance(1.0f / 64);
   const float a = 0.02f;
-  scene.AddGraph(volumeGeometry(cube, constantTexture(1.0f), constantTransfer(Color(0, 0, 1, a))));
+  scene.AddGraph(
+      volumeGeometry(cube, constantTexture(1.0f), withUnit(constantTransfer(Color(0, 0, 1, a)), 1.0f / 64)));
   auto wall = std::make_shared<Geometry>("wall");
   wall->AddShape(std::make_shared<Mesh>(Mesh::MakeBox(Box(-1.0f, -1.0f, -0.6f, 1.0f, 1.0f, -0.4f))));
   Material material;
@@ -400,11 +426,11 @@ TEST(OpenGLProcessor, volumeInFrontOfMeshBlendsOverIt) {
   EXPECT_NEAR(c.a, 1.0, 1e-6);
 }
 
-TEST(OpenGLProcessor, changedTextureIsUploadedAgain) {
-  Environment env(test::RenderConfig("rgba32f", 16, 16), "default");
+TEST_P(OpenGLProcessorMethod, changedTextureIsUploadedAgain) {
+  Environment env(config("rgba32f", 16, 16), "default");
   Scene scene;
   lookAlongMinusZ(scene);
-  auto cube = std::make_shared<VolumeCube>(64, Box(-0.5f, -0.5f, -0.5f, 0.5f, 0.5f, 0.5f));
+  auto cube = std::make_shared<VolumeCube>(Box(-0.5f, -0.5f, -0.5f, 0.5f, 0.5f, 0.5f));
   auto texture = constantTexture(0.0f);
   auto tf = std::make_shared<TransferFunction>(
       std::vector<TransferFunction::Point>{{0.0f, {0, 0, 0, 0}}, {1.0f, {1, 1, 1, 0.5f}}}, true);
@@ -432,6 +458,8 @@ TEST(OpenGLProcessor, parametersAreRejected) {
     EXPECT_STREQ(e.what(), "test.cfg:4: opengl.slices: unknown parameter (opengl takes no parameters)");
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(Methods, OpenGLProcessorMethod, ::testing::Values("raycast", "slicing"));
 
 }  // namespace
 }  // namespace aura

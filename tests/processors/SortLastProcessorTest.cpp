@@ -59,12 +59,13 @@ TEST(SortLastProcessor, cropsTheVolumeToTheRanksBrickWithAGhostLayer) {
     const std::uint64_t wholeId = v.texture().Id();
     ranks.run(r, v.scene);
     EXPECT_EQ(test::CubeOf(*v.volume).GetBox(), expected[r]);
-    // Voxels [0, 4) or [4, 8) of x, and one more on the inner face.
-    EXPECT_EQ(v.texture().Size(), glm::uvec3(5, 4, 4));
+    // Voxels [0, 4) or [4, 8) of x, and GhostVoxels() = 3 more on the inner
+    // face at sampling 1.
+    EXPECT_EQ(v.texture().Size(), glm::uvec3(7, 4, 4));
     EXPECT_EQ(v.texture().Id(), wholeId);
     ranks.run(r, v.scene);  // every frame: a brick is never cut again
     EXPECT_EQ(test::CubeOf(*v.volume).GetBox(), expected[r]);
-    EXPECT_EQ(v.texture().Size(), glm::uvec3(5, 4, 4));
+    EXPECT_EQ(v.texture().Size(), glm::uvec3(7, 4, 4));
   }
 }
 

@@ -6,7 +6,9 @@
 // connected.
 #pragma once
 
+#include <algorithm>
 #include <chrono>
+#include <iterator>
 #include <future>
 #include <memory>
 #include <string>
@@ -31,6 +33,8 @@ inline Config LoopbackConfig() {
   config.server.timeoutMs = 3000;
   config.display.width = 8;
   config.display.height = 4;
+  // The tests compare composites themselves: no background under them.
+  std::fill(std::begin(config.renderer.background), std::end(config.renderer.background), 0.0f);
   return config;
 }
 

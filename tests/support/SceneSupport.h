@@ -23,7 +23,7 @@ inline std::shared_ptr<Geometry> VolumeGeometry(const std::string& name, unsigne
     for (unsigned j = 0; j < y; ++j)
       for (unsigned i = 0; i < x; ++i) texture->Pixel(Color(float((i + 3 * j + 7 * k) % 256) / 255.0f), i, j, k);
   auto geometry = std::make_shared<Geometry>(name);
-  geometry->AddShape(std::make_shared<VolumeCube>(16, box));
+  geometry->AddShape(std::make_shared<VolumeCube>(box));
   geometry->SetAppearance(std::make_shared<Appearance>());
   geometry->GetAppearance()->AddTexture(texture);
   return geometry;

@@ -51,7 +51,10 @@ OracleScene WriteVolumeScene(const std::string& dir, const VolumeOracle& o) {
   std::ofstream cfg(dir + "/aura.cfg");
   cfg << "<Aura>\n"
       << displayAndServer(dir, o.width, o.height) << "  <Renderer slices=\"" << o.slices << "\" framebuffer=\"" << o.framebuffer
-      << "\"/>\n"
+      << "\" method=\"" << o.method
+      // Early termination would stop each brick's rays on their own; a
+      // transparent background keeps every pixel's alpha in the comparison.
+      << "\" earlyTermination=\"1\" background=\"0 0 0 0\"/>\n"
       << "  <SortLast mode=\"" << o.mode << "\" order=\"bsp\"/>\n"
       << kViewports << "</Aura>\n";
   // Along -y, oblique, and close on the diagonal (volume radius 1).

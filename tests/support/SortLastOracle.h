@@ -36,6 +36,7 @@ struct VolumeOracle {
   std::string volume;              // "": the synthetic 24x20x16 uint16 volume, written into dir
   std::string tf = "grayscale";
   unsigned width = 96, height = 80, slices = 48;
+  std::string method = "raycast";  // Renderer method
 };
 
 // A volume seen from three viewpoints, the last one close to the volume on

@@ -34,15 +34,15 @@ std::string DataFile(const std::string& name) {
   return std::filesystem::exists(p) ? p.string() : std::string();
 }
 
-ImageDiff Compare(const Image& a, const Image& b) {
+ImageDiff Compare(const Image& a, const Image& b, int channels) {
   AURA_ASSERT(a.Width() == b.Width() && a.Height() == b.Height(),
               "aura::test::Compare(): images differ in size");
   ImageDiff d;
-  double sum = 0.0;
+  double sum = 0.0, squares = 0.0;
   for (unsigned y = 0; y < a.Height(); ++y)
     for (unsigned x = 0; x < a.Width(); ++x) {
       const Color ca = a.At(x, y), cb = b.At(x, y);
-      for (int c = 0; c < 4; ++c) {
+      for (int c = 0; c < channels; ++c) {
         const double diff = std::abs(double(ca[c]) - double(cb[c]));
         if (diff > d.max) {
           d.max = diff;
@@ -50,12 +50,16 @@ ImageDiff Compare(const Image& a, const Image& b) {
           d.y = y;
         }
         sum += diff;
+        squares += diff * diff;
       }
     }
-  const double n = 4.0 * a.Width() * a.Height();
+  const double n = double(channels) * a.Width() * a.Height();
   d.mean = n > 0 ? sum / n : 0.0;
+  d.rms = n > 0 ? std::sqrt(squares / n) : 0.0;
   return d;
 }
+
+double ImageDiff::Psnr() const { return rms > 0.0 ? 20.0 * std::log10(1.0 / rms) : INFINITY; }
 
 std::string ImageDiff::Where() const {
   return "largest at (" + std::to_string(x) + ", " + std::to_string(y) + ")";
@@ -153,9 +157,11 @@ CommandResult RunCommand(const std::string& commandLine) {
   return r;
 }
 
-Config RenderConfig(const std::string& framebuffer, unsigned width, unsigned height) {
+Config RenderConfig(const std::string& framebuffer, unsigned width, unsigned height, const std::string& method) {
   Config config;
   config.renderer.framebuffer = framebuffer;
+  config.renderer.method = method;
+  config.renderer.earlyTermination = 1.0f;  // exact: the tests that want it set it
   config.display.width = width;
   config.display.height = height;
   config.viewports = {ViewportConfig{"default", {ProcessorConfig{"opengl", {}, "", 0}}, 0}};

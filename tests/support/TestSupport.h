@@ -26,10 +26,14 @@ std::string DataFile(const std::string& name);
 struct ImageDiff {
   double max = 0.0;   // largest channel difference, in [0, 1]
   double mean = 0.0;  // mean channel difference
+  double rms = 0.0;   // root mean square channel difference
   unsigned x = 0, y = 0;  // where the largest is (the first such pixel)
   std::string Where() const;  // "largest at (x, y)"
+  double Psnr() const;        // 20 log10(1 / rms) in dB; infinity when equal
 };
-ImageDiff Compare(const Image& a, const Image& b);  // sizes must match
+// Over the first `channels` channels: 4 for RGBA, 3 for the premultiplied
+// colour alone, which is the image composited over black. Sizes must match.
+ImageDiff Compare(const Image& a, const Image& b, int channels = 4);
 
 // A fresh empty directory under the build tree for a test's outputs.
 std::string TempDir(const std::string& name);
@@ -73,7 +77,10 @@ CommandResult RunCommand(const std::string& commandLine);
 
 // A headless config of the given framebuffer and size whose default
 // viewport holds only `opengl`, and one frame of it read back.
-Config RenderConfig(const std::string& framebuffer, unsigned width, unsigned height);
+// A one-viewport config (opengl) that renders by method, without early ray
+// termination so renders are exact.
+Config RenderConfig(const std::string& framebuffer, unsigned width, unsigned height,
+                    const std::string& method = "raycast");
 Image Render(Environment& env, Scene& scene);
 
 // The default (OSMesa) context with an 8x8 render target, current.

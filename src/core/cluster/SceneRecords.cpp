@@ -26,6 +26,7 @@ void putAppearance(ByteWriter& w, const Appearance* a) {
   w.Put<std::uint8_t>(tf != nullptr);
   if (tf) {
     w.Put<std::uint8_t>(tf->Normalized());
+    w.Put(tf->OpacityUnit());
     w.Put(std::uint32_t(tf->Points().size()));
     for (const auto& p : tf->Points()) {
       w.Put(p.value);
@@ -43,11 +44,10 @@ void putShape(ByteWriter& w, const Shape& s) {
   w.Put(s.GetKind());
   if (s.GetKind() == Shape::Kind::VolumeCube) {
     const auto& v = static_cast<const VolumeCube&>(s);
-    w.Put(std::uint32_t(v.Slices()));
     putBox(w, v.GetBox());
     putBox(w, v.TextureBox());
-    w.Put(v.SliceSpacing());
-    w.Put(v.OpacityUnit());
+    w.Put(v.SampleDistance());
+    w.Put(v.VoxelSpacing());
   } else {
     const auto& m = static_cast<const Mesh&>(s);
     w.Put(std::uint32_t(m.Positions().size()));

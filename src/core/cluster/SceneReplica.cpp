@@ -1,6 +1,7 @@
 // The replica's side of the scene codec: SceneReplica::Apply.
 #include "core/cluster/SceneCodec.h"
 
+#include <cmath>
 #include <algorithm>
 
 #include "aura/Camera.h"
@@ -149,13 +150,12 @@ void SceneReplica::Apply(std::span<const std::byte> update) {
               for (std::uint32_t i = 0; i < shapes; ++i) {
                 const auto k = p.Get<Shape::Kind>("shape kind");
                 if (k == Shape::Kind::VolumeCube) {
-                  const auto slices = p.Get<std::uint32_t>("slices");
                   const Box box = getBox(p, "box"), texBox = getBox(p, "texture box");
-                  const float spacing = p.Get<float>("slice spacing"), unit = p.Get<float>("opacity unit");
-                  auto v = std::make_shared<VolumeCube>(slices, box);
+                  const float distance = p.Get<float>("sample distance"), spacing = p.Get<float>("voxel spacing");
+                  auto v = std::make_shared<VolumeCube>(box);
                   v->SetTextureBox(texBox);
-                  v->SetSliceSpacing(spacing);
-                  v->SetOpacityUnit(unit);
+                  v->SetSampleDistance(distance);
+                  v->SetVoxelSpacing(spacing);
                   fresh->AddShape(v);
                 } else if (k == Shape::Kind::Mesh) {
                   const auto nv = p.Get<std::uint32_t>("vertex count");
@@ -188,6 +188,8 @@ void SceneReplica::Apply(std::span<const std::byte> update) {
               }
               if (p.Get<std::uint8_t>("has transfer function")) {
                 const bool normalized = p.Get<std::uint8_t>("normalized") != 0;
+                const float unit = p.Get<float>("opacity unit");
+                if (!(unit >= 0.0f && unit < INFINITY)) p.Fail("opacity unit " + std::to_string(unit) + " is not >= 0");
                 const auto np = p.Get<std::uint32_t>("point count");
                 if (std::uint64_t(np) * 20 > p.Remaining()) p.Fail("point count exceeds the payload");
                 std::vector<TransferFunction::Point> points(np);
@@ -198,6 +200,7 @@ void SceneReplica::Apply(std::span<const std::byte> update) {
                 // Reuse the object when unchanged so renderers keep their cached table.
                 auto old = g.GetAppearance() ? g.GetAppearance()->GetTransferFunction() : nullptr;
                 TransferFunction tf(std::move(points), normalized);
+                tf.SetOpacityUnit(unit);
                 appearance->SetTransferFunction(old && *old == tf ? old : std::make_shared<TransferFunction>(std::move(tf)));
               }
               const auto blending = p.Get<Appearance::Blending>("blending");

@@ -35,6 +35,16 @@ Region Compositor::OverEncoded(Image& image, const Region& region, std::span<con
   return e.bounds;
 }
 
+void Compositor::OverBackground(Image& image, const Color& background) const {
+  if (background == Color(0.0f) || image.Width() == 0 || image.Height() == 0) return;
+  Image one(image.GetFormat(), 1, 1);
+  one.Set(0, 0, background);
+  const std::size_t bpp = one.ByteSize();
+  std::vector<std::byte> pixels(std::size_t(image.Width()) * image.Height() * bpp);
+  for (std::size_t at = 0; at < pixels.size(); at += bpp) std::memcpy(pixels.data() + at, one.Data(), bpp);
+  Over(image, Region{0, 0, image.Width(), image.Height()}, pixels, Side::Behind);
+}
+
 void Compositor::doOverRuns(Image& image, const Region& region, std::span<const std::byte> runs, const Region& bounds,
                             Side side) const {
   const std::size_t bpp = image.BytesPerPixel();

@@ -33,6 +33,10 @@ class Compositor {
   // doOver for a dense or rect encoding, doOverRuns for runs. Returns and
   // throws what PasteEncoded does.
   Region OverEncoded(Image& image, const Region& region, std::span<const std::byte> encoded, Side side) const;
+  // image over a uniform background colour (given as stored, like a
+  // glClear value), on the whole image: the finished frame's last step.
+  // Nothing happens for transparent black.
+  void OverBackground(Image& image, const Color& background) const;
   // Times every Over and OverEncoded as the scope "compose"; null: off.
   void SetMonitor(PerformanceMonitor* monitor) { monitor_ = monitor; }
 

@@ -35,6 +35,20 @@ ValueRule integer(Section Config::*section, unsigned Section::*field, unsigned m
           }};
 }
 
+// A finite float in (min, max].
+template <class Section>
+ValueRule number(Section Config::*section, float Section::*field, float min, float max) {
+  std::ostringstream expected;
+  expected << "a number in (" << min << ", " << max << "]";
+  return {expected.str(), [=](Config& config, const std::string& value) {
+            float number = 0.0f;
+            // NaN fails both comparisons.
+            if (!parseFloat(value, number) || !(number > min && number <= max)) return false;
+            config.*section.*field = number;
+            return true;
+          }};
+}
+
 template <class Section>
 ValueRule choice(Section Config::*section, std::string Section::*field,
                  std::vector<std::string> allowed) {
@@ -133,7 +147,13 @@ const std::vector<AttributeRule>& attributeRules() {
        choice(&C::renderer, &C::Renderer::context, {"osmesa", "egl", "glfw"})},
       {"Renderer", "framebuffer",
        choice(&C::renderer, &C::Renderer::framebuffer, {"rgba8", "rgba16f", "rgba32f"})},
-      {"Renderer", "slices", integer(&C::renderer, &C::Renderer::slices, 1, 8192)},
+      {"Renderer", "method", choice(&C::renderer, &C::Renderer::method, {"raycast", "slicing"})},
+      {"Renderer", "sampling", number(&C::renderer, &C::Renderer::sampling, 0.0f, 64.0f)},
+      {"Renderer", "slices", integer(&C::renderer, &C::Renderer::slices, 0, 8192)},
+      {"Renderer", "shading", onOff(&C::renderer, &C::Renderer::shading)},
+      {"Renderer", "preIntegration", onOff(&C::renderer, &C::Renderer::preIntegration)},
+      {"Renderer", "earlyTermination", number(&C::renderer, &C::Renderer::earlyTermination, 0.0f, 1.0f)},
+      {"Renderer", "emptySpaceSkipping", onOff(&C::renderer, &C::Renderer::emptySpaceSkipping)},
       {"Renderer", "background", background()},
 
       {"SortLast", "mode",

@@ -42,6 +42,7 @@ typedef void(APIENTRYP AuraPFNGLWINDOWPOS2IPROC)(GLint x, GLint y);
   X(PFNGLSTENCILOPPROC, StencilOp)                             \
   X(PFNGLSTENCILMASKPROC, StencilMask)                         \
   X(PFNGLBLENDFUNCPROC, BlendFunc)                             \
+  X(PFNGLCULLFACEPROC, CullFace)                               \
   X(PFNGLBLENDFUNCSEPARATEPROC, BlendFuncSeparate)             \
   X(PFNGLBLENDEQUATIONSEPARATEPROC, BlendEquationSeparate)     \
   X(PFNGLPIXELSTOREIPROC, PixelStorei)                         \
@@ -55,6 +56,7 @@ typedef void(APIENTRYP AuraPFNGLWINDOWPOS2IPROC)(GLint x, GLint y);
   X(PFNGLTEXPARAMETERIPROC, TexParameteri)                     \
   X(PFNGLTEXIMAGE1DPROC, TexImage1D)                           \
   X(PFNGLTEXIMAGE2DPROC, TexImage2D)                           \
+  X(PFNGLCOPYTEXSUBIMAGE2DPROC, CopyTexSubImage2D)             \
   X(PFNGLTEXIMAGE3DPROC, TexImage3D)                           \
   X(PFNGLTEXSUBIMAGE1DPROC, TexSubImage1D)                     \
   X(PFNGLTEXSUBIMAGE2DPROC, TexSubImage2D)                     \

@@ -38,6 +38,7 @@ GLStateGuard::GLStateGuard(const GL& gl, unsigned textureUnits) : gl_(gl), textu
       {GL_BLEND_EQUATION_RGB, &GLStateGuard::blendEquationRgb_},
       {GL_BLEND_EQUATION_ALPHA, &GLStateGuard::blendEquationAlpha_},
       {GL_DEPTH_FUNC, &GLStateGuard::depthFunc_},
+      {GL_CULL_FACE_MODE, &GLStateGuard::cullFaceMode_},
       {GL_STENCIL_FUNC, &GLStateGuard::stencilFunc_},
       {GL_STENCIL_REF, &GLStateGuard::stencilRef_},
       {GL_STENCIL_VALUE_MASK, &GLStateGuard::stencilValueMask_},
@@ -84,6 +85,7 @@ GLStateGuard::~GLStateGuard() {
   gl_.BlendEquationSeparate(GLenum(blendEquationRgb_), GLenum(blendEquationAlpha_));
   gl_.DepthMask(depthMask_);
   gl_.DepthFunc(GLenum(depthFunc_));
+  gl_.CullFace(GLenum(cullFaceMode_));
   gl_.StencilFunc(GLenum(stencilFunc_), stencilRef_, GLuint(stencilValueMask_));
   gl_.StencilOp(GLenum(stencilFail_), GLenum(stencilDepthFail_), GLenum(stencilDepthPass_));
   gl_.StencilMask(GLuint(stencilWriteMask_));

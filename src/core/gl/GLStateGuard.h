@@ -20,7 +20,7 @@ namespace aura {
 // current when the guard is made and when it goes.
 class GLStateGuard {
  public:
-  static constexpr unsigned kMaxTextureUnits = 4;
+  static constexpr unsigned kMaxTextureUnits = 8;
 
   // UsageError if textureUnits > kMaxTextureUnits.
   explicit GLStateGuard(const GL& gl, unsigned textureUnits = 0);
@@ -45,6 +45,7 @@ class GLStateGuard {
   GLint blendEquationRgb_ = 0, blendEquationAlpha_ = 0;
   GLboolean depthMask_ = GL_TRUE;
   GLint depthFunc_ = GL_LESS;
+  GLint cullFaceMode_ = GL_BACK;
   GLint stencilFunc_ = GL_ALWAYS, stencilRef_ = 0, stencilValueMask_ = 0, stencilWriteMask_ = 0;
   GLint stencilFail_ = 0, stencilDepthFail_ = 0, stencilDepthPass_ = 0;
   GLboolean colorMask_[4] = {};

@@ -7,6 +7,8 @@
 
 #include "aura/Error.h"
 #include "aura/Shape.h"
+#include "core/gl/BlockGrid.h"
+#include "core/gl/PreIntegration.h"
 
 namespace aura {
 namespace {
@@ -48,7 +50,18 @@ void pruneExpired(Map& map, Release release) {
   }
 }
 
+void setLinearClamped(const GL& gl, GLenum target) {
+  gl.TexParameteri(target, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+  gl.TexParameteri(target, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  gl.TexParameteri(target, GL_TEXTURE_MAX_LEVEL, 0);
+  for (GLenum wrap : {GL_TEXTURE_WRAP_S, GL_TEXTURE_WRAP_T}) gl.TexParameteri(target, wrap, GL_CLAMP_TO_EDGE);
+}
+
 }  // namespace
+
+bool GpuCache::BlockKey::operator<(const BlockKey& o) const {
+  return std::tie(texture, tf, lo, hi, preIntegrated) < std::tie(o.texture, o.tf, o.lo, o.hi, o.preIntegrated);
+}
 
 bool GpuCache::TransferKey::operator<(const TransferKey& o) const {
   return std::tie(tf, lo, hi) < std::tie(o.tf, o.lo, o.hi);
@@ -58,7 +71,11 @@ GpuCache::GpuCache(const GL& gl) : gl_(gl) { gl_.GetIntegerv(GL_MAX_3D_TEXTURE_S
 
 GpuCache::~GpuCache() {
   for (auto& [key, t] : textures_) deleteTexture(t.id);
-  for (auto& [key, t] : transfers_) deleteTexture(t.id);
+  for (auto& [key, t] : transfers_) {
+    deleteTexture(t.id);
+    if (t.preIntegratedId) deleteTexture(t.preIntegratedId);
+  }
+  for (auto& [key, b] : blocks_) deleteTexture(b.id);
   for (auto& [key, m] : meshes_) deleteMesh(m);
 }
 
@@ -74,7 +91,7 @@ GLuint GpuCache::Texture3D(const std::shared_ptr<Texture>& texture) {
   const TextureFormat f = glFormat(texture->GetFormat());
   const bool reuse = sameObject && cached.id != 0 && cached.size == size && cached.format == texture->GetFormat();
   if (!cached.id) gl_.GenTextures(1, &cached.id);
-  gl_.ActiveTexture(GL_TEXTURE0);
+  gl_.ActiveTexture(GL_TEXTURE0 + kVolumeUnit);
   gl_.BindTexture(GL_TEXTURE_3D, cached.id);
   gl_.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
   if (reuse) {
@@ -97,29 +114,99 @@ GLuint GpuCache::Texture3D(const std::shared_ptr<Texture>& texture) {
   return cached.id;
 }
 
-GLuint GpuCache::TransferTable(const std::shared_ptr<TransferFunction>& tf, const glm::vec2& range) {
+GpuCache::TransferEntry& GpuCache::transfer(const std::shared_ptr<TransferFunction>& tf, const glm::vec2& range) {
   TransferEntry& cached = transfers_[TransferKey{tf.get(), range.x, range.y}];
   const bool sameObject = !cached.owner.expired() && cached.owner.lock() == tf;
-  if (sameObject && cached.id != 0 && cached.revision == tf->Revision() && cached.copy == *tf) return cached.id;
+  if (sameObject && cached.id != 0 && cached.revision == tf->Revision() && cached.copy == *tf) return cached;
 
   const std::vector<Color> table = tf->Table(range.x, range.y, kTransferEntries);
   const bool fresh = cached.id == 0;
   if (fresh) gl_.GenTextures(1, &cached.id);
-  gl_.ActiveTexture(GL_TEXTURE1);
+  gl_.ActiveTexture(GL_TEXTURE0 + kTransferUnit);
   gl_.BindTexture(GL_TEXTURE_1D, cached.id);
   if (fresh) {
     gl_.TexImage1D(GL_TEXTURE_1D, 0, GL_RGBA32F, GLsizei(kTransferEntries), 0, GL_RGBA, GL_FLOAT, table.data());
-    gl_.TexParameteri(GL_TEXTURE_1D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
-    gl_.TexParameteri(GL_TEXTURE_1D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-    gl_.TexParameteri(GL_TEXTURE_1D, GL_TEXTURE_MAX_LEVEL, 0);
-    gl_.TexParameteri(GL_TEXTURE_1D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    setLinearClamped(gl_, GL_TEXTURE_1D);
   } else {
     gl_.TexSubImage1D(GL_TEXTURE_1D, 0, 0, GLsizei(kTransferEntries), GL_RGBA, GL_FLOAT, table.data());
   }
   CheckGLError(gl_, "opengl: uploading a transfer function");
+  cached.alphas.resize(table.size());
+  std::transform(table.begin(), table.end(), cached.alphas.begin(), [](const Color& c) { return c.a; });
+  cached.preIntegratedAlphas.clear();  // made again on demand
   cached.owner = tf;
   cached.revision = tf->Revision();
   cached.copy = *tf;
+  ++cached.generation;
+  return cached;
+}
+
+GLuint GpuCache::TransferTable(const std::shared_ptr<TransferFunction>& tf, const glm::vec2& range) {
+  return transfer(tf, range).id;
+}
+
+GLuint GpuCache::PreIntegratedTable(const std::shared_ptr<TransferFunction>& tf, const glm::vec2& range) {
+  TransferEntry& cached = transfer(tf, range);
+  if (!cached.preIntegratedAlphas.empty()) return cached.preIntegratedId;
+  const std::vector<glm::vec4> table = PreIntegrate(tf->Table(range.x, range.y, kPreIntegratedEntries));
+  const bool fresh = cached.preIntegratedId == 0;
+  if (fresh) gl_.GenTextures(1, &cached.preIntegratedId);
+  gl_.ActiveTexture(GL_TEXTURE0 + kPreIntegratedUnit);
+  gl_.BindTexture(GL_TEXTURE_2D, cached.preIntegratedId);
+  const auto n = GLsizei(kPreIntegratedEntries);
+  if (fresh) {
+    gl_.TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, n, n, 0, GL_RGBA, GL_FLOAT, table.data());
+    setLinearClamped(gl_, GL_TEXTURE_2D);
+  } else {
+    gl_.TexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, n, n, GL_RGBA, GL_FLOAT, table.data());
+  }
+  CheckGLError(gl_, "opengl: uploading a pre-integrated transfer function");
+  // The diagonal holds each entry's own extinction: zero exactly where the 1D entry is clear.
+  cached.preIntegratedAlphas.resize(kPreIntegratedEntries);
+  for (unsigned i = 0; i < kPreIntegratedEntries; ++i)
+    cached.preIntegratedAlphas[i] = table[std::size_t(i) * kPreIntegratedEntries + i].a;
+  ++cached.generation;
+  return cached.preIntegratedId;
+}
+
+std::shared_ptr<const BlockGrid> GpuCache::grid(const std::shared_ptr<Texture>& texture) {
+  // Any block entry of this texture revision already holds its grid.
+  for (const auto& [key, entry] : blocks_)
+    if (key.texture == texture.get() && entry.grid && entry.owner.lock() == texture &&
+        entry.revision == texture->Revision())
+      return entry.grid;
+  return std::make_shared<const BlockGrid>(*texture);
+}
+
+GLuint GpuCache::BlockTexture(const std::shared_ptr<Texture>& texture, const std::shared_ptr<TransferFunction>& tf,
+                              const glm::vec2& range, bool preIntegrated) {
+  if (preIntegrated) PreIntegratedTable(tf, range);
+  TransferEntry& table = transfer(tf, range);
+  BlockEntry& cached = blocks_[BlockKey{texture.get(), tf.get(), range.x, range.y, preIntegrated}];
+  const bool sameTexture = !cached.owner.expired() && cached.owner.lock() == texture &&
+                           cached.revision == texture->Revision();
+  const bool sameTransfer = !cached.tfOwner.expired() && cached.tfOwner.lock() == tf &&
+                            cached.generation == table.generation;
+  if (cached.id != 0 && sameTexture && sameTransfer) return cached.id;
+  if (!sameTexture || !cached.grid) cached.grid = grid(texture);
+  const std::vector<std::uint8_t> clear =
+      cached.grid->Classify(preIntegrated ? table.preIntegratedAlphas : table.alphas);
+  const glm::uvec3 size = cached.grid->Size();
+  if (cached.id) deleteTexture(cached.id);  // the grid's size may have changed
+  gl_.GenTextures(1, &cached.id);
+  gl_.ActiveTexture(GL_TEXTURE0 + kBlockUnit);
+  gl_.BindTexture(GL_TEXTURE_3D, cached.id);
+  gl_.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  gl_.TexImage3D(GL_TEXTURE_3D, 0, GL_R8UI, GLsizei(size.x), GLsizei(size.y), GLsizei(size.z), 0, GL_RED_INTEGER,
+                 GL_UNSIGNED_BYTE, clear.data());
+  gl_.TexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  gl_.TexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  gl_.TexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MAX_LEVEL, 0);
+  CheckGLError(gl_, "opengl: uploading the empty-space blocks of a " + sizeText(texture->Size()) + " texture");
+  cached.owner = texture;
+  cached.tfOwner = tf;
+  cached.revision = texture->Revision();
+  cached.generation = table.generation;
   return cached.id;
 }
 
@@ -157,7 +244,19 @@ GpuCache::MeshBuffers GpuCache::Buffers(const std::shared_ptr<Shape>& shape) {
 
 void GpuCache::Prune() {
   pruneExpired(textures_, [&](TextureEntry& t) { deleteTexture(t.id); });
-  pruneExpired(transfers_, [&](TransferEntry& t) { deleteTexture(t.id); });
+  pruneExpired(transfers_, [&](TransferEntry& t) {
+    deleteTexture(t.id);
+    if (t.preIntegratedId) deleteTexture(t.preIntegratedId);
+  });
+  pruneExpired(blocks_, [&](BlockEntry& b) { deleteTexture(b.id); });
+  for (auto it = blocks_.begin(); it != blocks_.end();) {  // and those whose transfer function is gone
+    if (it->second.tfOwner.expired()) {
+      deleteTexture(it->second.id);
+      it = blocks_.erase(it);
+    } else {
+      ++it;
+    }
+  }
   pruneExpired(meshes_, [&](MeshEntry& m) { deleteMesh(m); });
 }
 

@@ -10,6 +10,7 @@
 #include "aura/TransferFunction.h"
 #include "core/gl/GpuCache.h"
 #include "core/gl/View.h"
+#include "core/scene/Sampling.h"
 
 namespace aura {
 
@@ -25,7 +26,8 @@ SceneItems::SceneItems() : defaultTransfer_(std::make_shared<TransferFunction>(T
   defaultTransfer_->SetNormalized(true);
 }
 
-void SceneItems::Collect(Scene& scene, const View& view, GpuCache& cache) {
+void SceneItems::Collect(Scene& scene, const View& view, GpuCache& cache, const Config::Renderer& settings) {
+  const SamplingSettings sampling{settings.sampling, settings.slices};
   lights_.count = 0;
   meshes_.clear();
   volumes_.clear();
@@ -50,8 +52,16 @@ void SceneItems::Collect(Scene& scene, const View& view, GpuCache& cache) {
       const auto& cube = static_cast<const VolumeCube&>(*shape);
       const auto& tf = appearance->GetTransferFunction() ? appearance->GetTransferFunction() : defaultTransfer_;
       VolumeItem item{&cube, world, texture.get(), tf.get()};
+      const glm::vec2 range = texture->ValueRange();
       item.textureId = cache.Texture3D(texture);
-      item.transferId = cache.TransferTable(tf, texture->ValueRange());
+      item.transferId = cache.TransferTable(tf, range);
+      if (settings.preIntegration) item.preIntegratedId = cache.PreIntegratedTable(tf, range);
+      if (settings.method == "raycast" && settings.emptySpaceSkipping)
+        item.blockId = cache.BlockTexture(texture, tf, range, settings.preIntegration);
+      const glm::uvec3 size = texture->Size();
+      item.sampleDistance = SampleDistanceOf(cube, size, sampling);
+      item.opacityUnit = OpacityUnitOf(*tf, cube, size, ModelScale(world));
+      item.step = item.sampleDistance * ModelScale(world);
       volumes_.push_back(item);
     }
   });

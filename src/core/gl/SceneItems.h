@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "aura/Appearance.h"
+#include "aura/Config.h"
 #include "core/gl/GL.h"
 
 namespace aura {
@@ -41,12 +42,17 @@ struct MeshItem {
 struct VolumeItem {
   const VolumeCube* cube;
   glm::mat4 model;
-  // The data behind the GL copies, for a method that needs more than the
-  // GL names (sizes, the values themselves).
   const Texture* texture;
   const TransferFunction* transfer;
-  GLuint textureId = 0, transferId = 0;  // GpuCache::Texture3D and TransferTable
-  float distance = 0;                    // of the box centre from the eye
+  GLuint textureId = 0;        // GpuCache::Texture3D
+  GLuint transferId = 0;       // GpuCache::TransferTable
+  GLuint preIntegratedId = 0;  // GpuCache::PreIntegratedTable, with Renderer preIntegration
+  GLuint blockId = 0;          // GpuCache::BlockTexture, with ray casting and emptySpaceSkipping
+  // Sampling (core/scene/Sampling.h): the same on every brick of a volume.
+  float sampleDistance = 0;  // object units
+  float opacityUnit = 0;     // object units
+  float step = 0;            // world distance between samples: sampleDistance x ModelScale(model)
+  float distance = 0;        // of the box centre from the eye
 };
 
 // Reused from frame to frame, so steady-state frames allocate nothing.
@@ -58,9 +64,10 @@ class SceneItems {
   // white headlight along the view direction with ambient 0.2), its Mesh
   // shapes, and its VolumeCube shapes whose Appearance's first texture is
   // 3D, uploaded through cache (no transfer function: the normalized
-  // grayscale preset). Volumes are ordered back to front: farthest box
-  // centre from the eye first.
-  void Collect(Scene& scene, const View& view, GpuCache& cache);
+  // grayscale preset) with the tables that settings' method needs, and
+  // their sampling resolved from settings. Volumes are ordered back to
+  // front: farthest box centre from the eye first.
+  void Collect(Scene& scene, const View& view, GpuCache& cache, const Config::Renderer& settings);
 
   const LightList& Lights() const { return lights_; }
   const std::vector<MeshItem>& Meshes() const { return meshes_; }

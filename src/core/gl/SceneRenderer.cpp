@@ -1,5 +1,7 @@
 #include "core/gl/SceneRenderer.h"
 
+#include <string>
+
 #include "aura/Error.h"
 #include "aura/Scene.h"
 #include "core/gl/GL.h"
@@ -9,23 +11,28 @@
 #include "core/gl/MeshRenderer.h"
 #include "core/gl/RenderContext.h"
 #include "core/gl/SceneItems.h"
+#include "core/gl/RaycastRenderer.h"
 #include "core/gl/SliceRenderer.h"
 #include "core/gl/View.h"
 
 namespace aura {
-namespace {
-
-// The cache uploads and the renderers bind the volume on texture unit 0 and
-// its transfer table on unit 1.
-constexpr unsigned kTextureUnits = 2;
-
-}  // namespace
 
 struct SceneRenderer::Parts {
-  explicit Parts(const GL& gl) : cache(gl), volumes(std::make_unique<SliceRenderer>(gl)), meshes(gl) {}
+  explicit Parts(const GL& gl) : gl(gl), cache(gl), meshes(gl) {}
 
+  // The renderer of <Renderer method>, compiled on first use.
+  VolumeRenderer& volumes(const std::string& method) {
+    if (method == "slicing") {
+      if (!slicing) slicing = std::make_unique<SliceRenderer>(gl);
+      return *slicing;
+    }
+    if (!raycast) raycast = std::make_unique<RaycastRenderer>(gl);
+    return *raycast;
+  }
+
+  const GL& gl;
   GpuCache cache;
-  std::unique_ptr<VolumeRenderer> volumes;
+  std::unique_ptr<VolumeRenderer> raycast, slicing;
   MeshRenderer meshes;
   SceneItems items;
 };
@@ -50,7 +57,7 @@ SceneRenderer::~SceneRenderer() {
 void SceneRenderer::Render(Scene& scene, GLRenderTarget& target, const Config::Renderer& settings) {
   context_.MakeCurrent();
   const GL& gl = context_.gl();
-  GLStateGuard guard(gl, kTextureUnits);
+  GLStateGuard guard(gl, GpuCache::kUnits);
   Parts& parts = *parts_;
   parts.cache.Prune();
 
@@ -60,14 +67,15 @@ void SceneRenderer::Render(Scene& scene, GLRenderTarget& target, const Config::R
   gl.ColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
   gl.DepthMask(GL_TRUE);
   gl.StencilMask(0xff);
-  const float* bg = settings.background;
-  gl.ClearColor(bg[0], bg[1], bg[2], bg[3]);
+  // Transparent: the background goes under the finished frame
+  // (Compositor::OverBackground), after compositing, never under a brick.
+  gl.ClearColor(0.0f, 0.0f, 0.0f, 0.0f);
   gl.ClearDepth(1.0);
   gl.ClearStencil(0);
   gl.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
 
   const View view = MakeView(*scene.GetCamera(), target.Width(), target.Height());
-  parts.items.Collect(scene, view, parts.cache);
+  parts.items.Collect(scene, view, parts.cache, settings);
   gl.DepthFunc(GL_LESS);
   // Without meshes the depth buffer holds only the clear value, which every
   // sample before the far plane passes: skipping the test saves its memory traffic.
@@ -77,7 +85,7 @@ void SceneRenderer::Render(Scene& scene, GLRenderTarget& target, const Config::R
     gl.Enable(GL_DEPTH_TEST);
   }
   parts.meshes.Draw(view, parts.items, parts.cache);
-  parts.volumes->Draw(view, parts.items);
+  parts.volumes(settings.method).Draw(view, parts.items, settings);
   CheckGLError(gl, "opengl: rendering the frame");
 }
 

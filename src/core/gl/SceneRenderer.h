@@ -12,9 +12,10 @@ class GLRenderTarget;
 class RenderContext;
 class Scene;
 
-// Per frame: clears the target to the background, collects the scene
+// Per frame: clears the target to transparent black, collects the scene
 // (SceneItems), draws the opaque meshes (MeshRenderer), then the volumes
-// back to front (a VolumeRenderer: SliceRenderer). The GL copies of
+// back to front (the VolumeRenderer of <Renderer method>: RaycastRenderer
+// or SliceRenderer). The GL copies of
 // textures, transfer functions and meshes live in a GpuCache. The GL state
 // it changes is restored after every frame (GLStateGuard).
 class SceneRenderer {
@@ -27,7 +28,7 @@ class SceneRenderer {
 
   RenderContext& Context() const { return context_; }
   // One frame of scene, seen by its camera, into target (a framebuffer of
-  // the context), cleared to settings.background.
+  // the context), premultiplied over transparent black.
   void Render(Scene& scene, GLRenderTarget& target, const Config::Renderer& settings);
 
  private:

@@ -7,7 +7,6 @@
 
 #include "aura/Error.h"
 #include "aura/Shape.h"
-#include "core/gl/GpuCache.h"
 #include "core/gl/SceneItems.h"
 #include "core/gl/View.h"
 #include "core/gl/VolumeSlicer.h"
@@ -26,17 +25,9 @@ constexpr float kPolygonMargin = 1e-3f;
 }  // namespace
 
 SliceRenderer::SliceRenderer(const GL& gl)
-    : gl_(gl), program_(gl, shaders::kSliceVert, shaders::kSliceFrag, "volume") {
-  const auto u = [&](const char* name) { return program_.Uniform(name); };
-  u_ = {.mvp = u("uMVP"), .orthographic = u("uOrthographic"), .ray0 = u("uRay0"), .rayX = u("uRayX"),
-        .rayY = u("uRayY"), .eye = u("uEye"), .viewDirection = u("uViewDirection"), .eyeDepth = u("uEyeDepth"),
-        .worldToObject = u("uWorldToObject"), .boxMin = u("uBoxMin"), .boxMax = u("uBoxMax"),
-        .texMin = u("uTexMin"), .texScale = u("uTexScale"), .transferMap = u("uTransferMap"),
-        .exponent = u("uExponent")};
-  gl_.UseProgram(program_.Id());
-  gl_.Uniform1i(u("uVolume"), 0);
-  gl_.Uniform1i(u("uTransfer"), 1);
-
+    : gl_(gl), program_(gl, shaders::kSliceVert, shaders::kSliceFrag, "slicing") {
+  mvp_ = program_.Uniform("uMVP");
+  spacing_ = program_.Uniform("uSpacing");
   gl_.GenVertexArrays(1, &array_);
   gl_.GenBuffers(1, &buffer_);
   gl_.BindVertexArray(array_);
@@ -54,7 +45,7 @@ SliceRenderer::~SliceRenderer() {
   gl_.DeleteBuffers(1, &buffer_);
 }
 
-void SliceRenderer::Draw(const View& view, const SceneItems& items) {
+void SliceRenderer::Draw(const View& view, const SceneItems& items, const Config::Renderer& settings) {
   const std::vector<VolumeItem>& volumes = items.Volumes();
   if (volumes.empty()) return;
 
@@ -66,14 +57,13 @@ void SliceRenderer::Draw(const View& view, const SceneItems& items) {
     const VolumeCube& cube = *item.cube;
     const Box& box = cube.GetBox();
     const float margin = kPolygonMargin * std::max({box.Size().x, box.Size().y, box.Size().z});
-    const VolumeSlicer slicer(Box(box.min - margin, box.max + margin), item.model, view.direction,
-                              cube.SliceSpacing());
+    const VolumeSlicer slicer(Box(box.min - margin, box.max + margin), item.model, view.direction, item.step);
     if (slicer.Count() > kMaxSlices)
       throw RenderError("opengl: a volume needs " + std::to_string(slicer.Count()) + " slices at spacing " +
-                        std::to_string(cube.SliceSpacing()) + ", more than " + std::to_string(kMaxSlices));
+                        std::to_string(item.step) + ", more than " + std::to_string(kMaxSlices));
     Range range{GLint(vertices_.size())};
     for (int k = slicer.Back(); k >= slicer.Front(); --k) {
-      const float plane = VolumeSlicer::PlaneOffset(k, cube.SliceSpacing());
+      const float plane = VolumeSlicer::PlaneOffset(k, item.step);
       // Whole planes lie before the near or beyond the far plane: dropped
       // here by the same test in every brick, never clipped differently.
       const double depth = double(plane) - eyeDepth;
@@ -93,7 +83,7 @@ void SliceRenderer::Draw(const View& view, const SceneItems& items) {
   gl_.BufferData(GL_ARRAY_BUFFER, GLsizeiptr(vertices_.size() * sizeof(SliceVertex)), vertices_.data(),
                  GL_STREAM_DRAW);
 
-  gl_.UseProgram(program_.Id());
+  program_.SetFrame(view, items.Lights(), settings);
   gl_.BindVertexArray(array_);
   gl_.Enable(GL_BLEND);
   gl_.BlendEquationSeparate(GL_FUNC_ADD, GL_FUNC_ADD);
@@ -107,36 +97,13 @@ void SliceRenderer::Draw(const View& view, const SceneItems& items) {
   // bit, for every pixel and plane, and the half-open box test gives each
   // sample to exactly one brick. (Rasterised positions depend on the
   // polygon, which differs per brick.)
-  gl_.Uniform1i(u_.orthographic, view.orthographic);
-  gl_.Uniform3fv(u_.ray0, 1, glm::value_ptr(view.ray0));
-  gl_.Uniform3fv(u_.rayX, 1, glm::value_ptr(view.rayX));
-  gl_.Uniform3fv(u_.rayY, 1, glm::value_ptr(view.rayY));
-  gl_.Uniform3fv(u_.eye, 1, glm::value_ptr(view.eye));
-  gl_.Uniform3fv(u_.viewDirection, 1, glm::value_ptr(view.direction));
-  gl_.Uniform1f(u_.eyeDepth, float(eyeDepth));
-  // Texel value v sits at entry v (n - 1) of the n-entry table.
-  const float n = float(GpuCache::kTransferEntries);
-  gl_.Uniform2f(u_.transferMap, (n - 1.0f) / n, 0.5f / n);
   for (std::size_t i = 0; i < volumes.size(); ++i) {
     if (ranges_[i].count == 0) continue;
     const VolumeItem& item = volumes[i];
-    const VolumeCube& cube = *item.cube;
-    const Box& box = cube.GetBox();
-    const Box& texBox = cube.TextureBox();
+    program_.SetVolume(item);
     const glm::mat4 mvp = view.viewProjection * item.model;
-    const glm::mat4 worldToObject = glm::mat4(glm::inverse(glm::dmat4(item.model)));
-    const glm::vec3 texScale = (texBox.max - texBox.min) / (box.max - box.min);
-    gl_.UniformMatrix4fv(u_.mvp, 1, GL_FALSE, glm::value_ptr(mvp));
-    gl_.UniformMatrix4fv(u_.worldToObject, 1, GL_FALSE, glm::value_ptr(worldToObject));
-    gl_.Uniform3fv(u_.boxMin, 1, glm::value_ptr(box.min));
-    gl_.Uniform3fv(u_.boxMax, 1, glm::value_ptr(box.max));
-    gl_.Uniform3fv(u_.texMin, 1, glm::value_ptr(texBox.min));
-    gl_.Uniform3fv(u_.texScale, 1, glm::value_ptr(texScale));
-    gl_.Uniform1f(u_.exponent, cube.SliceSpacing() / cube.OpacityUnit());
-    gl_.ActiveTexture(GL_TEXTURE0);
-    gl_.BindTexture(GL_TEXTURE_3D, item.textureId);
-    gl_.ActiveTexture(GL_TEXTURE1);
-    gl_.BindTexture(GL_TEXTURE_1D, item.transferId);
+    gl_.UniformMatrix4fv(mvp_, 1, GL_FALSE, glm::value_ptr(mvp));
+    gl_.Uniform1f(spacing_, item.step);
     gl_.DrawArrays(GL_TRIANGLES, ranges_[i].first, ranges_[i].count);
   }
 }

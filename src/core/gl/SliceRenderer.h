@@ -1,20 +1,20 @@
 // Volumes by view-aligned 3D-texture slicing on global slice planes
-// (VolumeSlicer; shaders/slice.vert, slice.frag).
+// (VolumeSlicer; shaders/slice.vert, slice.frag after volume.glsl).
 #pragma once
 
 #include <glm/glm.hpp>
 #include <vector>
 
 #include "core/gl/GL.h"
-#include "core/gl/ShaderProgram.h"
+#include "core/gl/VolumeProgram.h"
 #include "core/gl/VolumeRenderer.h"
 
 namespace aura {
 
-// Each volume's slices are drawn from its back plane to its front one; the
-// fragment shader rebuilds every sample from the pixel's ray, keeps it only
-// inside the half-open box and corrects its opacity for the sample distance
-// along that ray (docs/rendering.md). All slices of a frame go into one
+// Each volume's slices, planes a sample distance apart, are drawn from its
+// back plane to its front one; the fragment shader rebuilds every sample
+// from the pixel's ray, keeps it only inside the half-open box and weighs
+// it by the distance to the next plane along that ray (docs/rendering.md). All slices of a frame go into one
 // vertex buffer. RenderError for more than 2^20 slices through one volume.
 // Needs its context current for every call, the destructor included.
 class SliceRenderer final : public VolumeRenderer {
@@ -25,7 +25,7 @@ class SliceRenderer final : public VolumeRenderer {
   SliceRenderer(const SliceRenderer&) = delete;
   SliceRenderer& operator=(const SliceRenderer&) = delete;
 
-  void Draw(const View& view, const SceneItems& items) override;
+  void Draw(const View& view, const SceneItems& items, const Config::Renderer& settings) override;
 
  private:
   struct SliceVertex {
@@ -38,12 +38,9 @@ class SliceRenderer final : public VolumeRenderer {
   };
 
   const GL& gl_;
-  ShaderProgram program_;
+  VolumeProgram program_;
   GLuint array_ = 0, buffer_ = 0;
-  struct Uniforms {  // locations
-    GLint mvp, orthographic, ray0, rayX, rayY, eye, viewDirection, eyeDepth, worldToObject, boxMin, boxMax, texMin,
-        texScale, transferMap, exponent;
-  } u_{};
+  GLint mvp_ = -1, spacing_ = -1;  // uniform locations
   // Reused every frame, so steady-state frames allocate nothing here.
   std::vector<SliceVertex> vertices_;
   std::vector<Range> ranges_;  // one per volume, in the order of items.Volumes()

@@ -137,6 +137,15 @@ TransferFunction LoadTransferFunction(const std::string& path) {
       tf.SetNormalized(true);
       continue;
     }
+    if (line.starts_with("opacity-unit")) {
+      const auto unit = parseNumbers(line.substr(std::string_view("opacity-unit").size()), 1);
+      if (!unit || !isSpacing((*unit)[0]))
+        throw FileError(path + ":" + std::to_string(lineNo) +
+                        ": expected \"opacity-unit D\" with a world distance D > 0, got \"" + std::string(line) +
+                        "\"");
+      tf.SetOpacityUnit(float((*unit)[0]));
+      continue;
+    }
     std::string expected;
     const std::optional<TransferFunction::Point> p = parsePoint(line, expected);
     if (!p) {
@@ -149,6 +158,22 @@ TransferFunction LoadTransferFunction(const std::string& path) {
   if (in.bad()) throw FileError(path + ": cannot read: " + std::strerror(errno));
   if (!any) throw FileError(path + ": expected at least one \"value r g b a\" line, got none");
   return tf;
+}
+
+void SaveTransferFunction(const TransferFunction& tf, const std::string& path) {
+  errno = 0;
+  std::ofstream out(path);
+  if (!out) throw FileError(path + ": cannot write: " + (errno != 0 ? std::strerror(errno) : "unknown error"));
+  out << "# aura transfer function: value r g b a (straight alpha per opacity unit)\n";
+  if (tf.Normalized()) out << "normalized\n";
+  if (tf.OpacityUnit() > 0.0f) out << "opacity-unit " << numberText(tf.OpacityUnit()) << "\n";
+  for (const TransferFunction::Point& p : tf.Points()) {
+    out << numberText(p.value);
+    for (int c = 0; c < 4; ++c) out << ' ' << numberText(p.color[c]);
+    out << '\n';
+  }
+  out.flush();
+  if (!out) throw FileError(path + ": cannot write: " + std::strerror(errno));
 }
 
 TransferFunction TransferFunctionFromSpec(const std::string& presetOrPath) {

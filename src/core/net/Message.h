@@ -29,7 +29,7 @@ class NetError : public std::runtime_error {
 };
 
 inline constexpr std::uint32_t kMagic = 0x41525541;  // the bytes "AURA"
-inline constexpr std::uint16_t kProtocolVersion = 1;
+inline constexpr std::uint16_t kProtocolVersion = 2;
 inline constexpr std::size_t kHeaderSize = 24;
 // The limit of every message before the hello completes (Hello, Welcome,
 // Refuse), so an unauthenticated peer cannot make us allocate maxMessageBytes.

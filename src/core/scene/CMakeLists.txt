@@ -4,4 +4,4 @@
 # may include: base
 target_sources(aura PRIVATE
   Node.cpp Graph.cpp Scene.cpp Transform.cpp Camera.cpp Geometry.cpp
-  Appearance.cpp Shape.cpp Texture.cpp TransferFunction.cpp)
+  Appearance.cpp Shape.cpp Texture.cpp TransferFunction.cpp Sampling.cpp)

@@ -1,26 +1,39 @@
 #include "aura/Shape.h"
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 
 #include "aura/Error.h"
+#include "aura/Texture.h"
 
 namespace aura {
 
-VolumeCube::VolumeCube(unsigned slices, const Box& box) : slices_(slices), box_(box) {
-  AURA_ASSERT(slices > 0, "aura::VolumeCube::VolumeCube(): need at least one slice");
-  AURA_ASSERT(glm::all(glm::lessThan(box.min, box.max)), "aura::VolumeCube::VolumeCube(): empty box");
-  sliceSpacing_ = glm::length(box.Size()) / float(slices);
-  opacityUnit_ = sliceSpacing_;
+VolumeCube::VolumeCube(const Box& box) { SetBox(box); }
+
+void VolumeCube::SetBox(const Box& box) {
+  AURA_ASSERT(glm::all(glm::lessThan(box.min, box.max)), "aura::VolumeCube::SetBox(): empty box");
+  box_ = box;
 }
 
-void VolumeCube::SetSliceSpacing(float s) {
-  AURA_ASSERT(s > 0.0f, "aura::VolumeCube::SetSliceSpacing(): spacing must be positive");
-  sliceSpacing_ = s;
+void VolumeCube::SetSampleDistance(float d) {
+  // NaN fails the comparison too.
+  AURA_ASSERT(d >= 0.0f && d < INFINITY, "aura::VolumeCube::SetSampleDistance(): need a finite distance >= 0");
+  sampleDistance_ = d;
 }
 
-void VolumeCube::SetOpacityUnit(float d) {
-  AURA_ASSERT(d > 0.0f, "aura::VolumeCube::SetOpacityUnit(): distance must be positive");
-  opacityUnit_ = d;
+void VolumeCube::SetVoxelSpacing(float s) {
+  AURA_ASSERT(s >= 0.0f && s < INFINITY, "aura::VolumeCube::SetVoxelSpacing(): need a finite spacing >= 0");
+  voxelSpacing_ = s;
+}
+
+Box VolumeBox(const Texture& texture, float largestSide) {
+  AURA_ASSERT(largestSide > 0.0f && largestSide < INFINITY, "aura::VolumeBox(): largestSide must be positive");
+  const glm::vec3 extent = glm::vec3(texture.Size()) * texture.Spacing();
+  const float largest = std::max({extent.x, extent.y, extent.z});
+  AURA_ASSERT(largest > 0.0f && largest < INFINITY, "aura::VolumeBox(): the texture has no finite extent");
+  const glm::vec3 half = 0.5f * extent * (largestSide / largest);
+  return Box(-half, half);
 }
 
 Mesh::Mesh(std::vector<glm::vec3> positions, std::vector<glm::vec3> normals,

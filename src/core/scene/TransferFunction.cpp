@@ -1,6 +1,7 @@
 #include "aura/TransferFunction.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "aura/Error.h"
 
@@ -16,6 +17,12 @@ void TransferFunction::AddPoint(float value, const Color& color) {
   auto it = std::upper_bound(points_.begin(), points_.end(), value,
                              [](float v, const Point& p) { return v < p.value; });
   points_.insert(it, Point{value, color});
+  ++revision_;
+}
+
+void TransferFunction::SetOpacityUnit(float d) {
+  AURA_ASSERT(d >= 0.0f && d < INFINITY, "aura::TransferFunction::SetOpacityUnit(): need a finite distance >= 0");
+  opacityUnit_ = d;
   ++revision_;
 }
 

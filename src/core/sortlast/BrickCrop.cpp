@@ -1,6 +1,7 @@
 #include "core/sortlast/BrickCrop.h"
 
 #include <algorithm>
+#include <cmath>
 #include <string>
 
 #include "aura/Error.h"
@@ -56,7 +57,7 @@ Box GridBox(const VolumeCube& whole) {
   return grid;
 }
 
-BrickView ViewOfBrick(const VolumeCube& whole, glm::uvec3 textureSize, const Brick& brick) {
+BrickView ViewOfBrick(const VolumeCube& whole, glm::uvec3 textureSize, const Brick& brick, unsigned ghost) {
   checkWhole(whole, "aura::ViewOfBrick()");
   AURA_ASSERT(glm::all(glm::lessThan(brick.lo, brick.hi)) && glm::all(glm::lessThanEqual(brick.hi, textureSize)),
               "aura::ViewOfBrick(): the brick's voxels must be a non-empty part of the texture");
@@ -66,15 +67,20 @@ BrickView ViewOfBrick(const VolumeCube& whole, glm::uvec3 textureSize, const Bri
     const float x0 = boundary(whole, a, brick.lo[a], n), x1 = boundary(whole, a, brick.hi[a], n);
     v.box.min[a] = std::min(x0, x1);
     v.box.max[a] = std::max(x0, x1);
-    // One ghost voxel beyond each inner face feeds trilinear filtering there;
-    // on the volume's faces clamp-to-edge does what the whole texture does.
-    v.cropLo[a] = brick.lo[a] > 0 ? brick.lo[a] - 1 : 0;
-    v.cropHi[a] = brick.hi[a] < n ? brick.hi[a] + 1 : n;
+    // Ghost voxels beyond each inner face feed the samples there; on the
+    // volume's faces clamp-to-edge does what the whole texture does.
+    v.cropLo[a] = brick.lo[a] > ghost ? brick.lo[a] - ghost : 0;
+    v.cropHi[a] = std::min(n, brick.hi[a] + ghost);
     const double cropLo = v.cropLo[a], cropSize = double(v.cropHi[a] - v.cropLo[a]);
     v.textureBox.min[a] = float((voxelAt(whole, a, v.box.min[a], n) - cropLo) / cropSize);
     v.textureBox.max[a] = float((voxelAt(whole, a, v.box.max[a], n) - cropLo) / cropSize);
   }
   return v;
+}
+
+unsigned GhostVoxels(const VolumeCube& whole, glm::uvec3 textureSize, const SamplingSettings& settings) {
+  const float reach = SampleDistanceOf(whole, textureSize, settings) / VoxelSpacingOf(whole, textureSize);
+  return 2 + unsigned(std::ceil(reach));
 }
 
 std::shared_ptr<Texture> CropToBrick(const Texture& whole, const BrickView& view) {
@@ -86,25 +92,27 @@ std::shared_ptr<Texture> CropToBrick(const Texture& whole, const BrickView& view
 }
 
 BrickVolumeCube::BrickVolumeCube(const VolumeCube& whole, const BrickView& view, unsigned rank, unsigned worldSize,
-                                 glm::uvec3 wholeTextureSize, const std::shared_ptr<Texture>& cropped)
-    : VolumeCube(whole.Slices(), whole.GetBox()),
+                                 glm::uvec3 wholeTextureSize, const std::shared_ptr<Texture>& cropped,
+                                 const SamplingSettings& settings)
+    : VolumeCube(view.box),
       wholeBox_(whole.GetBox()),
       wholeTextureBox_(whole.TextureBox()),
+      wholeSampleDistance_(whole.SampleDistance()),
+      wholeVoxelSpacing_(whole.VoxelSpacing()),
       wholeTextureSize_(wholeTextureSize),
       rank_(rank),
       worldSize_(worldSize),
       cropped_(cropped) {
-  SetBox(view.box);
   SetTextureBox(view.textureBox);
-  SetSliceSpacing(whole.SliceSpacing());
-  SetOpacityUnit(whole.OpacityUnit());
+  SetSampleDistance(SampleDistanceOf(whole, wholeTextureSize, settings));
+  SetVoxelSpacing(VoxelSpacingOf(whole, wholeTextureSize));
 }
 
 VolumeCube BrickVolumeCube::Whole() const {
-  VolumeCube whole(Slices(), wholeBox_);
+  VolumeCube whole(wholeBox_);
   whole.SetTextureBox(wholeTextureBox_);
-  whole.SetSliceSpacing(SliceSpacing());
-  whole.SetOpacityUnit(OpacityUnit());
+  whole.SetSampleDistance(wholeSampleDistance_);
+  whole.SetVoxelSpacing(wholeVoxelSpacing_);
   return whole;
 }
 
@@ -112,7 +120,8 @@ bool BrickVolumeCube::IsCroppedTexture(const std::shared_ptr<Texture>& texture) 
   return texture && cropped_.lock() == texture;
 }
 
-std::vector<CroppedVolume> CropSceneToBrick(Scene& scene, unsigned rank, unsigned worldSize) {
+std::vector<CroppedVolume> CropSceneToBrick(Scene& scene, unsigned rank, unsigned worldSize,
+                                            const SamplingSettings& settings) {
   AURA_ASSERT(rank < worldSize, "aura::CropSceneToBrick(): rank " + std::to_string(rank) +
                                     " is not below the world size " + std::to_string(worldSize));
   std::vector<CroppedVolume> volumes;
@@ -150,10 +159,10 @@ std::vector<CroppedVolume> CropSceneToBrick(Scene& scene, unsigned rank, unsigne
     volume.gridBox = GridBox(whole);
     volume.tree = Decompose(size, texture->Spacing(), worldSize);
     volume.brick = volume.tree.BrickOf(rank);
-    volume.view = ViewOfBrick(whole, size, volume.brick);
+    volume.view = ViewOfBrick(whole, size, volume.brick, GhostVoxels(whole, size, settings));
     if (!cropped) {
       const std::shared_ptr<Texture> crop = CropToBrick(*texture, volume.view);
-      shapes[index] = std::make_shared<BrickVolumeCube>(whole, volume.view, rank, worldSize, size, crop);
+      shapes[index] = std::make_shared<BrickVolumeCube>(whole, volume.view, rank, worldSize, size, crop, settings);
       appearance->SetTexture(0, crop);
       geometry.ClearShapes();
       for (auto& shape : shapes) geometry.AddShape(std::move(shape));

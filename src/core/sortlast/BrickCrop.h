@@ -10,6 +10,7 @@
 #include "aura/Fwd.h"
 #include "aura/Math.h"
 #include "aura/Shape.h"
+#include "core/scene/Sampling.h"
 #include "core/sortlast/Decomposition.h"
 
 namespace aura {
@@ -32,7 +33,16 @@ struct BrickView {
   glm::uvec3 cropLo{0u}, cropHi{0u};
 };
 
-BrickView ViewOfBrick(const VolumeCube& whole, glm::uvec3 textureSize, const Brick& brick);
+BrickView ViewOfBrick(const VolumeCube& whole, glm::uvec3 textureSize, const Brick& brick, unsigned ghost = 1);
+
+// The ghost voxels a brick needs beyond its inner faces so that its samples
+// read what the whole volume's would: 2 + ceil(sample distance / voxel
+// spacing). Trilinear filtering reads one voxel past a point; a sample's
+// gradient reads a voxel either side of it, and its segment's far end lies
+// a sample distance on (ray casting; slicing's lies distance / cos on, which
+// the extra voxel covers for rays up to about 55 degrees off the view axis
+// at sampling 1).
+unsigned GhostVoxels(const VolumeCube& whole, glm::uvec3 textureSize, const SamplingSettings& settings);
 std::shared_ptr<Texture> CropToBrick(const Texture& whole, const BrickView& view);  // keeps the whole's Id
 
 // The VolumeCube that CropSceneToBrick puts in place of a whole one. It
@@ -40,8 +50,11 @@ std::shared_ptr<Texture> CropToBrick(const Texture& whole, const BrickView& view
 // cropping again is recognised and never cuts a brick out of a brick.
 class BrickVolumeCube : public VolumeCube {
  public:
+  // Samples as whole does under settings: the whole's sample distance and
+  // voxel spacing are set on the brick explicitly.
   BrickVolumeCube(const VolumeCube& whole, const BrickView& view, unsigned rank, unsigned worldSize,
-                  glm::uvec3 wholeTextureSize, const std::shared_ptr<Texture>& cropped);
+                  glm::uvec3 wholeTextureSize, const std::shared_ptr<Texture>& cropped,
+                  const SamplingSettings& settings);
 
   VolumeCube Whole() const;  // the cube it replaced
   glm::uvec3 WholeTextureSize() const { return wholeTextureSize_; }
@@ -51,6 +64,7 @@ class BrickVolumeCube : public VolumeCube {
 
  private:
   Box wholeBox_, wholeTextureBox_;
+  float wholeSampleDistance_, wholeVoxelSpacing_;
   glm::uvec3 wholeTextureSize_;
   unsigned rank_, worldSize_;
   std::weak_ptr<Texture> cropped_;
@@ -69,10 +83,10 @@ struct CroppedVolume {
 // Cuts every volume of the scene (a Geometry with one VolumeCube shape whose
 // Appearance's first texture is 3D) down to brick `rank` of Decompose(texture
 // size, texture spacing, worldSize): the texture is replaced by
-// CropToBrick()'s, the shape by a BrickVolumeCube with the brick's Box and
-// TextureBox and the whole cube's Slices, SliceSpacing and OpacityUnit (world
-// distances that every brick must share). Returns the volumes in traversal
-// order.
+// CropToBrick()'s (with GhostVoxels()), the shape by a BrickVolumeCube with
+// the brick's Box and TextureBox and the whole cube's sample distance and
+// voxel spacing under settings (distances that every brick must share).
+// Returns the volumes in traversal order.
 //
 // Safe to call again at any time (e.g. every frame, or after each scene
 // update from the master): a volume whose shape is a BrickVolumeCube for this
@@ -83,6 +97,7 @@ struct CroppedVolume {
 // Appearance between geometries. Throws UsageError when a geometry holds
 // several VolumeCubes, when a brick cube holds its texture for another rank
 // or world size, or when Decompose() does.
-std::vector<CroppedVolume> CropSceneToBrick(Scene& scene, unsigned rank, unsigned worldSize);
+std::vector<CroppedVolume> CropSceneToBrick(Scene& scene, unsigned rank, unsigned worldSize,
+                                            const SamplingSettings& settings);
 
 }  // namespace aura

@@ -28,13 +28,16 @@ struct Fixture {
         for (unsigned x = 0; x < 16; ++x) texture->Pixel(Color(float(x * y + z) / 200.0f), x, y, z);
     texture->SetSpacing({0.5f, 0.5f, 2.0f});
     texture->SetValueRange({-1024.0f, 3071.0f});
-    auto cube = std::make_shared<VolumeCube>(64, Box(-1, -0.5f, -0.5f, 1, 0.5f, 0.5f));
+    auto cube = std::make_shared<VolumeCube>(Box(-1, -0.5f, -0.5f, 1, 0.5f, 0.5f));
     cube->SetTextureBox(Box(0.1f, 0, 0, 0.9f, 1, 1));
+    cube->SetSampleDistance(0.01f);
+    cube->SetVoxelSpacing(0.125f);
     volume->AddShape(cube);
     volume->SetAppearance(std::make_shared<Appearance>());
     volume->GetAppearance()->AddTexture(texture);
-    volume->GetAppearance()->SetTransferFunction(
-        std::make_shared<TransferFunction>(TransferFunctionPreset("ct-bone")));
+    auto tf = std::make_shared<TransferFunction>(TransferFunctionPreset("ct-bone"));
+    tf->SetOpacityUnit(0.75f);
+    volume->GetAppearance()->SetTransferFunction(tf);
     mesh->AddShape(std::make_shared<Mesh>(Mesh::MakeBox(Box(-0.2f, -0.2f, -0.2f, 0.2f, 0.2f, 0.2f))));
     auto look = std::make_shared<Appearance>();
     look->SetBlending(Appearance::Blending::None);
@@ -74,6 +77,12 @@ TEST(SceneCodec, fullSceneRoundTripsToAnEqualScene) {
   EXPECT_EQ(tex.Data(), f.texture->Data());
   EXPECT_EQ(tex.Spacing(), f.texture->Spacing());
   EXPECT_EQ(*geo->GetAppearance()->GetTransferFunction(), *f.volume->GetAppearance()->GetTransferFunction());
+  // Sampling replicates, so every slave samples as the master asked.
+  EXPECT_EQ(geo->GetAppearance()->GetTransferFunction()->OpacityUnit(), 0.75f);
+  const auto& cube = static_cast<const VolumeCube&>(*geo->Shapes().at(0));
+  EXPECT_EQ(cube.SampleDistance(), 0.01f);
+  EXPECT_EQ(cube.VoxelSpacing(), 0.125f);
+  EXPECT_EQ(cube.TextureBox(), Box(0.1f, 0, 0, 0.9f, 1, 1));
 }
 
 TEST(SceneCodec, hashSeesEveryKindOfChange) {

@@ -58,7 +58,13 @@ void expectSameSettings(const Config& a, const Config& b) {
   EXPECT_EQ(a.server.forward, b.server.forward);
   EXPECT_EQ(a.renderer.context, b.renderer.context);
   EXPECT_EQ(a.renderer.framebuffer, b.renderer.framebuffer);
+  EXPECT_EQ(a.renderer.method, b.renderer.method);
+  EXPECT_EQ(a.renderer.sampling, b.renderer.sampling);
   EXPECT_EQ(a.renderer.slices, b.renderer.slices);
+  EXPECT_EQ(a.renderer.shading, b.renderer.shading);
+  EXPECT_EQ(a.renderer.preIntegration, b.renderer.preIntegration);
+  EXPECT_EQ(a.renderer.earlyTermination, b.renderer.earlyTermination);
+  EXPECT_EQ(a.renderer.emptySpaceSkipping, b.renderer.emptySpaceSkipping);
   for (int i = 0; i < 4; ++i) EXPECT_EQ(a.renderer.background[i], b.renderer.background[i]) << i;
   EXPECT_EQ(a.sortLast.mode, b.sortLast.mode);
   EXPECT_EQ(a.sortLast.premultiplied, b.sortLast.premultiplied);
@@ -98,8 +104,16 @@ TEST(ConfigTest, defaultConfigFileHasTheDocumentedValues) {
   EXPECT_EQ(config.server.forward, "tree");
   EXPECT_EQ(config.renderer.context, "osmesa");
   EXPECT_EQ(config.renderer.framebuffer, "rgba8");
-  EXPECT_EQ(config.renderer.slices, 256u);
-  for (float channel : config.renderer.background) EXPECT_EQ(channel, 0.0f);
+  EXPECT_EQ(config.renderer.method, "raycast");
+  EXPECT_EQ(config.renderer.sampling, 1.0f);
+  EXPECT_EQ(config.renderer.slices, 0u);
+  EXPECT_TRUE(config.renderer.shading);
+  EXPECT_TRUE(config.renderer.preIntegration);
+  EXPECT_EQ(config.renderer.earlyTermination, 0.99f);
+  EXPECT_TRUE(config.renderer.emptySpaceSkipping);
+  // Opaque black, as users expect of a picture.
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(config.renderer.background[i], 0.0f);
+  EXPECT_EQ(config.renderer.background[3], 1.0f);
   EXPECT_EQ(config.sortLast.mode, "binaryswap");
   EXPECT_TRUE(config.sortLast.premultiplied);
   EXPECT_EQ(config.sortLast.order, "bsp");
@@ -152,7 +166,9 @@ TEST(ConfigTest, everyAttributeIsReadFromTheFile) {
       "          token=\"s3cret\"\n"
       "          framesInFlight=\"64\" timeoutMs=\"3600000\" maxMessageBytes=\"2147483648\"\n"
       "          forward=\"chain\"/>\n"
-      "  <Renderer context=\"egl\" framebuffer=\"rgba16f\" slices=\"8192\"\n"
+      "  <Renderer context=\"egl\" framebuffer=\"rgba16f\" slices=\"8192\" method=\"slicing\"\n"
+      "            sampling=\"2.5\" shading=\"off\" preIntegration=\"off\" earlyTermination=\"1\"\n"
+      "            emptySpaceSkipping=\"off\"\n"
       "            background=\"0.25 0.5  1\t0\"/>\n"
       "  <SortLast mode=\"directsend\" premultiplied=\"off\" order=\"centroid\" compose=\"gl\"/>\n"
       "  <Performance enabled=\"on\" interval=\"10\" output=\"perf/%s-100%%.csv\"/>\n"
@@ -175,6 +191,12 @@ TEST(ConfigTest, everyAttributeIsReadFromTheFile) {
   EXPECT_EQ(config.renderer.context, "egl");
   EXPECT_EQ(config.renderer.framebuffer, "rgba16f");
   EXPECT_EQ(config.renderer.slices, 8192u);
+  EXPECT_EQ(config.renderer.method, "slicing");
+  EXPECT_EQ(config.renderer.sampling, 2.5f);
+  EXPECT_FALSE(config.renderer.shading);
+  EXPECT_FALSE(config.renderer.preIntegration);
+  EXPECT_EQ(config.renderer.earlyTermination, 1.0f);
+  EXPECT_FALSE(config.renderer.emptySpaceSkipping);
   EXPECT_EQ(config.renderer.background[0], 0.25f);
   EXPECT_EQ(config.renderer.background[1], 0.5f);
   EXPECT_EQ(config.renderer.background[2], 1.0f);
@@ -219,7 +241,17 @@ TEST(ConfigTest, badInputGivesExactMessage) {
       {"empty integer", "<Aura><Display width=\"\"/></Aura>",
        "aura.cfg:1: Display.width: empty value (expected an integer in [1, 16384])"},
       {"integer above range", "<Aura><Renderer slices=\"8193\"/></Aura>",
-       "aura.cfg:1: Renderer.slices: bad value \"8193\" (expected an integer in [1, 8192])"},
+       "aura.cfg:1: Renderer.slices: bad value \"8193\" (expected an integer in [0, 8192])"},
+      {"sampling of zero", "<Aura><Renderer sampling=\"0\"/></Aura>",
+       "aura.cfg:1: Renderer.sampling: bad value \"0\" (expected a number in (0, 64])"},
+      {"sampling above range", "<Aura><Renderer sampling=\"65\"/></Aura>",
+       "aura.cfg:1: Renderer.sampling: bad value \"65\" (expected a number in (0, 64])"},
+      {"sampling not a number", "<Aura><Renderer sampling=\"nan\"/></Aura>",
+       "aura.cfg:1: Renderer.sampling: bad value \"nan\" (expected a number in (0, 64])"},
+      {"early termination above 1", "<Aura><Renderer earlyTermination=\"1.5\"/></Aura>",
+       "aura.cfg:1: Renderer.earlyTermination: bad value \"1.5\" (expected a number in (0, 1])"},
+      {"bad method", "<Aura><Renderer method=\"splatting\"/></Aura>",
+       "aura.cfg:1: Renderer.method: bad value \"splatting\" (expected one of: raycast, slicing)"},
       {"integer below range", "<Aura><Server framesInFlight=\"0\"/></Aura>",
        "aura.cfg:1: Server.framesInFlight: bad value \"0\" (expected an integer in [1, 64])"},
       {"integer too large for any type",
@@ -379,9 +411,9 @@ TEST(ConfigTest, missingFileIsAnErrorAtLineZero) {
 
 TEST(ConfigTest, loadedFileNamesItselfInErrors) {
   const std::string path = test::TempDir("ConfigTest.load") + "/bad.cfg";
-  std::ofstream(path) << "<Aura>\n  <Renderer slices=\"0\"/>\n</Aura>\n";
+  std::ofstream(path) << "<Aura>\n  <Renderer slices=\"-1\"/>\n</Aura>\n";
   EXPECT_EQ(errorOf([&] { LoadConfig(path); }),
-            path + ":2: Renderer.slices: bad value \"0\" (expected an integer in [1, 8192])");
+            path + ":2: Renderer.slices: bad value \"-1\" (expected an integer in [0, 8192])");
 }
 
 TEST(ConfigTest, processorsKeepOrderParamsAndLines) {
@@ -467,7 +499,8 @@ TEST(ConfigTest, badOverridesAreRejectedWithExactMessages) {
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"Renderer.framebufer=rgba32f",
        "command line:0: Renderer.framebufer: unknown attribute (expected one of: context, "
-       "framebuffer, slices, background)"},
+       "framebuffer, method, sampling, slices, shading, preIntegration, earlyTermination, "
+       "emptySpaceSkipping, background)"},
       {"Renderer.framebuffer=rgba64",
        "command line:0: Renderer.framebuffer: bad value \"rgba64\" (expected one of: rgba8, "
        "rgba16f, rgba32f)"},

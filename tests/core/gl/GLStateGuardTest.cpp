@@ -115,7 +115,7 @@ TEST(GLStateGuard, moreTextureUnitsThanItKeepsIsAUsageError) {
     GLStateGuard guard(ctx->gl(), GLStateGuard::kMaxTextureUnits + 1);
     FAIL() << "no error";
   } catch (const UsageError& e) {
-    EXPECT_STREQ(e.what(), "aura::GLStateGuard::GLStateGuard(): 5 texture units, at most 4");
+    EXPECT_STREQ(e.what(), "aura::GLStateGuard::GLStateGuard(): 9 texture units, at most 8");
   }
 }
 

@@ -21,7 +21,7 @@ namespace {
 
 std::shared_ptr<Geometry> volumeAt(float z, const std::shared_ptr<Texture>& texture) {
   auto geometry = std::make_shared<Geometry>("volume");
-  geometry->AddShape(std::make_shared<VolumeCube>(8, Box(-0.5f, -0.5f, z - 0.5f, 0.5f, 0.5f, z + 0.5f)));
+  geometry->AddShape(std::make_shared<VolumeCube>(Box(-0.5f, -0.5f, z - 0.5f, 0.5f, 0.5f, z + 0.5f)));
   geometry->SetAppearance(std::make_shared<Appearance>());
   geometry->GetAppearance()->AddTexture(texture);
   return geometry;
@@ -35,7 +35,7 @@ struct SceneItemsTest : ::testing::Test {
 
   View collect() {
     const View view = MakeView(*scene.GetCamera(), 8, 8);
-    items.Collect(scene, view, cache);
+    items.Collect(scene, view, cache, Config::Renderer{});
     return view;
   }
 };

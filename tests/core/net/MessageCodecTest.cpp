@@ -83,7 +83,7 @@ void expectSame(const std::vector<Message>& a, const std::vector<Message>& b) {
 
 TEST(MessageCodec, headerIsTwentyFourLittleEndianBytes) {
   const auto b = Encode(Message{MessageType::SceneUpdate, 0x0102030405060708ull, bytesOf("xyz")});
-  const std::vector<std::byte> expected = bytesOf(std::string("AURA") + std::string("\x01\x00\x14\x00\x03\x00\x00\x00", 8) +
+  const std::vector<std::byte> expected = bytesOf(std::string("AURA") + std::string("\x02\x00\x14\x00\x03\x00\x00\x00", 8) +
                                                   std::string("\x08\x07\x06\x05\x04\x03\x02\x01", 8) +
                                                   std::string("\x00\x00\x00\x00", 4) + "xyz");
   EXPECT_EQ(b, expected);
@@ -171,8 +171,8 @@ struct BadHeader {
 TEST(MessageCodec, malformedHeadersAreRejectedWithTheReason) {
   const BadHeader cases[] = {
       {"magic", 0, "GET ", MalformedReason::BadMagic, "bad magic 0x20544547 (expected 0x41525541, \"AURA\")", ""},
-      {"version", 4, std::string("\x02\x00", 2), MalformedReason::BadVersion,
-       "unsupported protocol version 2 (this side speaks 1)", ""},
+      {"version", 4, std::string("\x03\x00", 2), MalformedReason::BadVersion,
+       "unsupported protocol version 3 (this side speaks 2)", ""},
       {"type", 6, std::string("\x39\x00", 2), MalformedReason::UnknownType, "unknown message type 57", ""},
       {"zero type", 6, std::string("\x00\x00", 2), MalformedReason::UnknownType, "unknown message type 0", ""},
       {"size", 8, std::string("\xD0\x07\x00\x00", 4), MalformedReason::Oversized,
@@ -304,8 +304,8 @@ TEST(MessageCodec, helloCheckNamesTheReason) {
             "wrong session token");
   EXPECT_EQ(CheckHello(Pack(Hello{kProtocolVersion, Role::Display, "t", "d"}), "t", two, peer),
             "role display is not accepted here (accepted: master, slave)");
-  EXPECT_EQ(CheckHello(Pack(Hello{2, Role::Master, "t", "m"}), "t", two, peer),
-            "unsupported protocol version 2 (this side speaks 1)");
+  EXPECT_EQ(CheckHello(Pack(Hello{3, Role::Master, "t", "m"}), "t", two, peer),
+            "unsupported protocol version 3 (this side speaks 2)");
   EXPECT_EQ(CheckHello(Pack(Register{"h", 1, -1}), "t", two, peer), "expected Hello, got Register");
   EXPECT_EQ(CheckHello(Message{MessageType::Hello, 0, bytesOf("x")}, "t", two, peer),
             "malformed Hello message: version: truncated (need 2 bytes, 1 left)");

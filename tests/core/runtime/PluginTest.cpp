@@ -1,7 +1,9 @@
 #include <gtest/gtest.h>
 
+#include "aura/Camera.h"
 #include "aura/Environment.h"
 #include "aura/Error.h"
+#include "aura/Geometry.h"
 #include "aura/Scene.h"
 #include "aura/Viewport.h"
 #include "aura/sdk/Frame.h"
@@ -16,7 +18,6 @@ Config tintConfig(const std::string& plugin, const std::string& color) {
   c.display.width = 8;
   c.display.height = 4;
   c.renderer.framebuffer = "rgba32f";
-  for (int i = 0; i < 4; ++i) c.renderer.background[i] = 1.0f;
   c.plugins = {plugin};
   c.viewports = {ViewportConfig{"default",
                                 {ProcessorConfig{"opengl", {}, c.file, 3},
@@ -38,7 +39,14 @@ TEST(Plugin, exampleLoadsFromConfigAndRunsInTheChain) {
   Environment env(tintConfig(AURA_TINT_PLUGIN, "0.5 0.25 1"), "default");
   ASSERT_EQ(env.GetViewport().Processors().size(), 2u);
   EXPECT_EQ(env.GetViewport().Processors()[1]->Name(), "tint");
+  // A white wall fills the view: lit by the headlight it clamps to white.
   Scene scene;
+  scene.GetCamera()->LookAt({0, 0, 3}, {0, 0, 0}, {0, 1, 0});
+  auto wall = std::make_shared<Geometry>("wall");
+  wall->AddShape(std::make_shared<Mesh>(Mesh::MakeBox(Box(-50, -50, -1, 50, 50, 0))));
+  wall->SetAppearance(std::make_shared<Appearance>());
+  wall->GetAppearance()->SetMaterial(Material{Color(1.0f), Color(0.0f), 1.0f});
+  scene.AddGraph(wall);
   Frame frame(scene, env, env.Target());
   env.GetViewport().Run(frame);
   ASSERT_TRUE(frame.image.has_value());

@@ -119,13 +119,14 @@ TEST(SceneGraph, transformRotateMatchesGlm) {
 
 TEST(SceneGraph, geometryHoldsShapeAndAppearance) {
   Geometry geo("volume");
-  geo.AddShape(std::make_shared<VolumeCube>(128, Box(-1, -1, -1, 1, 1, 1)));
+  geo.AddShape(std::make_shared<VolumeCube>(Box(-1, -1, -1, 1, 1, 1)));
   geo.SetAppearance(std::make_shared<Appearance>());
   ASSERT_EQ(geo.Shapes().size(), 1u);
   EXPECT_EQ(geo.Shapes()[0]->GetKind(), Shape::Kind::VolumeCube);
   auto& cube = static_cast<VolumeCube&>(*geo.Shapes()[0]);
-  EXPECT_FLOAT_EQ(cube.SliceSpacing(), std::sqrt(12.0f) / 128.0f);
-  EXPECT_FLOAT_EQ(cube.OpacityUnit(), cube.SliceSpacing());
+  // Sampling is the renderer's until set: 0 means "derive it".
+  EXPECT_EQ(cube.SampleDistance(), 0.0f);
+  EXPECT_EQ(cube.VoxelSpacing(), 0.0f);
   EXPECT_EQ(cube.TextureBox(), Box(0, 0, 0, 1, 1, 1));
   EXPECT_THROW(geo.AddShape(nullptr), UsageError);
 }

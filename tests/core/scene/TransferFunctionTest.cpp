@@ -139,6 +139,28 @@ TEST_F(TransferFunctionFiles, brokenFilesNameFileLineAndExpectation) {
   }
 }
 
+TEST_F(TransferFunctionFiles, saveAndLoadKeepEveryNumberAndTheOpacityUnit) {
+  TransferFunction tf = TransferFunctionPreset("ct-bone");
+  tf.AddPoint(123.456789f, Color(0.1f, 0.2f, 0.3f, 1.0f / 3.0f));
+  tf.SetOpacityUnit(0.0123f);
+  const std::string path = dir_ + "/saved.tf";
+  SaveTransferFunction(tf, path);
+  const TransferFunction back = LoadTransferFunction(path);
+  EXPECT_EQ(back, tf);
+  EXPECT_EQ(back.OpacityUnit(), 0.0123f);
+  // Without a unit line the function keeps the default: the volume's voxel spacing.
+  EXPECT_EQ(LoadTransferFunction(writeFile(dir_, "plain.tf", "0 1 1 1 0.5\n")).OpacityUnit(), 0.0f);
+}
+
+TEST_F(TransferFunctionFiles, badOpacityUnitsNameTheLine) {
+  for (const char* line : {"opacity-unit", "opacity-unit 0", "opacity-unit -1", "opacity-unit 1 2",
+                           "opacity-unit nan", "opacity-unit one"}) {
+    const std::string path = writeFile(dir_, "unit.tf", std::string("0 1 1 1 0.5\n") + line + "\n");
+    EXPECT_EQ(fileError([&] { LoadTransferFunction(path); }),
+              path + ":2: expected \"opacity-unit D\" with a world distance D > 0, got \"" + line + "\"");
+  }
+}
+
 TEST_F(TransferFunctionFiles, missingFileCannotBeOpened) {
   const std::string path = dir_ + "/gone.tf";
   EXPECT_EQ(fileError([&] { LoadTransferFunction(path); }), path + ": cannot open: No such file or directory");

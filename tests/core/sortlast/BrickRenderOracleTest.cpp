@@ -37,7 +37,8 @@ namespace {
 const glm::uvec3 kGrid(40, 36, 28);
 const glm::vec3 kSpacing(1.0f, 1.2f, 1.5f);
 const Box kBox(-0.463f, -0.5f, -0.486f, 0.463f, 0.5f, 0.486f);  // the mm, scaled by 1 / 43.2
-constexpr unsigned kSlices = 80;
+constexpr unsigned kSlices = 80;  // <Renderer slices>: samples across the box diagonal
+const SamplingSettings kSampling{1.0f, kSlices};
 constexpr unsigned kWidth = 112, kHeight = 96;
 
 // Smooth structures: two blobs, a tilted shell and a gentle background wave.
@@ -119,7 +120,7 @@ std::unique_ptr<Scene> makeScene(const Volume& volume, const View& view) {
   auto transform = std::make_shared<Transform>("placement");
   transform->SetMatrix(model());
   auto geometry = std::make_shared<Geometry>("volume");
-  geometry->AddShape(std::make_shared<VolumeCube>(kSlices, kBox));
+  geometry->AddShape(std::make_shared<VolumeCube>(kBox));
   geometry->SetAppearance(std::make_shared<Appearance>());
   geometry->GetAppearance()->AddTexture(volume.texture);
   geometry->GetAppearance()->SetTransferFunction(volume.tf);
@@ -157,7 +158,7 @@ RankImages renderRanks(Environment& env, const Volume& volume, const View& view,
   RankImages out;
   for (unsigned rank = 0; rank < n; ++rank) {
     auto scene = makeScene(volume, view);
-    std::vector<CroppedVolume> cropped = CropSceneToBrick(*scene, rank, n);
+    std::vector<CroppedVolume> cropped = CropSceneToBrick(*scene, rank, n, kSampling);
     EXPECT_EQ(cropped.size(), 1u);
     out.volumes.push_back(cropped.front());
     out.images.push_back(test::Render(env, *scene));
@@ -191,8 +192,17 @@ Image sortLast(Environment& env, const Volume& volume, const View& view, unsigne
   return composite(ranks.images, order(ranks, view, Order::Bsp));
 }
 
-TEST(BrickRenderOracle, bspCompositeOfCroppedBricksEqualsTheWholeRenderInRgba32f) {
-  Environment env(test::RenderConfig("rgba32f", kWidth, kHeight), "default");
+// Every oracle runs for both methods, at kSlices samples across the diagonal.
+struct BrickRenderOracle : ::testing::TestWithParam<std::string> {
+  Config config(const std::string& format) const {
+    Config c = test::RenderConfig(format, kWidth, kHeight, GetParam());
+    c.renderer.slices = kSlices;
+    return c;
+  }
+};
+
+TEST_P(BrickRenderOracle, bspCompositeOfCroppedBricksEqualsTheWholeRenderInRgba32f) {
+  Environment env(config("rgba32f"), "default");
   const Volume volume;
   test::ImageDiff worst;
   for (const View& view : kViews) {
@@ -220,11 +230,11 @@ TEST(BrickRenderOracle, bspCompositeOfCroppedBricksEqualsTheWholeRenderInRgba32f
 // though: sort-last adds at most 3/255 to the error rgba8 already has.
 // rgba8 renders in float and rounds once at read-back (GLRenderTarget), so
 // the only 8-bit rounding left is the compositing's: n images, n - 1 blends.
-TEST(BrickRenderOracle, bspCompositeInRgba8MatchesTheWholeRender) {
+TEST_P(BrickRenderOracle, bspCompositeInRgba8MatchesTheWholeRender) {
   const Volume volume;
   std::vector<Image> exact;  // the rgba32f whole render, rounded to 8 bits
   {
-    Environment env(test::RenderConfig("rgba32f", kWidth, kHeight), "default");
+    Environment env(config("rgba32f"), "default");
     for (const View& view : kViews) {
       const Image image = renderWhole(env, volume, view);
       Image rounded(Image::Format::RGBA8, image.Width(), image.Height());
@@ -233,7 +243,7 @@ TEST(BrickRenderOracle, bspCompositeInRgba8MatchesTheWholeRender) {
       exact.push_back(std::move(rounded));
     }
   }
-  Environment env(test::RenderConfig("rgba8", kWidth, kHeight), "default");
+  Environment env(config("rgba8"), "default");
   test::ImageDiff worst;
   for (std::size_t v = 0; v < std::size(kViews); ++v) {
     const View& view = kViews[v];
@@ -262,8 +272,8 @@ TEST(BrickRenderOracle, bspCompositeInRgba8MatchesTheWholeRender) {
 // The thesis' centroid order at the corner view: for the unequal bricks of
 // 3 and 5 ranks it differs from the bsp order and the composite is visibly
 // wrong.
-TEST(BrickRenderOracle, centroidOrderCompositesWronglyAtTheCornerView) {
-  Environment env(test::RenderConfig("rgba32f", kWidth, kHeight), "default");
+TEST_P(BrickRenderOracle, centroidOrderCompositesWronglyAtTheCornerView) {
+  Environment env(config("rgba32f"), "default");
   const Volume volume;
   const View& view = kViews[3];
   const Image reference = renderWhole(env, volume, view);
@@ -288,10 +298,12 @@ TEST(BrickRenderOracle, centroidOrderCompositesWronglyAtTheCornerView) {
   }
 }
 
+INSTANTIATE_TEST_SUITE_P(Methods, BrickRenderOracle, ::testing::Values("raycast", "slicing"));
+
 // ---------------------------------------------------------------------------
 // Cropping
 
-VolumeCube wholeCube() { return VolumeCube(kSlices, kBox); }
+VolumeCube wholeCube() { return VolumeCube(kBox); }
 
 TEST(BrickRenderOracleCrop, brickBoxesTileTheWholeBoxWithSharedFloatFaces) {
   const VolumeCube whole = wholeCube();
@@ -385,7 +397,7 @@ TEST(BrickRenderOracleCrop, cropSceneToBrickSetsBoxTextureAndKeepsWorldDistances
   auto scene = makeScene(volume, kViews[0]);
   auto& geometry = static_cast<Geometry&>(*static_cast<Graph&>(*scene->Children()[0]).Children()[0]);
   const VolumeCube original = static_cast<const VolumeCube&>(*geometry.Shapes()[0]);
-  const auto result = CropSceneToBrick(*scene, 3, 5);
+  const auto result = CropSceneToBrick(*scene, 3, 5, kSampling);
   ASSERT_EQ(result.size(), 1u);
   const CroppedVolume& v = result[0];
   EXPECT_EQ(v.geometry, &geometry);
@@ -396,10 +408,23 @@ TEST(BrickRenderOracleCrop, cropSceneToBrickSetsBoxTextureAndKeepsWorldDistances
   ASSERT_NE(cube, nullptr);
   EXPECT_EQ(cube->GetBox(), v.view.box);
   EXPECT_EQ(cube->TextureBox(), v.view.textureBox);
-  EXPECT_EQ(cube->SliceSpacing(), original.SliceSpacing());
-  EXPECT_EQ(cube->OpacityUnit(), original.OpacityUnit());
-  EXPECT_EQ(cube->Slices(), kSlices);
+  // The whole's sampling, explicit: every brick samples as the whole volume.
+  EXPECT_EQ(cube->SampleDistance(), SampleDistanceOf(original, kGrid, kSampling));
+  EXPECT_FLOAT_EQ(cube->SampleDistance(), glm::length(kBox.Size()) / float(kSlices));
+  EXPECT_EQ(cube->VoxelSpacing(), VoxelSpacingOf(original, kGrid));
   EXPECT_EQ(cube->Whole().GetBox(), kBox);
+  EXPECT_EQ(cube->Whole().SampleDistance(), 0.0f);
+  // Ghost voxels: 2 (filtering, gradients) + ceil(sample distance / voxel spacing) for the segment end.
+  const unsigned ghost = GhostVoxels(original, kGrid, kSampling);
+  EXPECT_EQ(ghost, 2u + unsigned(std::ceil(cube->SampleDistance() / cube->VoxelSpacing())));
+  for (unsigned a = 0; a < 3; ++a) {
+    if (v.brick.lo[a] > 0) {
+      EXPECT_EQ(v.view.cropLo[a], v.brick.lo[a] > ghost ? v.brick.lo[a] - ghost : 0u) << "axis " << a;
+    }
+    if (v.brick.hi[a] < kGrid[a]) {
+      EXPECT_EQ(v.view.cropHi[a], std::min(kGrid[a], v.brick.hi[a] + ghost)) << "axis " << a;
+    }
+  }
   const auto& texture = geometry.GetAppearance()->Textures()[0];
   EXPECT_EQ(texture->Size(), v.view.cropHi - v.view.cropLo);
   EXPECT_EQ(texture->Id(), volume.texture->Id());
@@ -410,10 +435,10 @@ TEST(BrickRenderOracleCrop, croppingAgainLeavesACroppedSceneAsItIs) {
   const Volume volume;
   auto scene = makeScene(volume, kViews[0]);
   auto& geometry = static_cast<Geometry&>(*static_cast<Graph&>(*scene->Children()[0]).Children()[0]);
-  const auto first = CropSceneToBrick(*scene, 1, 4);
+  const auto first = CropSceneToBrick(*scene, 1, 4, kSampling);
   const auto shape = geometry.Shapes()[0];
   const auto texture = geometry.GetAppearance()->Textures()[0];
-  const auto second = CropSceneToBrick(*scene, 1, 4);
+  const auto second = CropSceneToBrick(*scene, 1, 4, kSampling);
   EXPECT_EQ(geometry.Shapes()[0], shape);
   EXPECT_EQ(geometry.GetAppearance()->Textures()[0], texture);
   ASSERT_EQ(second.size(), 1u);
@@ -428,7 +453,7 @@ TEST(BrickRenderOracleCrop, aNewWholeTextureInPlaceOfTheCropIsCroppedAgain) {
   const Volume volume;
   auto scene = makeScene(volume, kViews[0]);
   auto& geometry = static_cast<Geometry&>(*static_cast<Graph&>(*scene->Children()[0]).Children()[0]);
-  const auto first = CropSceneToBrick(*scene, 2, 3);
+  const auto first = CropSceneToBrick(*scene, 2, 3, kSampling);
   // A new revision arrives: a whole texture with other voxels, same id.
   auto revised = std::make_shared<Texture>(Texture::Format::R16, kGrid.x, kGrid.y, kGrid.z);
   revised->AssignId(volume.texture->Id());
@@ -437,7 +462,7 @@ TEST(BrickRenderOracleCrop, aNewWholeTextureInPlaceOfTheCropIsCroppedAgain) {
     for (unsigned y = 0; y < kGrid.y; ++y)
       for (unsigned x = 0; x < kGrid.x; ++x) revised->Pixel(Color(float(x + y + z) / 128.0f), x, y, z);
   geometry.GetAppearance()->SetTexture(0, revised);
-  const auto second = CropSceneToBrick(*scene, 2, 3);
+  const auto second = CropSceneToBrick(*scene, 2, 3, kSampling);
   ASSERT_EQ(second.size(), 1u);
   const auto& texture = geometry.GetAppearance()->Textures()[0];
   EXPECT_EQ(texture->Size(), first[0].view.cropHi - first[0].view.cropLo);
@@ -457,44 +482,44 @@ TEST(BrickRenderOracleCrop, replicaGeometryUpdateIsCroppedAgain) {
   SceneEncoder encoder;
   SceneReplica replica(slave);
   replica.Apply(encoder.Encode(*master));
-  const auto first = CropSceneToBrick(slave, 0, 2);
+  const auto first = CropSceneToBrick(slave, 0, 2, kSampling);
   ASSERT_EQ(first.size(), 1u);
   auto& masterGeometry = static_cast<Geometry&>(*static_cast<Graph&>(*master->Children()[0]).Children()[0]);
-  auto cube = std::make_shared<VolumeCube>(2 * kSlices, kBox);
+  auto cube = std::make_shared<VolumeCube>(kBox);
+  cube->SetSampleDistance(0.005f);
   masterGeometry.ClearShapes();
   masterGeometry.AddShape(cube);
   replica.Apply(encoder.Encode(*master));
-  const auto second = CropSceneToBrick(slave, 0, 2);
+  const auto second = CropSceneToBrick(slave, 0, 2, kSampling);
   ASSERT_EQ(second.size(), 1u);
   const auto& shape = static_cast<const VolumeCube&>(*second[0].geometry->Shapes()[0]);
   EXPECT_EQ(shape.GetBox(), first[0].view.box);
-  EXPECT_EQ(shape.Slices(), 2 * kSlices);
-  EXPECT_EQ(shape.SliceSpacing(), cube->SliceSpacing());
+  EXPECT_EQ(shape.SampleDistance(), 0.005f);
   EXPECT_EQ(second[0].geometry->GetAppearance()->Textures()[0]->Size(), first[0].view.cropHi - first[0].view.cropLo);
 }
 
 TEST(BrickRenderOracleCrop, misuseIsAUsageErrorWithAnExactMessage) {
   const Volume volume;
   auto scene = makeScene(volume, kViews[0]);
-  EXPECT_EQ(test::UsageErrorOf([&] { CropSceneToBrick(*scene, 4, 4); }),
+  EXPECT_EQ(test::UsageErrorOf([&] { CropSceneToBrick(*scene, 4, 4, kSampling); }),
             "aura::CropSceneToBrick(): rank 4 is not below the world size 4");
   auto& geometry = static_cast<Geometry&>(*static_cast<Graph&>(*scene->Children()[0]).Children()[0]);
-  CropSceneToBrick(*scene, 1, 4);
-  EXPECT_EQ(test::UsageErrorOf([&] { CropSceneToBrick(*scene, 2, 4); }), "aura::CropSceneToBrick(): geometry 'volume' (id " +
+  CropSceneToBrick(*scene, 1, 4, kSampling);
+  EXPECT_EQ(test::UsageErrorOf([&] { CropSceneToBrick(*scene, 2, 4, kSampling); }), "aura::CropSceneToBrick(): geometry 'volume' (id " +
                                                                      std::to_string(geometry.Id()) +
                                                                      ") is cropped for rank 1 of 4, not rank 2 of 4");
-  geometry.AddShape(std::make_shared<VolumeCube>(kSlices, kBox));
-  EXPECT_EQ(test::UsageErrorOf([&] { CropSceneToBrick(*scene, 1, 4); }),
+  geometry.AddShape(std::make_shared<VolumeCube>(kBox));
+  EXPECT_EQ(test::UsageErrorOf([&] { CropSceneToBrick(*scene, 1, 4, kSampling); }),
             "aura::CropSceneToBrick(): geometry 'volume' (id " + std::to_string(geometry.Id()) +
                 ") has several volume cubes; sort-last crops one per geometry");
   // More ranks than the decomposition can serve.
   auto tiny = std::make_unique<Scene>();
   auto g = std::make_shared<Geometry>("tiny");
-  g->AddShape(std::make_shared<VolumeCube>(8, kBox));
+  g->AddShape(std::make_shared<VolumeCube>(kBox));
   g->SetAppearance(std::make_shared<Appearance>());
   g->GetAppearance()->AddTexture(std::make_shared<Texture>(Texture::Format::R8, 2, 1, 1));
   tiny->AddGraph(g);
-  EXPECT_EQ(test::UsageErrorOf([&] { CropSceneToBrick(*tiny, 0, 3); }),
+  EXPECT_EQ(test::UsageErrorOf([&] { CropSceneToBrick(*tiny, 0, 3, kSampling); }),
             "aura::Decompose(): cannot split 2x1x1 voxels into 3 bricks (a 1x1x1 brick would go to 2 ranks)");
 }
 
@@ -504,11 +529,11 @@ TEST(BrickRenderOracleCrop, scenesWithoutVolumesAreLeftAlone) {
   g->AddShape(std::make_shared<Mesh>(Mesh::MakeBox(kBox)));
   scene.AddGraph(g);
   auto flat = std::make_shared<Geometry>("flat");
-  flat->AddShape(std::make_shared<VolumeCube>(8, kBox));
+  flat->AddShape(std::make_shared<VolumeCube>(kBox));
   flat->SetAppearance(std::make_shared<Appearance>());
   flat->GetAppearance()->AddTexture(std::make_shared<Texture>(Texture::Format::R8, 4, 4));  // 2D
   scene.AddGraph(flat);
-  EXPECT_TRUE(CropSceneToBrick(scene, 0, 2).empty());
+  EXPECT_TRUE(CropSceneToBrick(scene, 0, 2, kSampling).empty());
   EXPECT_EQ(flat->GetAppearance()->Textures()[0]->SizeY(), 4u);
   EXPECT_EQ(dynamic_cast<const BrickVolumeCube*>(flat->Shapes()[0].get()), nullptr);
 }

@@ -44,7 +44,7 @@ void buildMixedScene(Scene& scene) {
     (i < 3 ? scene : i < 7 ? static_cast<Graph&>(*group) : static_cast<Graph&>(*moved)).AddChild(g);
     if (i == 5) {
       auto volume = std::make_shared<Geometry>("volume");
-      volume->AddShape(std::make_shared<VolumeCube>(16, Box(glm::vec3(-1), glm::vec3(1))));
+      volume->AddShape(std::make_shared<VolumeCube>(Box(glm::vec3(-1), glm::vec3(1))));
       volume->SetAppearance(std::make_shared<Appearance>());
       volume->GetAppearance()->AddTexture(std::make_shared<Texture>(Texture::Format::R8, 4, 4, 4));
       group->AddChild(volume);

@@ -1,0 +1,88 @@
+#include "core/gl/BlockGrid.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+#include "aura/Error.h"
+#include "aura/Texture.h"
+
+namespace aura {
+namespace {
+
+// The normalized value the GL texture holds at texel i (its red channel).
+template <class T>
+float normalized(const std::byte* data, std::size_t i, std::size_t stride, float scale) {
+  T v;
+  std::memcpy(&v, data + i * stride, sizeof v);
+  return float(v) * scale;
+}
+
+}  // namespace
+
+BlockGrid::BlockGrid(const Texture& texture) {
+  AURA_ASSERT(texture.Dimension() == 3, "aura::BlockGrid: needs a 3D texture");
+  const glm::uvec3 n = texture.Size();
+  size_ = (n + kBlock - 1u) / kBlock;
+  const std::byte* data = texture.Data().data();
+  const std::size_t stride = texture.BytesPerPixel();
+  float (*read)(const std::byte*, std::size_t, std::size_t, float) = nullptr;
+  float scale = 1.0f;
+  switch (texture.GetFormat()) {
+    case Texture::Format::R8:
+    case Texture::Format::RGBA8:
+      read = normalized<std::uint8_t>;
+      scale = 1.0f / 255.0f;
+      break;
+    case Texture::Format::R16:
+      read = normalized<std::uint16_t>;
+      scale = 1.0f / 65535.0f;
+      break;
+    case Texture::Format::R32F:
+    case Texture::Format::RGBA32F:
+      read = normalized<float>;
+      break;
+  }
+  // Per x-row of each block layer first, then per block: one pass over the data.
+  ranges_.assign(std::size_t(size_.x) * size_.y * size_.z, glm::vec2(INFINITY, -INFINITY));
+  for (unsigned z = 0; z < n.z; ++z) {
+    for (unsigned y = 0; y < n.y; ++y) {
+      const std::size_t row = (std::size_t(z) * n.y + y) * n.x;
+      for (unsigned bx = 0; bx < size_.x; ++bx) {
+        // The row's voxels that filtering in block bx can read.
+        const unsigned x0 = bx * kBlock > 0 ? bx * kBlock - 1 : 0;
+        const unsigned x1 = std::min(n.x, (bx + 1) * kBlock + 1);
+        glm::vec2 r(INFINITY, -INFINITY);
+        for (unsigned x = x0; x < x1; ++x) {
+          const float v = read(data, row + x, stride, scale);
+          r = glm::vec2(std::min(r.x, v), std::max(r.y, v));
+        }
+        // This voxel row feeds the blocks whose apron-grown extent holds y and z.
+        const unsigned by0 = y > 0 ? (y - 1) / kBlock : 0, by1 = std::min(size_.y - 1, (y + 1) / kBlock);
+        const unsigned bz0 = z > 0 ? (z - 1) / kBlock : 0, bz1 = std::min(size_.z - 1, (z + 1) / kBlock);
+        for (unsigned bz = bz0; bz <= bz1; ++bz)
+          for (unsigned by = by0; by <= by1; ++by) {
+            glm::vec2& b = ranges_[(std::size_t(bz) * size_.y + by) * size_.x + bx];
+            b = glm::vec2(std::min(b.x, r.x), std::max(b.y, r.y));
+          }
+      }
+    }
+  }
+}
+
+std::vector<std::uint8_t> BlockGrid::Classify(const std::vector<float>& alphas) const {
+  AURA_ASSERT(alphas.size() >= 2, "aura::BlockGrid::Classify(): need a table of at least 2 entries");
+  const long last = long(alphas.size()) - 1;
+  std::vector<unsigned> opaque(alphas.size() + 1, 0);  // prefix counts of entries with alpha > 0
+  for (std::size_t i = 0; i < alphas.size(); ++i) opaque[i + 1] = opaque[i] + (alphas[i] > 0.0f ? 1 : 0);
+  std::vector<std::uint8_t> clear(ranges_.size());
+  for (std::size_t i = 0; i < ranges_.size(); ++i) {
+    const glm::vec2 r = glm::clamp(ranges_[i], 0.0f, 1.0f);
+    const long lo = std::clamp(long(std::floor(r.x * float(last))) - 1, 0L, last);
+    const long hi = std::clamp(long(std::ceil(r.y * float(last))) + 1, 0L, last);
+    clear[i] = opaque[std::size_t(hi) + 1] == opaque[std::size_t(lo)] ? 1 : 0;
+  }
+  return clear;
+}
+
+}  // namespace aura

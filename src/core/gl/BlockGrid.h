@@ -1,0 +1,35 @@
+// The value range of every block of a 3D texture, for empty-space skipping:
+// a block whose whole range the transfer function leaves clear contributes
+// nothing, so rays jump over it (docs/rendering.md).
+#pragma once
+
+#include <cstdint>
+#include <glm/glm.hpp>
+#include <vector>
+
+namespace aura {
+
+class Texture;
+
+class BlockGrid {
+ public:
+  static constexpr unsigned kBlock = 8;  // voxels per block side
+
+  // The min and max normalized value (what the shaders sample) of each
+  // block, over its voxels and one more on every side: trilinear
+  // filtering anywhere in the block reads only those.
+  explicit BlockGrid(const Texture& texture);
+
+  glm::uvec3 Size() const { return size_; }  // blocks per axis
+
+  // One byte per block, x fastest: 1 where every entry of the table that a
+  // value in the block's range can reach (entry = value x (n - 1), with a
+  // one-entry margin for filtering and rounding) has alpha 0, else 0.
+  std::vector<std::uint8_t> Classify(const std::vector<float>& alphas) const;
+
+ private:
+  glm::uvec3 size_{0};
+  std::vector<glm::vec2> ranges_;  // min, max per block
+};
+
+}  // namespace aura

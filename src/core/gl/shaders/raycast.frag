@@ -1,0 +1,87 @@
+// Compiled after volume.glsl. One fragment per pixel of the box's back
+// faces; the ray runs through the pixel centre and samples at the global
+// ray parameters t_k = k * uStep, so every brick of a volume samples the
+// same points and owns those inside its half-open box.
+uniform bool uOrthographic;
+uniform vec3 uRay0, uRayX, uRayY;  // View: direction (perspective) or plane-0 point (orthographic) of a pixel
+uniform vec3 uEye, uViewDirection;
+uniform float uEyeDepth;           // dot(uViewDirection, uEye)
+uniform vec2 uDepthRange;          // near, far: view depths
+uniform float uStep;               // world distance between samples
+uniform float uTermination;        // stop at this opacity
+uniform bool uSkipping;
+uniform usampler3D uBlocks;        // 1: a block the transfer function leaves clear
+uniform vec3 uBlockScale;          // texture coordinates -> block coordinates
+uniform bool uMeshDepth;
+uniform sampler2D uDepth;          // the meshes' window depth
+layout(location = 0) out vec4 fragColor;
+
+// The view depth of window depth d (glm's projections, depth range [0, 1]).
+float viewDepth(float d) {
+  float n = uDepthRange.x, f = uDepthRange.y;
+  if (uOrthographic) return n + d * (f - n);
+  return 2.0 * n * f / (f + n - (2.0 * d - 1.0) * (f - n));
+}
+
+void main() {
+  vec3 r = uRay0 + gl_FragCoord.x * uRayX + gl_FragCoord.y * uRayY;
+  vec3 origin = uOrthographic ? r : uEye;
+  vec3 dir = uOrthographic ? uViewDirection : normalize(r);
+  float along = dot(uViewDirection, dir);                        // view depth per unit of t
+  float depth0 = uOrthographic ? dot(uViewDirection, r) - uEyeDepth : 0.0;  // view depth at t = 0
+  float tNear = (uDepthRange.x - depth0) / along, tFar = (uDepthRange.y - depth0) / along;
+  if (uMeshDepth) {
+    float d = texelFetch(uDepth, ivec2(gl_FragCoord.xy), 0).r;
+    if (d < 1.0) tFar = min(tFar, (viewDepth(d) - depth0) / along);
+  }
+
+  vec3 o = (uWorldToObject * vec4(origin, 1.0)).xyz;
+  vec3 dO = mat3(uWorldToObject) * dir;
+  vec3 safe = mix(dO, vec3(1e-30), equal(dO, vec3(0.0)));
+  vec3 t1 = (uBoxMin - o) / safe, t2 = (uBoxMax - o) / safe;
+  vec3 tMin = min(t1, t2), tMax = max(t1, t2);
+  float tLo = max(max(max(tMin.x, tMin.y), tMin.z), tNear);
+  float tHi = min(min(min(tMax.x, tMax.y), tMax.z), tFar);
+  if (!(tHi >= tLo)) discard;
+
+  float units = uStep * length(dO) * uInverseUnit;  // opacity units per step
+  vec3 tcO = texCoordOf(o), tcD = dO * uTexScale;    // the ray in texture coordinates
+  vec4 acc = vec4(0.0);
+  bool carried = false;  // sb holds the value at sample k
+  float sb = 0.0;
+  int kEnd = int(ceil(tHi / uStep));
+  for (int k = int(floor(tLo / uStep)); k <= kEnd; ++k) {
+    float t = float(k) * uStep;
+    vec3 q = o + t * dO;
+    if (t < tNear || t >= tFar || !owns(q)) {
+      carried = false;
+      continue;
+    }
+    vec3 tc = texCoordOf(q);
+    if (uSkipping) {
+      ivec3 b = clamp(ivec3(floor(tc * uBlockScale)), ivec3(0), textureSize(uBlocks, 0) - 1);
+      if (texelFetch(uBlocks, b, 0).r != 0u) {
+        // Jump to the last segment that may leave this clear block: the
+        // ones before it start and end inside, and add exactly nothing.
+        vec3 exits = (vec3(b) + step(vec3(0.0), tcD)) / uBlockScale;
+        vec3 te = (exits - tcO) / mix(tcD, vec3(1e-30), equal(tcD, vec3(0.0)));
+        int next = int(floor(min(min(te.x, te.y), te.z) / uStep)) - 1;
+        if (next > k) {
+          k = next - 1;
+          carried = false;
+          continue;
+        }
+      }
+    }
+    float sf = carried ? sb : valueAt(tc);
+    sb = valueAt(texCoordOf(o + (float(k + 1) * uStep) * dO));
+    carried = true;
+    vec4 c = segment(sf, sb, units);
+    if (c.a <= 0.0) continue;
+    c = shade(c, tc, origin + t * dir, -dir);
+    acc += (1.0 - acc.a) * c;
+    if (acc.a >= uTermination) break;
+  }
+  if (acc.a <= 0.0) discard;
+  fragColor = acc;
+}

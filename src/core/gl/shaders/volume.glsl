@@ -1,0 +1,70 @@
+#version 330 core
+// Shared by raycast.frag and slice.frag, which are compiled after it: how a
+// volume is sampled, classified and shaded (docs/rendering.md).
+uniform mat4 uWorldToObject;
+uniform vec3 uBoxMin, uBoxMax;      // the half-open box this shape owns, object space
+uniform vec3 uTexMin, uTexScale;    // object -> texture coordinates
+uniform sampler3D uVolume;
+uniform sampler1D uTransfer;        // premultiplied RGBA per opacity unit
+uniform sampler2D uPreIntegrated;   // PreIntegrate(): straight rgb, mean extinction per opacity unit
+uniform vec2 uTransferMap;          // value -> uTransfer coordinate: scale, offset
+uniform vec2 uPreMap;               // value -> uPreIntegrated coordinate: scale, offset
+uniform bool uPreIntegration;
+uniform float uInverseUnit;         // 1 / opacity unit, object units
+uniform bool uShading;
+uniform vec3 uVoxel;                // one voxel in texture coordinates
+uniform vec3 uGradientScale;        // central difference -> object-space gradient
+uniform mat3 uNormalMatrix;         // object -> world, for gradients
+uniform float uShadingGradient;     // value change per voxel that is fully shaded
+uniform int uLightCount;
+uniform vec4 uLightPosition[8];     // world; w = 0: directional
+uniform vec3 uLightColor[8];
+uniform float uLightAmbient[8];
+
+vec3 texCoordOf(vec3 q) { return uTexMin + (q - uBoxMin) * uTexScale; }
+bool owns(vec3 q) { return all(greaterThanEqual(q, uBoxMin)) && all(lessThan(q, uBoxMax)); }
+float valueAt(vec3 t) { return textureLod(uVolume, t, 0.0).r; }
+
+// The premultiplied colour of a ray segment `units` opacity units long
+// along which the value runs from sf to sb.
+vec4 segment(float sf, float sb, float units) {
+  if (uPreIntegration) {
+    vec4 e = textureLod(uPreIntegrated, vec2(sf, sb) * uPreMap.x + uPreMap.y, 0.0);
+    float a = 1.0 - exp(-e.a * units);
+    return vec4(e.rgb * a, a);
+  }
+  vec4 c = textureLod(uTransfer, sf * uTransferMap.x + uTransferMap.y, 0.0);
+  if (c.a <= 0.0) return vec4(0.0);
+  float a = 1.0 - pow(max(1.0 - c.a, 0.0), units);
+  return c * (a / c.a);
+}
+
+// Blinn-Phong lighting of the premultiplied colour c at texture coordinate
+// t (world point p, unit vector v towards the eye), two-sided, with the
+// gradient from central differences as the normal. Without a gradient
+// (uniform data) the colour stays as it is.
+vec4 shade(vec4 c, vec3 t, vec3 p, vec3 v) {
+  if (!uShading || c.a <= 0.0) return c;
+  vec3 dx = vec3(uVoxel.x, 0.0, 0.0), dy = vec3(0.0, uVoxel.y, 0.0), dz = vec3(0.0, 0.0, uVoxel.z);
+  vec3 g = vec3(valueAt(t + dx) - valueAt(t - dx), valueAt(t + dy) - valueAt(t - dy),
+                valueAt(t + dz) - valueAt(t - dz)) * uGradientScale;
+  vec3 w = uNormalMatrix * g;
+  float len = length(w);
+  if (len <= 0.0) return c;
+  vec3 n = w / len;
+  // How much of the lit colour to take: full where the value changes by
+  // uShadingGradient or more per voxel (a surface), less in nearly uniform
+  // material, whose noise gives random normals that would make the shading
+  // depend on where the samples fall.
+  float weight = clamp(length(g / uGradientScale) * 0.5 / uShadingGradient, 0.0, 1.0);
+  if (dot(n, v) < 0.0) n = -n;
+  vec3 lit = vec3(0.0);
+  for (int i = 0; i < uLightCount; ++i) {
+    vec4 lp = uLightPosition[i];
+    vec3 l = normalize(lp.w == 0.0 ? lp.xyz : lp.xyz / lp.w - p);
+    float diffuse = max(dot(n, l), 0.0);
+    lit += uLightColor[i] * c.rgb * (uLightAmbient[i] + diffuse);
+    if (diffuse > 0.0) lit += uLightColor[i] * (0.25 * c.a) * pow(max(dot(n, normalize(l + v)), 0.0), 32.0);
+  }
+  return vec4(mix(c.rgb, min(lit, vec3(c.a)), weight), c.a);
+}

@@ -1,0 +1,37 @@
+// Where a volume's samples lie and how much each weighs: the sample
+// distance, the voxel spacing and the opacity unit, resolved from the scene
+// and the renderer's settings the same way on every rank (docs/rendering.md).
+#pragma once
+
+#include <glm/glm.hpp>
+
+namespace aura {
+
+class TransferFunction;
+class VolumeCube;
+
+// The renderer's quality knobs (<Renderer sampling> and <Renderer slices>).
+struct SamplingSettings {
+  float sampling = 1.0f;  // samples per voxel spacing
+  unsigned slices = 0;    // > 0: this many samples across the box diagonal instead
+};
+
+// The cube's smallest voxel spacing in object units: VoxelSpacing() when
+// set, else per axis Box side / (TextureBox side x texture size).
+float VoxelSpacingOf(const VolumeCube& cube, glm::uvec3 textureSize);
+
+// The distance between samples in object units: SampleDistance() when set,
+// else the box diagonal / settings.slices when set, else VoxelSpacingOf() /
+// settings.sampling.
+float SampleDistanceOf(const VolumeCube& cube, glm::uvec3 textureSize, const SamplingSettings& settings);
+
+// The transfer function's opacity unit in object units: its OpacityUnit()
+// (a world distance, divided by the model's scale) when set, else
+// VoxelSpacingOf().
+float OpacityUnitOf(const TransferFunction& tf, const VolumeCube& cube, glm::uvec3 textureSize, float modelScale);
+
+// The length that object-space distances get in world space under model:
+// the smallest of its axes' scales (exact for uniform scaling).
+float ModelScale(const glm::mat4& model);
+
+}  // namespace aura

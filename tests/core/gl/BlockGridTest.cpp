@@ -1,0 +1,49 @@
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "aura/Texture.h"
+#include "core/gl/BlockGrid.h"
+
+namespace aura {
+namespace {
+
+TEST(BlockGrid, blocksCoverTheirVoxelsAndOneMoreOnEverySide) {
+  // 20 x 9 x 3 voxels: 3 x 2 x 1 blocks. One bright voxel at x = 8, in block 1,
+  // next to block 0's last voxel (7): block 0 reads it through filtering too.
+  Texture texture(Texture::Format::R8, 20, 9, 3);
+  texture.Pixel(Color(1.0f), 8, 4, 1);
+  const BlockGrid grid(texture);
+  EXPECT_EQ(grid.Size(), glm::uvec3(3, 2, 1));
+  // A table whose entries above 0.5 are visible.
+  std::vector<float> alphas(16, 0.0f);
+  for (std::size_t i = 8; i < alphas.size(); ++i) alphas[i] = 0.5f;
+  const std::vector<std::uint8_t> clear = grid.Classify(alphas);
+  ASSERT_EQ(clear.size(), 6u);
+  EXPECT_EQ(clear[0], 0);  // x blocks 0 and 1 at y block 0 see the voxel
+  EXPECT_EQ(clear[1], 0);
+  EXPECT_EQ(clear[2], 1);  // block 2 (x 16..19, reads 15..19) does not
+  EXPECT_EQ(clear[3], 1);  // y block 1 reads y 7..8: the voxel at y 4 is not there
+  EXPECT_EQ(clear[4], 1);
+  EXPECT_EQ(clear[5], 1);
+}
+
+TEST(BlockGrid, aTableVisibleNearTheRangeKeepsTheBlock) {
+  // Every value is 0.5: entry 0.5 x 15 = 7.5. The margin of one entry keeps
+  // the block when entry 9 (one past 8) is visible, and clears it only when
+  // everything from 6 to 9 is clear.
+  Texture texture(Texture::Format::R16, 8, 8, 8);
+  for (unsigned z = 0; z < 8; ++z)
+    for (unsigned y = 0; y < 8; ++y)
+      for (unsigned x = 0; x < 8; ++x) texture.Pixel(Color(0.5f), x, y, z);
+  const BlockGrid grid(texture);
+  std::vector<float> alphas(16, 0.0f);
+  alphas[9] = 0.1f;
+  EXPECT_EQ(grid.Classify(alphas), std::vector<std::uint8_t>{0});
+  alphas[9] = 0.0f;
+  alphas[10] = 0.1f;
+  EXPECT_EQ(grid.Classify(alphas), std::vector<std::uint8_t>{1});
+}
+
+}  // namespace
+}  // namespace aura

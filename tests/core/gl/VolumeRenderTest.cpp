@@ -1,0 +1,162 @@
+// The volume renderer's promises (docs/rendering.md), for both methods where
+// they share them: sampling changes quality and not the picture, empty-space
+// skipping is exact, early termination stays within its bound, and shading
+// follows the gradient.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <memory>
+
+#include "aura/Camera.h"
+#include "aura/Environment.h"
+#include "aura/Geometry.h"
+#include "aura/Light.h"
+#include "aura/Scene.h"
+#include "aura/Texture.h"
+#include "aura/TransferFunction.h"
+#include "aura/Volume.h"
+#include "support/TestSupport.h"
+
+namespace aura {
+namespace {
+
+std::shared_ptr<Geometry> volume(std::shared_ptr<Texture> texture, std::shared_ptr<TransferFunction> tf,
+                                 const Box& box) {
+  auto g = std::make_shared<Geometry>("volume");
+  g->AddShape(std::make_shared<VolumeCube>(box));
+  g->SetAppearance(std::make_shared<Appearance>());
+  g->GetAppearance()->AddTexture(std::move(texture));
+  g->GetAppearance()->SetTransferFunction(std::move(tf));
+  return g;
+}
+
+// Blobs in a clear background: most blocks hold nothing the transfer
+// function shows, so skipping has work to do.
+std::shared_ptr<Texture> blobs() {
+  const unsigned n = 48;
+  auto t = std::make_shared<Texture>(Texture::Format::R16, n, n, n);
+  for (unsigned z = 0; z < n; ++z)
+    for (unsigned y = 0; y < n; ++y)
+      for (unsigned x = 0; x < n; ++x) {
+        const glm::vec3 p = (glm::vec3(x, y, z) + 0.5f) / float(n);
+        const float a = std::exp(-glm::dot(p - glm::vec3(0.3f, 0.4f, 0.5f), p - glm::vec3(0.3f, 0.4f, 0.5f)) / 0.01f);
+        const float b = std::exp(-glm::dot(p - glm::vec3(0.7f, 0.6f, 0.4f), p - glm::vec3(0.7f, 0.6f, 0.4f)) / 0.004f);
+        t->Pixel(Color(std::min(1.0f, 0.9f * a + b)), x, y, z);
+      }
+  return t;
+}
+
+std::shared_ptr<TransferFunction> blobTransfer() {
+  return std::make_shared<TransferFunction>(std::vector<TransferFunction::Point>{{0.0f, {0, 0, 0, 0}},
+                                                                                 {0.3f, {0, 0, 0, 0}},
+                                                                                 {0.5f, {1.0f, 0.5f, 0.2f, 0.3f}},
+                                                                                 {0.8f, {0.9f, 0.9f, 1.0f, 0.9f}},
+                                                                                 {1.0f, {1, 1, 1, 1}}},
+                                         true);
+}
+
+Image renderBlobs(Config config) {
+  Environment env(config, "default");
+  Scene scene;
+  scene.GetCamera()->LookAt({1.2f, 0.8f, 2.0f}, {0, 0, 0}, {0, 1, 0});
+  scene.GetCamera()->SetPerspective(0.7f, 0.1f, 10.0f);
+  scene.AddGraph(volume(blobs(), blobTransfer(), Box(-0.5f, -0.5f, -0.5f, 0.5f, 0.5f, 0.5f)));
+  return test::Render(env, scene);
+}
+
+TEST(VolumeRender, emptySpaceSkippingGivesTheImageWithoutIt) {
+  for (const char* format : {"rgba32f", "rgba8"}) {
+    SCOPED_TRACE(format);
+    Config config = test::RenderConfig(format, 96, 96, "raycast");
+    config.renderer.emptySpaceSkipping = false;
+    const Image without = renderBlobs(config);
+    config.renderer.emptySpaceSkipping = true;
+    const Image with = renderBlobs(config);
+    const test::ImageDiff d = test::Compare(with, without);
+    std::printf("%s: skipping vs not: max %.3g\n", format, d.max);
+    EXPECT_LE(d.max, 1.0 / 255) << d.Where();
+    EXPECT_GT(test::Compare(without, Image(without.GetFormat(), 96, 96)).max, 0.5) << "the blobs must show";
+  }
+}
+
+TEST(VolumeRender, earlyTerminationStaysWithinOneMinusItsThreshold) {
+  Config config = test::RenderConfig("rgba32f", 96, 96, "raycast");
+  const Image exact = renderBlobs(config);
+  config.renderer.earlyTermination = 0.95f;
+  const Image early = renderBlobs(config);
+  const test::ImageDiff d = test::Compare(early, exact);
+  std::printf("early termination at 0.95: max %.3g\n", d.max);
+  // The rest of the ray could add at most what the remaining transparency lets through.
+  EXPECT_LE(d.max, 0.05 + 1e-4) << d.Where();
+  EXPECT_GT(d.max, 0.0) << "rays must stop early somewhere, or the test proves nothing";
+}
+
+// A ramp along x: the gradient, and so the normal, is +x everywhere.
+std::shared_ptr<Texture> ramp() {
+  auto t = std::make_shared<Texture>(Texture::Format::R32F, 16, 16, 16);
+  for (unsigned z = 0; z < 16; ++z)
+    for (unsigned y = 0; y < 16; ++y)
+      for (unsigned x = 0; x < 16; ++x) t->Pixel(Color((float(x) + 0.5f) / 16.0f), x, y, z);
+  return t;
+}
+
+struct VolumeRenderMethod : ::testing::TestWithParam<std::string> {};
+
+TEST_P(VolumeRenderMethod, shadingOfAConstantGradientIsBlinnPhong) {
+  const Color white(1.0f, 1.0f, 1.0f, 0.05f);
+  auto tf = std::make_shared<TransferFunction>(std::vector<TransferFunction::Point>{{0.0f, white}, {1.0f, white}}, true);
+  const auto render = [&](bool shading) {
+    Config config = test::RenderConfig("rgba32f", 32, 32, GetParam());
+    config.renderer.shading = shading;
+    Environment env(config, "default");
+    Scene scene;
+    scene.GetCamera()->LookAt({0, 0, 3}, {0, 0, 0}, {0, 1, 0});
+    scene.GetCamera()->SetOrthographic(2.0f, 0.5f, 10.0f);
+    scene.AddGraph(volume(ramp(), tf, Box(-0.5f, -0.5f, -0.5f, 0.5f, 0.5f, 0.5f)));
+    auto light = std::make_shared<Light>("key");
+    light->SetPosition(glm::vec4(1.0f, 0.0f, 1.0f, 0.0f));  // directional, 45 degrees from the normal
+    light->SetAmbient(0.2f);
+    scene.AddGraph(light);
+    return test::Render(env, scene).At(16, 16);
+  };
+  const Color flat = render(false), lit = render(true);
+  // n = +x, l = (1, 0, 1) / sqrt 2: every sample scales by ambient + n.l; the
+  // specular term, (n.h)^32 with n.h = 0.38, is below 1e-13.
+  const double factor = 0.2 + 1.0 / std::sqrt(2.0);
+  ASSERT_GT(flat.a, 0.3f);
+  EXPECT_NEAR(lit.a, flat.a, 1e-5);
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(lit[i], factor * flat[i], 1e-4) << "channel " << i;
+}
+
+// The CT head at 128^2 in float, composited over black: the picture must
+// converge, so sampling 2 is within 40 dB (or 2/255) of sampling 8 with ray
+// casting. Slicing's samples lie a distance / cos apart along oblique rays,
+// coarser than the ray caster's at the same setting: 38 dB there.
+TEST_P(VolumeRenderMethod, theCtHeadConvergesWithSampling) {
+  AURA_REQUIRE_DATA(ct, "ct-head.mhd");
+  auto texture = LoadTexture(ct);
+  const auto render = [&](float sampling) {
+    Config config = test::RenderConfig("rgba32f", 128, 128, GetParam());
+    config.renderer.sampling = sampling;
+    Environment env(config, "default");
+    Scene scene;
+    scene.GetCamera()->LookAt({0.0f, -3.2f, 0.6f}, {0, 0, 0}, {0, 0, 1});
+    scene.GetCamera()->SetPerspective(0.6f, 0.1f, 20.0f);
+    scene.AddGraph(volume(texture, std::make_shared<TransferFunction>(TransferFunctionPreset("ct-bone")),
+                          VolumeBox(*texture, 2.0f)));
+    return test::Render(env, scene);
+  };
+  const Image reference = render(8.0f), coarse = render(2.0f);
+  const test::ImageDiff d = test::Compare(coarse, reference, 3);
+  std::printf("%s CT sampling 2 vs 8: PSNR %.1f dB, max %.3g (%.1f/255)\n", GetParam().c_str(), d.Psnr(), d.max,
+              d.max * 255);
+  const double bound = GetParam() == "raycast" ? 40.0 : 38.0;
+  EXPECT_TRUE(d.Psnr() >= bound || d.max <= 2.0 / 255) << d.Psnr() << " dB, max " << d.max;
+  EXPECT_GT(test::Compare(reference, Image(reference.GetFormat(), 128, 128), 3).max, 0.3) << "the skull must show";
+}
+
+INSTANTIATE_TEST_SUITE_P(Methods, VolumeRenderMethod, ::testing::Values("raycast", "slicing"));
+
+}  // namespace
+}  // namespace aura
