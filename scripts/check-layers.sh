@@ -13,7 +13,7 @@ cd "$root"
 
 # The layer of each public header (include/aura/...).
 declare -A public=(
-  [aura/Error.h]=base [aura/Math.h]=base [aura/Fwd.h]=base [aura/Event.h]=base [aura/Image.h]=base
+  [aura/Error.h]=base [aura/Endpoint.h]=base [aura/Math.h]=base [aura/Fwd.h]=base [aura/Event.h]=base [aura/Image.h]=base
   [aura/Node.h]=scene [aura/Graph.h]=scene [aura/Scene.h]=scene [aura/Transform.h]=scene
   [aura/Camera.h]=scene [aura/Light.h]=scene [aura/Geometry.h]=scene [aura/Shape.h]=scene
   [aura/Appearance.h]=scene [aura/Texture.h]=scene [aura/TransferFunction.h]=scene

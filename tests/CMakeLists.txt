@@ -17,6 +17,7 @@ function(aura_add_test file)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endfunction()
 
+aura_add_test(core/base/EndpointTest.cpp)
 aura_add_test(core/scene/SceneGraphTest.cpp)
 aura_add_test(core/scene/TextureTest.cpp)
 aura_add_test(core/io/ImageTest.cpp)

@@ -313,7 +313,7 @@ void runAura(const Options& o, const Image& mine, const std::vector<int>& order,
   const int port = comm.Port();
   std::vector<int> ports(static_cast<std::size_t>(worldSize()));
   MPI_Allgather(&port, 1, MPI_INT, ports.data(), 1, MPI_INT, MPI_COMM_WORLD);
-  std::vector<aura::net::Endpoint> peers;
+  std::vector<aura::Endpoint> peers;
   for (const int p : ports) peers.push_back({"127.0.0.1", std::uint16_t(p)});
   comm.SetPeers(std::move(peers));
 

@@ -3,8 +3,11 @@
 
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
+
+#include "aura/Endpoint.h"
 
 namespace aura {
 
@@ -23,7 +26,13 @@ struct ViewportConfig {
   int line = 0;
 };
 
-// Every field has the default that config/aura.cfg documents.
+// The form of the pixel messages between ranks (SortLast sparse): dense
+// rows, or only the pixels with alpha != 0. Its aura.cfg names are in the
+// compositing strategy table.
+enum class Sparse : std::uint8_t { Off, Rect, Rle };
+
+// Every field has the default that config/aura.cfg documents. Values are
+// parsed once, when the file is read: the fields hold typed values.
 struct Config {
   struct Display {
     unsigned width = 512;
@@ -34,15 +43,15 @@ struct Config {
   } display;
   struct Server {
     std::string mode = "local";           // local | remote
-    std::string ars = "127.0.0.1:7700";   // host:port of the ARS
+    Endpoint ars{"127.0.0.1", 7700};      // the ARS
     std::string bind = "127.0.0.1";       // address services listen on
     std::string advertise;                // address peers reach them at; "": from bind (docs/ars.md)
-    std::string token;                    // session token (AURA_TOKEN wins)
+    std::string token;                    // session token ($AURA_TOKEN wins: see LoadConfig)
     unsigned framesInFlight = 2;
     unsigned timeoutMs = 5000;            // every blocking network wait
     unsigned maxMessageBytes = 512u << 20;
     std::string forward = "tree";         // chain | tree
-    std::string display;                  // host:port of aura-display; "": none (sort-last needs one)
+    std::optional<Endpoint> display;      // aura-display; none: no display (sort-last needs one)
   } server;
   struct Renderer {
     std::string context = "osmesa";       // osmesa | egl | glfw
@@ -55,7 +64,7 @@ struct Config {
     bool premultiplied = true;
     std::string order = "bsp";            // bsp | centroid
     std::string compose = "cpu";          // cpu | gl
-    std::string sparse = "off";           // off | rect | rle: how ranks send mostly transparent images
+    Sparse sparse = Sparse::Off;          // off | rect | rle: how ranks send mostly transparent images
   } sortLast;
   std::vector<ViewportConfig> viewports;  // at most one per type
   std::vector<std::string> plugins;       // shared libraries, resolved against the config's folder
@@ -81,7 +90,8 @@ Config ParseConfig(const std::string& text, const std::string& fileName);
 std::string FramePath(const std::string& pattern, std::uint64_t frame);
 
 // Reads `path` (empty: DefaultConfigPath()) and applies the "Tag.attr=value"
-// overrides of the command line in order: what every app does at start.
+// overrides of the command line in order, then $AURA_TOKEN, which when set
+// (even empty) replaces Server.token: what every app does at start.
 Config LoadConfig(const std::string& path, const std::vector<std::string>& overrides);
 
 // The config a process reads when none is named: $AURA_CONFIG, else

@@ -39,7 +39,7 @@ net::ServerOptions serverOptions(const Config& config, std::uint16_t port, Perfo
   net::ServerOptions o;
   o.address = config.server.bind;
   o.port = port;
-  o.self = net::Hello{net::kProtocolVersion, net::Role::Display, net::SessionToken(config), "aura-display"};
+  o.self = net::Hello{net::kProtocolVersion, net::Role::Display, config.server.token, "aura-display"};
   o.accepts = {net::Role::Slave, net::Role::Master};
   o.timeout = Ms(config.server.timeoutMs);
   o.maxPayload = config.server.maxMessageBytes;

@@ -31,14 +31,14 @@ void SendBufferProcessor::doConfigure(ProcessorParams& params, Environment& envi
   // compose="gl": blends in this slave's own context, where opengl rendered.
   compositor_ = CreateCompositor(config, &environment.Context());
   treeOrder_ = config.sortLast.order == "bsp";
-  sparse_ = ParseSparse(config.sortLast.sparse);  // the config parser has checked the name
-  if (config.server.display.empty())
+  sparse_ = config.sortLast.sparse;
+  if (!config.server.display)
     throw ConfigError(file, 0, "Server.display", "",
                       "the host:port of aura-display, which send_buffer sends pixels to (aura-launch --display sets it)");
-  const net::Endpoint ep = net::ParseEndpoint(config.server.display);
+  const Endpoint& ep = *config.server.display;
   net::Hello self;
   self.role = net::Role::Slave;
-  self.token = net::SessionToken(config);
+  self.token = config.server.token;
   self.name = "slave " + std::to_string(session_->Rank());
   display_ = net::Connection::Connect(ep.host, ep.port, self, std::chrono::milliseconds(config.server.timeoutMs),
                                       config.server.maxMessageBytes);

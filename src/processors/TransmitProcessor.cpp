@@ -31,14 +31,14 @@ void TransmitProcessor::doConfigure(ProcessorParams& params, Environment& enviro
   worldSize_ = ap.worldSize;
   net::Hello self;
   self.role = net::Role::Master;
-  self.token = net::SessionToken(config);
+  self.token = config.server.token;
   self.name = "master";
   connection_ = net::Connection::Connect(ap.endpoint.host, ap.endpoint.port, self,
                                          std::chrono::milliseconds(config.server.timeoutMs),
                                          config.server.maxMessageBytes);
   // With a display server, a frame is done when the display has shown it.
-  if (!config.server.display.empty()) {
-    const net::Endpoint ep = net::ParseEndpoint(config.server.display);
+  if (config.server.display) {
+    const Endpoint& ep = *config.server.display;
     display_ = net::Connection::Connect(ep.host, ep.port, self, std::chrono::milliseconds(config.server.timeoutMs),
                                         config.server.maxMessageBytes);
   }

@@ -61,7 +61,7 @@ class Display {
   test::Process& Process() { return *process_; }
 
   std::unique_ptr<net::Connection> Connect(net::Role role, const std::string& name, const std::string& token = "") {
-    const net::Hello hello{net::kProtocolVersion, role, token.empty() ? net::SessionToken(config_) : token, name};
+    const net::Hello hello{net::kProtocolVersion, role, token.empty() ? config_.server.token : token, name};
     return net::Connection::Connect("127.0.0.1", port_, hello, Ms(2000), 64u << 20);
   }
 

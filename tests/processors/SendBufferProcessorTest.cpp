@@ -25,7 +25,7 @@ constexpr unsigned kW = 8, kH = 4;  // test::LoopbackConfig()'s Display size
 Config sendConfig(const Config& cluster, const std::string& mode, const std::string& display) {
   Config config = cluster;
   config.sortLast.mode = mode;
-  config.server.display = display;
+  config.server.display = SplitHostPort(display);  // "": none
   config.viewports = {ViewportConfig{"slave", {ProcessorConfig{"send_buffer", {}, "test.cfg", 6}}, 0}};
   return config;
 }

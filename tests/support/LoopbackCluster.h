@@ -39,7 +39,7 @@ class LoopbackCluster {
   // Starts the ARS for `slaves` slaves and their joins, slave i asking for rank i.
   LoopbackCluster(unsigned slaves, Config config) : config_(std::move(config)) {
     ars_ = std::make_unique<ArsService>(config_, slaves, std::uint16_t(0));
-    config_.server.ars = ars_->Address();
+    config_.server.ars = *SplitHostPort(ars_->Address());
     arsThread_ = std::thread([this] { ars_->Run(); });
     for (unsigned i = 0; i < slaves; ++i)
       joins_.push_back(std::async(std::launch::async, [this, i] { return ClusterSession::Join(config_, int(i)); }));
@@ -61,7 +61,7 @@ class LoopbackCluster {
   // Connects to rank 0 as the master does (the ARS names the access point).
   std::unique_ptr<net::Connection> ConnectMaster() const {
     const ArsAccessPoint ap = ArsClient::QueryAccessPoint(config_);
-    const net::Hello hello{net::kProtocolVersion, net::Role::Master, net::SessionToken(config_), "master"};
+    const net::Hello hello{net::kProtocolVersion, net::Role::Master, config_.server.token, "master"};
     return net::Connection::Connect(ap.endpoint.host, ap.endpoint.port, hello,
                                     std::chrono::milliseconds(config_.server.timeoutMs),
                                     config_.server.maxMessageBytes);

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <memory>
+#include <ostream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -16,6 +17,9 @@ namespace aura {
 class Environment;
 class RenderContext;
 class Scene;
+
+// Readable Endpoints in failure messages (found by argument-dependent lookup).
+inline void PrintTo(const Endpoint& e, std::ostream* os) { *os << e.ToString(); }
 }  // namespace aura
 
 namespace aura::test {

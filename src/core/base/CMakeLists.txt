@@ -1,5 +1,6 @@
 # base/: what every layer uses: the error types (aura/Error.h), the Image
 # pixel buffer (aura/Image.h; PNG files are io/), byte readers and writers
-# (Bytes.h) and the allocator tuning of the long-running processes.
+# (Bytes.h), host:port addresses (aura/Endpoint.h) and the allocator
+# tuning of the long-running processes.
 # may include: (nothing)
-target_sources(aura PRIVATE Error.cpp Image.cpp Allocator.cpp)
+target_sources(aura PRIVATE Error.cpp Image.cpp Endpoint.cpp Allocator.cpp)

@@ -8,8 +8,8 @@ namespace {
 using Ms = std::chrono::milliseconds;
 
 std::unique_ptr<net::Connection> connectToArs(const Config& config, net::Role role, const std::string& name) {
-  const net::Endpoint ars = net::ParseEndpoint(config.server.ars);
-  const net::Hello self{net::kProtocolVersion, role, net::SessionToken(config), name};
+  const Endpoint& ars = config.server.ars;
+  const net::Hello self{net::kProtocolVersion, role, config.server.token, name};
   return net::Connection::Connect(ars.host, ars.port, self, Ms(config.server.timeoutMs),
                                   config.server.maxMessageBytes);
 }
@@ -33,7 +33,7 @@ std::string ms(Ms t) { return std::to_string(t.count()) + " ms"; }
 ArsRegistration ArsClient::Register(const Config& config, const std::string& host, std::uint16_t port, int rankHint,
                                     std::optional<Ms> wait, std::uint16_t pixelPort) {
   auto c = connectToArs(config, net::Role::Slave, "slave " + (host.empty() ? "port " + std::to_string(port)
-                                                                           : net::Endpoint{host, port}.ToString()));
+                                                                           : Endpoint{host, port}.ToString()));
   c->Send(net::Pack(net::Register{host, port, rankHint, pixelPort}));
   const auto registered = expect<net::Registered>(*c, c->Receive(), ms(c->Timeout()));
 
@@ -42,11 +42,11 @@ ArsRegistration ArsClient::Register(const Config& config, const std::string& hos
       *c, c->Poll(limit),
       ms(limit) + " (registered as rank " + std::to_string(registered.rank) + " of " +
           std::to_string(registered.worldSize) + "; not every slave has registered)");
-  const auto mismatch = [&](const net::Endpoint& e) { return e.port != port || (!host.empty() && e.host != host); };
+  const auto mismatch = [&](const Endpoint& e) { return e.port != port || (!host.empty() && e.host != host); };
   if (table.slaves.size() != registered.worldSize || mismatch(table.slaves[registered.rank]))
     throw net::NetError(c->Describe() + ": the SessionTable does not match the registration as rank " +
                         std::to_string(registered.rank) + " of " + std::to_string(registered.worldSize));
-  std::vector<net::Endpoint> pixels;
+  std::vector<Endpoint> pixels;
   for (std::size_t i = 0; i < table.slaves.size(); ++i) pixels.push_back({table.slaves[i].host, table.pixelPorts.at(i)});
   return ArsRegistration{registered.rank, registered.worldSize, table.slaves, std::move(pixels), std::move(c)};
 }

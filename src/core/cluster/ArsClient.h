@@ -18,15 +18,15 @@ struct Config;
 struct ArsRegistration {
   unsigned rank = 0;
   unsigned worldSize = 0;
-  std::vector<net::Endpoint> table;  // every slave's listening address, by rank
-  std::vector<net::Endpoint> pixels;  // every slave's compositing address, by rank (port 0: none)
+  std::vector<Endpoint> table;  // every slave's listening address, by rank
+  std::vector<Endpoint> pixels;  // every slave's compositing address, by rank (port 0: none)
   // Keep it open for the session: the ARS takes a closed connection as a
   // slave that left.
   std::unique_ptr<net::Connection> connection;
 };
 
 struct ArsAccessPoint {
-  net::Endpoint endpoint;  // rank 0's listening address
+  Endpoint endpoint;  // rank 0's listening address
   unsigned worldSize = 0;
 };
 

@@ -20,8 +20,8 @@ constexpr std::size_t kArsMaxPayload = 1u << 20;
 net::ServerOptions serverOptions(const Config& config, std::optional<std::uint16_t> port) {
   net::ServerOptions o;
   o.address = config.server.bind;
-  o.port = port ? *port : net::ParseEndpoint(config.server.ars).port;
-  o.self = net::Hello{net::kProtocolVersion, net::Role::Ars, net::SessionToken(config), "aura-ars"};
+  o.port = port ? *port : config.server.ars.port;
+  o.self = net::Hello{net::kProtocolVersion, net::Role::Ars, config.server.token, "aura-ars"};
   o.accepts = {net::Role::Slave, net::Role::Master, net::Role::Display};
   o.timeout = std::chrono::milliseconds(config.server.timeoutMs);
   o.maxPayload = std::min<std::size_t>(config.server.maxMessageBytes, kArsMaxPayload);
@@ -42,7 +42,7 @@ struct ArsService::Impl {
         ranks(expect) {}
 
   struct Slave {
-    net::Endpoint endpoint;
+    Endpoint endpoint;
     std::uint16_t pixelPort = 0;
     net::SessionPtr session;
   };
@@ -77,13 +77,13 @@ struct ArsService::Impl {
     if (const auto it = rankOf.find(session->Id()); it != rankOf.end())
       return refuse(session, "Register", "this connection is already registered as rank " + std::to_string(it->second));
     if (IsWildcardAddress(r.host))
-      return refuse(session, "Register of " + net::Endpoint{r.host, r.port}.ToString(),
+      return refuse(session, "Register of " + Endpoint{r.host, r.port}.ToString(),
                     "advertised address " + r.host +
                         " is a wildcard, which no peer can connect to (set Server.advertise to an address the "
                         "peers reach, or leave it empty for the address this registration comes from)");
     // No host: the slave bound a wildcard or loopback address, and the
     // address it reached us from is the one its peers can reach it at.
-    const net::Endpoint endpoint{r.host.empty() ? PeerAddress(session->Peer()) : r.host, r.port};
+    const Endpoint endpoint{r.host.empty() ? PeerAddress(session->Peer()) : r.host, r.port};
     const std::string what = "Register of " + endpoint.ToString();
     if (registered == ranks.size())
       return refuse(session, what, "session full: " + std::to_string(registered) + " of " +

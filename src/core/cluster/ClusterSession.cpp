@@ -13,7 +13,7 @@ using std::chrono::milliseconds;
 net::Hello helloFor(const Config& config, const std::string& name) {
   net::Hello h;
   h.role = net::Role::Slave;
-  h.token = net::SessionToken(config);
+  h.token = config.server.token;
   h.name = name;
   return h;
 }
@@ -46,7 +46,7 @@ std::unique_ptr<ClusterSession> ClusterSession::Join(const Config& config, int r
   // in the session table, so every rank can reach every other directly.
   TcpCommunicator::Options peerOptions;
   peerOptions.listenAddress = config.server.bind;
-  peerOptions.token = net::SessionToken(config);
+  peerOptions.token = config.server.token;
   peerOptions.timeout = timeout;
   peerOptions.maxMessageBytes = config.server.maxMessageBytes;
   auto pixelListener = TcpCommunicator::ListenForPeers(peerOptions);
@@ -62,7 +62,7 @@ std::unique_ptr<ClusterSession> ClusterSession::Join(const Config& config, int r
   // Children first, then upstream: the tree is wired bottom-up, so when
   // the master's connection is accepted every slave is reachable.
   for (unsigned c : ForwardChildren(s->rank_, s->WorldSize(), config.server.forward)) {
-    const net::Endpoint& ep = s->table_.at(c);
+    const Endpoint& ep = s->table_.at(c);
     s->children_.push_back(
         {c, net::Connection::Connect(ep.host, ep.port, helloFor(config, self), timeout, config.server.maxMessageBytes)});
   }

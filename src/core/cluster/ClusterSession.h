@@ -41,7 +41,7 @@ class ClusterSession {
 
   unsigned Rank() const { return rank_; }
   unsigned WorldSize() const { return unsigned(table_.size()); }
-  const std::vector<net::Endpoint>& Table() const { return table_; }
+  const std::vector<Endpoint>& Table() const { return table_; }
   const std::vector<Child>& Children() const { return children_; }
   // The direct links to every other rank that compositing strategies use.
   Communicator& Peers() { return *peers_; }
@@ -76,7 +76,7 @@ class ClusterSession {
   ClusterSession() = default;
 
   unsigned rank_ = 0;
-  std::vector<net::Endpoint> table_;
+  std::vector<Endpoint> table_;
   std::unique_ptr<net::Listener> listener_;
   ArsRegistration registration_;  // keeps the ARS connection open for the session
   std::unique_ptr<net::Connection> upstream_;

@@ -2,7 +2,6 @@
 
 #include <array>
 
-#include "aura/Error.h"
 #include "core/compositing/CompositingStrategy.h"
 
 namespace aura {
@@ -48,13 +47,5 @@ std::string StrategyNames() { return names(kStrategies); }
 std::span<const SparseInfo> SparseModes() { return kSparseModes; }
 const SparseInfo* FindSparse(std::string_view name) { return find(kSparseModes, name); }
 std::string SparseNames() { return names(kSparseModes); }
-
-Sparse ParseSparse(std::string_view name) {
-  const SparseInfo* s = FindSparse(name);
-  if (!s)
-    throw UsageError("aura::ParseSparse(): unknown sparse setting \"" + std::string(name) + "\" (known: " +
-                     SparseNames() + ")");
-  return s->sparse;
-}
 
 }  // namespace aura

@@ -1,8 +1,9 @@
 // The one table of the names aura.cfg uses for compositing: the strategies
 // (SortLast mode), each with its capabilities and its factory, and the
 // forms of the pixel messages between ranks (SortLast sparse). It includes
-// only the standard library, so that the config layer can check names
-// against it. docs/compositing/common.md lists the entries.
+// only the standard library and aura/Config.h (for Sparse), so that the
+// config layer can check names against it. docs/compositing/common.md lists
+// the entries.
 #pragma once
 
 #include <cstdint>
@@ -10,6 +11,8 @@
 #include <span>
 #include <string>
 #include <string_view>
+
+#include "aura/Config.h"
 
 namespace aura {
 
@@ -29,10 +32,8 @@ std::span<const StrategyInfo> Strategies();
 const StrategyInfo* FindStrategy(std::string_view name);  // null if unknown
 std::string StrategyNames();                               // "normal, binaryswap, directsend, pipeline, stencil"
 
-// The form of every pixel message between ranks: dense rows, or only the
-// pixels with alpha != 0 (Sparse.h has the encodings).
-enum class Sparse : std::uint8_t { Off, Rect, Rle };
-
+// The forms of every pixel message between ranks (Sparse.h has the
+// encodings).
 struct SparseInfo {
   std::string_view name;  // the aura.cfg SortLast sparse value
   Sparse sparse;
@@ -41,8 +42,5 @@ struct SparseInfo {
 std::span<const SparseInfo> SparseModes();
 const SparseInfo* FindSparse(std::string_view name);  // null if unknown
 std::string SparseNames();                             // "off, rect, rle"
-// FindSparse for a name the caller has checked: UsageError
-// "aura::ParseSparse(): unknown sparse setting "x" (known: off, rect, rle)".
-Sparse ParseSparse(std::string_view name);
 
 }  // namespace aura

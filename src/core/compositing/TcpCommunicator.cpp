@@ -62,7 +62,7 @@ struct TcpCommunicator::Impl {
   net::Hello hello;
   Mailbox mailbox;
   std::unique_ptr<net::Listener> listener;
-  std::vector<net::Endpoint> peers;
+  std::vector<Endpoint> peers;
   std::vector<std::unique_ptr<net::Connection>> out;  // by rank, connected on the first send
   std::atomic<bool> stop{false};
   // The reader threads count into it under the mutex, so that once
@@ -133,7 +133,7 @@ struct TcpCommunicator::Impl {
     auto& c = out[std::size_t(to)];
     if (c && c->IsOpen()) return *c;
     AURA_ASSERT(!peers.empty(), "aura::TcpCommunicator::Send(): SetPeers() was not called");
-    const net::Endpoint& e = peers[std::size_t(to)];
+    const Endpoint& e = peers[std::size_t(to)];
     try {
       c = net::Connection::Connect(e.host, e.port, hello, options.timeout, net::kMaxHandshakeBytes);
       std::vector<std::byte> identify;
@@ -175,7 +175,7 @@ TcpCommunicator::~TcpCommunicator() = default;
 
 std::uint16_t TcpCommunicator::Port() const { return impl_->listener->Port(); }
 
-void TcpCommunicator::SetPeers(std::vector<net::Endpoint> peers) {
+void TcpCommunicator::SetPeers(std::vector<Endpoint> peers) {
   AURA_ASSERT(int(peers.size()) == Size(), "aura::TcpCommunicator::SetPeers(): " + std::to_string(peers.size()) +
                                                " endpoints for a world of " + std::to_string(Size()));
   impl_->peers = std::move(peers);

@@ -42,7 +42,7 @@ class TcpCommunicator final : public Communicator {
   std::uint16_t Port() const;
   // Where each rank listens, indexed by rank (this rank's entry is unused);
   // before the first Send. UsageError if there are not Size() entries.
-  void SetPeers(std::vector<net::Endpoint> peers);
+  void SetPeers(std::vector<Endpoint> peers);
 
   struct Impl;  // internal
 

@@ -4,6 +4,7 @@
 #include <functional>
 #include <limits>
 #include <sstream>
+#include <type_traits>
 
 #include "aura/Error.h"
 #include "core/compositing/StrategyTable.h"
@@ -94,6 +95,32 @@ std::vector<std::string> namesOf(const Table& table) {
   return names;
 }
 
+// host:port, split once into an Endpoint; an optional one takes "" as none.
+template <class Section, class Field>
+ValueRule endpoint(Section Config::*section, Field Section::*field) {
+  constexpr bool optional = std::is_same_v<Field, std::optional<Endpoint>>;
+  return {std::string(optional ? "empty or " : "") + "host:port with port in [1, 65535]",
+          [=](Config& config, const std::string& value) {
+            if (optional && value.empty()) {
+              config.*section.*field = Field{};
+              return true;
+            }
+            const std::optional<Endpoint> endpoint = SplitHostPort(value);
+            if (!endpoint || !address(endpoint->host)) return false;
+            config.*section.*field = *endpoint;
+            return true;
+          }};
+}
+
+ValueRule sparse() {
+  return {oneOf(namesOf(SparseModes())), [](Config& config, const std::string& value) {
+            const SparseInfo* mode = FindSparse(value);
+            if (mode == nullptr) return false;
+            config.sortLast.sparse = mode->sparse;
+            return true;
+          }};
+}
+
 struct AttributeRule {
   std::string_view tag;
   std::string_view name;
@@ -114,8 +141,7 @@ const std::vector<AttributeRule>& attributeRules() {
       {"Display", "title", text(&C::display, &C::Display::title, "any text", anyText)},
 
       {"Server", "mode", choice(&C::server, &C::Server::mode, {"local", "remote"})},
-      {"Server", "ars",
-       text(&C::server, &C::Server::ars, "host:port with port in [1, 65535]", hostPort)},
+      {"Server", "ars", endpoint(&C::server, &C::Server::ars)},
       {"Server", "bind",
        text(&C::server, &C::Server::bind, "a host name or address without spaces", address)},
       {"Server", "advertise",
@@ -126,8 +152,7 @@ const std::vector<AttributeRule>& attributeRules() {
       {"Server", "maxMessageBytes",
        integer(&C::server, &C::Server::maxMessageBytes, 1024, 1u << 31)},
       {"Server", "forward", choice(&C::server, &C::Server::forward, {"chain", "tree"})},
-      {"Server", "display",
-       text(&C::server, &C::Server::display, "empty or host:port with port in [1, 65535]", noneOrHostPort)},
+      {"Server", "display", endpoint(&C::server, &C::Server::display)},
 
       {"Renderer", "context",
        choice(&C::renderer, &C::Renderer::context, {"osmesa", "egl", "glfw"})},
@@ -141,7 +166,7 @@ const std::vector<AttributeRule>& attributeRules() {
       {"SortLast", "premultiplied", onOff(&C::sortLast, &C::SortLast::premultiplied)},
       {"SortLast", "order", choice(&C::sortLast, &C::SortLast::order, {"bsp", "centroid"})},
       {"SortLast", "compose", choice(&C::sortLast, &C::SortLast::compose, {"cpu", "gl"})},
-      {"SortLast", "sparse", choice(&C::sortLast, &C::SortLast::sparse, namesOf(SparseModes()))},
+      {"SortLast", "sparse", sparse()},
 
       {"Performance", "enabled", onOff(&C::performance, &C::Performance::enabled)},
       {"Performance", "interval",

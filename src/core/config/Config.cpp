@@ -55,6 +55,9 @@ std::string FramePath(const std::string& pattern, std::uint64_t frame) {
 Config LoadConfig(const std::string& path, const std::vector<std::string>& overrides) {
   Config config = LoadConfig(path.empty() ? DefaultConfigPath() : path);
   for (const auto& o : overrides) ApplyOverride(config, o);
+  // aura-launch hands every process the session's token this way, so it
+  // wins over the file and the command line.
+  if (const char* token = std::getenv("AURA_TOKEN")) config.server.token = token;
   return config;
 }
 

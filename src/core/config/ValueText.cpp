@@ -51,15 +51,6 @@ bool anyText(std::string_view) { return true; }
 
 bool address(std::string_view text) { return !text.empty() && !hasSpace(text); }
 
-bool hostPort(std::string_view text) {
-  const auto colon = text.rfind(':');
-  if (colon == text.npos || !address(text.substr(0, colon))) return false;
-  unsigned long long port = 0;
-  return parseInteger(text.substr(colon + 1), port) && port >= 1 && port <= 65535;
-}
-
-bool noneOrHostPort(std::string_view text) { return text.empty() || hostPort(text); }
-
 bool noneOrAddress(std::string_view text) { return text.empty() || address(text); }
 
 bool framePattern(std::string_view text) { return singleConversion(text, "diuxXo", true); }

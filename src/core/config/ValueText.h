@@ -1,5 +1,5 @@
 // The lexical checks of aura.cfg values: strict integers and floats,
-// addresses, host:port, printf patterns and lower_snake names. Each says
+// addresses, printf patterns and lower_snake names. Each says
 // only whether the text is well formed; AttributeRules.cpp says what was
 // expected.
 #pragma once
@@ -14,9 +14,6 @@ bool parseFloat(std::string_view text, float& out);
 bool anyText(std::string_view text);
 // A host name or address: not empty, no spaces.
 bool address(std::string_view text);
-// host:port; the last colon splits, so an IPv6 host keeps its colons.
-bool hostPort(std::string_view text);
-bool noneOrHostPort(std::string_view text);
 bool noneOrAddress(std::string_view text);
 // A <Display output> pattern: exactly one integer conversion.
 bool framePattern(std::string_view text);

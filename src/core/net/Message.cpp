@@ -2,10 +2,7 @@
 
 #include <algorithm>
 #include <cstdio>
-#include <cstdlib>
 #include <cstring>
-
-#include "aura/Config.h"
 
 namespace aura::net {
 namespace {
@@ -115,20 +112,6 @@ std::vector<std::byte> Encode(const Message& message) {
   std::memcpy(bytes.data(), header.data(), kHeaderSize);
   if (!message.payload.empty()) std::memcpy(bytes.data() + kHeaderSize, message.payload.data(), message.payload.size());
   return bytes;
-}
-
-std::string Endpoint::ToString() const { return host + ":" + std::to_string(port); }
-
-Endpoint ParseEndpoint(const std::string& text) {
-  const auto colon = text.rfind(':');
-  const auto bad = [&] { return NetError("bad address \"" + text + "\" (expected host:port with port in [1, 65535])"); };
-  if (colon == std::string::npos || colon == 0 || colon + 1 == text.size()) throw bad();
-  const std::string portText = text.substr(colon + 1);
-  if (portText.size() > 5 || !std::all_of(portText.begin(), portText.end(), [](char c) { return c >= '0' && c <= '9'; }))
-    throw bad();
-  const unsigned long port = std::stoul(portText);
-  if (port < 1 || port > 65535) throw bad();
-  return Endpoint{text.substr(0, colon), std::uint16_t(port)};
 }
 
 void Hello::Write(ByteWriter& w) const {
@@ -253,11 +236,6 @@ std::string UnpackText(const Message& message) {
   Text t = Text::Read(r);
   r.ExpectEnd();
   return t.text;
-}
-
-std::string SessionToken(const Config& config) {
-  if (const char* env = std::getenv("AURA_TOKEN")) return env;
-  return config.server.token;
 }
 
 bool TokensEqual(const std::string& expected, const std::string& given) {

@@ -12,11 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "aura/Endpoint.h"
 #include "core/base/Bytes.h"
-
-namespace aura {
-struct Config;
-}
 
 namespace aura::net {
 
@@ -78,15 +75,6 @@ std::vector<std::byte> Encode(const Message& message);
 
 // Typed payloads. Each has its MessageType as kType, Write() and Read(); use
 // them through Pack() and Unpack().
-struct Endpoint {
-  std::string host;
-  std::uint16_t port = 0;
-  std::string ToString() const;  // "host:port"
-  friend bool operator==(const Endpoint&, const Endpoint&) = default;
-};
-// "host:port", split at the last colon; NetError naming the text if malformed.
-Endpoint ParseEndpoint(const std::string& text);
-
 struct Hello {
   static constexpr MessageType kType = MessageType::Hello;
   std::uint16_t version = kProtocolVersion;
@@ -168,8 +156,6 @@ T Unpack(const Message& message) {
 }
 std::string UnpackText(const Message& message);  // Refuse or Error
 
-// The session token: $AURA_TOKEN when set (even empty), else Server.token.
-std::string SessionToken(const Config& config);
 // Compares in time that depends only on the lengths, not on the contents.
 bool TokensEqual(const std::string& expected, const std::string& given);
 // Checks the first message of a connection against the accepting side's

@@ -25,13 +25,8 @@
 extern char** environ;
 
 namespace aura {
-namespace net {
-// Readable Endpoints in failure messages (found by argument-dependent lookup).
-static void PrintTo(const Endpoint& e, std::ostream* os) { *os << e.ToString(); }
-}  // namespace net
 namespace {
 
-using net::Endpoint;
 using net::NetError;
 using Ms = std::chrono::milliseconds;
 using Clock = std::chrono::steady_clock;
@@ -148,7 +143,7 @@ class Ars : public testing::Test {
     args.insert(args.end(), extra.begin(), extra.end());
     process_ = std::make_unique<ArsProcess>(testing::UnitTest::GetInstance()->current_test_info()->name(), args);
     port_ = process_->port();
-    config.server.ars = "127.0.0.1:" + std::to_string(port_);
+    config.server.ars = Endpoint{"127.0.0.1", port_};
     config.server.timeoutMs = timeoutMs;
     return *process_;
   }

@@ -254,13 +254,13 @@ struct TcpWorld {
   std::vector<std::unique_ptr<TcpCommunicator>> ranks;
 
   TcpWorld(int n, Ms timeout) {
-    std::vector<net::Endpoint> peers;
+    std::vector<Endpoint> peers;
     for (int r = 0; r < n; ++r) {
       TcpCommunicator::Options o;
       o.token = "oracle";
       o.timeout = timeout;
       ranks.push_back(std::make_unique<TcpCommunicator>(r, n, o));
-      peers.push_back(net::Endpoint{"127.0.0.1", ranks.back()->Port()});
+      peers.push_back(Endpoint{"127.0.0.1", ranks.back()->Port()});
     }
     for (auto& c : ranks) c->SetPeers(peers);
   }

@@ -44,17 +44,5 @@ TEST(StrategyTable, sparseFormsAreListedByTheirConfigNames) {
   EXPECT_EQ(FindSparse("RLE"), nullptr);
 }
 
-TEST(StrategyTable, sparseSettingsParseFromTheirConfigNames) {
-  EXPECT_EQ(ParseSparse("off"), Sparse::Off);
-  EXPECT_EQ(ParseSparse("rect"), Sparse::Rect);
-  EXPECT_EQ(ParseSparse("rle"), Sparse::Rle);
-  try {
-    ParseSparse("RLE");
-    FAIL() << "no error";
-  } catch (const UsageError& e) {
-    EXPECT_STREQ(e.what(), "aura::ParseSparse(): unknown sparse setting \"RLE\" (known: off, rect, rle)");
-  }
-}
-
 }  // namespace
 }  // namespace aura

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -88,7 +89,7 @@ TEST(ConfigTest, defaultConfigFileHasTheDocumentedValues) {
   EXPECT_EQ(config.display.output, "frames/frame_%04d.png");
   EXPECT_EQ(config.display.title, "Aura");
   EXPECT_EQ(config.server.mode, "local");
-  EXPECT_EQ(config.server.ars, "127.0.0.1:7700");
+  EXPECT_EQ(config.server.ars.ToString(), "127.0.0.1:7700");
   EXPECT_EQ(config.server.bind, "127.0.0.1");
   EXPECT_EQ(config.server.advertise, "");
   EXPECT_EQ(config.server.token, "");
@@ -164,7 +165,7 @@ TEST(ConfigTest, everyAttributeIsReadFromTheFile) {
   EXPECT_EQ(config.display.output, "out/f%%_%-3d.png");
   EXPECT_EQ(config.display.title, "Head & neck");
   EXPECT_EQ(config.server.mode, "remote");
-  EXPECT_EQ(config.server.ars, "render01:7800");
+  EXPECT_EQ(config.server.ars.ToString(), "render01:7800");
   EXPECT_EQ(config.server.bind, "0.0.0.0");
   EXPECT_EQ(config.server.advertise, "10.1.2.3");
   EXPECT_EQ(config.server.token, "s3cret");
@@ -456,7 +457,7 @@ TEST(ConfigTest, overridesSetValues) {
   EXPECT_EQ(config.renderer.background[3], 1.0f);
   EXPECT_FALSE(config.sortLast.premultiplied);
   EXPECT_EQ(config.server.token, "");
-  EXPECT_EQ(config.server.ars, "10.0.0.2:9000");
+  EXPECT_EQ(config.server.ars.ToString(), "10.0.0.2:9000");
   EXPECT_TRUE(config.performance.enabled);
   EXPECT_EQ(config.file, kDefaultConfig);
   EXPECT_EQ(config.viewports.size(), 3u);
@@ -549,6 +550,34 @@ TEST(ConfigTest, pluginPathsAreResolvedAgainstTheConfigFolder) {
 TEST(ConfigTest, emptyPluginPathIsRejected) {
   EXPECT_EQ(parseError("<Aura>\n<Plugin path=\"\"/>\n</Aura>"),
             "aura.cfg:2: Plugin.path: empty value (expected a shared library path)");
+}
+
+TEST(Config, environmentTokenWinsOverTheConfig) {
+  const std::vector<std::string> set = {"Server.token=from-config"};
+  ::unsetenv("AURA_TOKEN");
+  EXPECT_EQ(LoadConfig(kDefaultConfig, set).server.token, "from-config");
+  ::setenv("AURA_TOKEN", "from-env", 1);
+  EXPECT_EQ(LoadConfig(kDefaultConfig, set).server.token, "from-env");
+  ::setenv("AURA_TOKEN", "", 1);
+  EXPECT_EQ(LoadConfig(kDefaultConfig, set).server.token, "");
+  ::unsetenv("AURA_TOKEN");
+}
+
+TEST(Config, addressesAndSparseFormsAreParsedOnce) {
+  const Config config = ParseConfig(
+      "<Aura><Server ars=\"::1:7800\" display=\"node-3:7900\"/><SortLast sparse=\"rle\"/></Aura>", "aura.cfg");
+  EXPECT_EQ(config.server.ars, (Endpoint{"::1", 7800}));
+  EXPECT_EQ(config.server.display, (Endpoint{"node-3", 7900}));
+  EXPECT_EQ(config.sortLast.sparse, Sparse::Rle);
+  EXPECT_EQ(Config().server.display, std::nullopt);
+  EXPECT_EQ(ParseConfig("<Aura><Server display=\"\"/></Aura>", "aura.cfg").server.display, std::nullopt);
+  EXPECT_EQ(ParseConfig("<Aura><SortLast sparse=\"rect\"/></Aura>", "aura.cfg").sortLast.sparse, Sparse::Rect);
+  EXPECT_EQ(Config().sortLast.sparse, Sparse::Off);
+  EXPECT_EQ(parseError("<Aura><SortLast sparse=\"RLE\"/></Aura>"),
+            "aura.cfg:1: SortLast.sparse: bad value \"RLE\" (expected one of: off, rect, rle)");
+  EXPECT_EQ(parseError("<Aura><Server display=\"node 3:7900\"/></Aura>"),
+            "aura.cfg:1: Server.display: bad value \"node 3:7900\" (expected empty or host:port with port in "
+            "[1, 65535])");
 }
 
 }  // namespace

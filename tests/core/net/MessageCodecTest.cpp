@@ -3,13 +3,10 @@
 #include <cstdlib>
 #include <random>
 
-#include "aura/Config.h"
 #include "core/net/Message.h"
+#include "support/TestSupport.h"
 
 namespace aura::net {
-
-// Readable Endpoints in failure messages (found by argument-dependent lookup).
-static void PrintTo(const Endpoint& e, std::ostream* os) { *os << e.ToString(); }
 
 namespace {
 
@@ -277,20 +274,6 @@ TEST(MessageCodec, badPayloadsNameTheMessageAndField) {
             "SessionTable message: world size: 2130706433 does not match the payload");
 }
 
-TEST(MessageCodec, endpointsSplitAtTheLastColon) {
-  EXPECT_EQ(ParseEndpoint("127.0.0.1:7700"), (Endpoint{"127.0.0.1", 7700}));
-  EXPECT_EQ(ParseEndpoint("::1:80"), (Endpoint{"::1", 80}));
-  EXPECT_EQ(ParseEndpoint("node-3:7700").ToString(), "node-3:7700");
-  for (const char* bad : {"host", "host:", ":80", "host:0", "host:65536", "host:12a"}) {
-    try {
-      ParseEndpoint(bad);
-      ADD_FAILURE() << bad;
-    } catch (const NetError& e) {
-      EXPECT_EQ(e.what(), "bad address \"" + std::string(bad) + "\" (expected host:port with port in [1, 65535])");
-    }
-  }
-}
-
 TEST(MessageCodec, helloCheckNamesTheReason) {
   const Role masterOnly[] = {Role::Master};
   const Role two[] = {Role::Master, Role::Slave};
@@ -319,18 +302,6 @@ TEST(MessageCodec, tokensCompareByContentAndLength) {
   EXPECT_FALSE(TokensEqual("abc", "abcd"));
   EXPECT_FALSE(TokensEqual("", "a"));
   EXPECT_FALSE(TokensEqual(std::string("a\0", 2), "a"));
-}
-
-TEST(MessageCodec, environmentTokenWinsOverTheConfig) {
-  Config config;
-  config.server.token = "from-config";
-  ::unsetenv("AURA_TOKEN");
-  EXPECT_EQ(SessionToken(config), "from-config");
-  ::setenv("AURA_TOKEN", "from-env", 1);
-  EXPECT_EQ(SessionToken(config), "from-env");
-  ::setenv("AURA_TOKEN", "", 1);
-  EXPECT_EQ(SessionToken(config), "");
-  ::unsetenv("AURA_TOKEN");
 }
 
 TEST(MessageCodec, typeNamesCoverKnownAndUnknownTypes) {

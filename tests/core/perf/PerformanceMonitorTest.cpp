@@ -400,7 +400,7 @@ TEST(PerformanceMonitor, tcpCommunicatorCountsWireBytesAndTimesEachStep) {
   o.token = "perf";
   std::vector<std::unique_ptr<TcpCommunicator>> ranks;
   for (int r = 0; r < 2; ++r) ranks.push_back(std::make_unique<TcpCommunicator>(r, 2, o));
-  const std::vector<net::Endpoint> peers{{"127.0.0.1", ranks[0]->Port()}, {"127.0.0.1", ranks[1]->Port()}};
+  const std::vector<Endpoint> peers{{"127.0.0.1", ranks[0]->Port()}, {"127.0.0.1", ranks[1]->Port()}};
   for (auto& c : ranks) c->SetPeers(peers);
   ranks[0]->SetMonitor(&m0);
   ranks[1]->SetMonitor(&m1);
