@@ -1,5 +1,6 @@
 // Little-endian binary writing and bounds-checked reading, shared by the
-// message codec and the scene serialization.
+// message codec and the scene serialization, and the unchecked LoadAt and
+// StoreAt for code that has checked the bounds itself.
 #pragma once
 
 #include <bit>
@@ -22,6 +23,22 @@ class DecodeError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
+
+// The value stored at p in the host's (little-endian) byte order, at any
+// alignment; the caller has checked that sizeof(T) bytes are there.
+template <class T>
+  requires std::is_trivially_copyable_v<T>
+T LoadAt(const std::byte* p) {
+  T v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+
+template <class T>
+  requires std::is_trivially_copyable_v<T>
+void StoreAt(std::byte* p, T v) {
+  std::memcpy(p, &v, sizeof v);
+}
 
 class ByteWriter {
  public:
@@ -55,9 +72,7 @@ class ByteReader {
   template <class T>
     requires std::is_arithmetic_v<T> || std::is_enum_v<T>
   T Get(const char* field) {
-    T v;
-    std::memcpy(&v, need(sizeof v, field), sizeof v);
-    return v;
+    return LoadAt<T>(need(sizeof(T), field));
   }
   std::span<const std::byte> GetBytes(std::size_t n, const char* field) {
     const std::byte* p = need(n, field);

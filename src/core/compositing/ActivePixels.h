@@ -7,9 +7,9 @@
 #include <bit>
 #include <cstddef>
 #include <cstdint>
-#include <cstring>
 
 #include "aura/Image.h"
+#include "core/base/Bytes.h"
 #include "core/compositing/Region.h"
 
 namespace aura {
@@ -23,9 +23,7 @@ struct Alpha8 {
   static constexpr std::size_t kBytes = 4;
   static constexpr std::uint32_t kMask = std::bit_cast<std::uint32_t>(std::array<std::uint8_t, 4>{0, 0, 0, 0xFF});
   static std::uint32_t alpha(const std::byte* p, std::size_t i) {
-    std::uint32_t v;
-    std::memcpy(&v, p + 4 * i, sizeof v);
-    return v & kMask;
+    return LoadAt<std::uint32_t>(p + 4 * i) & kMask;
   }
   static bool active(const std::byte* p) { return alpha(p, 0) != 0; }
   static bool anyOf4(const std::byte* p) { return (alpha(p, 0) | alpha(p, 1) | alpha(p, 2) | alpha(p, 3)) != 0; }
@@ -37,9 +35,7 @@ struct Alpha8 {
 struct AlphaF {
   static constexpr std::size_t kBytes = 16;
   static std::uint32_t alpha(const std::byte* p, std::size_t i) {
-    std::uint32_t v;
-    std::memcpy(&v, p + 16 * i + 12, sizeof v);
-    return v & 0x7FFFFFFFu;
+    return LoadAt<std::uint32_t>(p + 16 * i + 12) & 0x7FFFFFFFu;
   }
   static bool active(const std::byte* p) { return alpha(p, 0) != 0; }
   static bool anyOf4(const std::byte* p) { return (alpha(p, 0) | alpha(p, 1) | alpha(p, 2) | alpha(p, 3)) != 0; }

@@ -14,6 +14,7 @@
 
 #include "aura/Error.h"
 #include "aura/Texture.h"
+#include "core/base/Bytes.h"
 #include "core/io/DicomSlice.h"
 #include "core/io/FieldText.h"
 #include "core/io/VoxelDecoding.h"
@@ -159,11 +160,10 @@ void keepStoredBits(std::span<std::byte> pixels, unsigned bitsStored, bool sign)
   if (bitsStored == 0 || bitsStored >= kBits) return;
   const T mask = T((1u << bitsStored) - 1), top = T(1u << (bitsStored - 1));
   for (std::size_t i = 0; i < pixels.size(); i += sizeof(T)) {
-    T v;
-    std::memcpy(&v, &pixels[i], sizeof v);
+    T v = LoadAt<T>(&pixels[i]);
     v &= mask;
     if (sign && (v & top)) v |= T(~mask);
-    std::memcpy(&pixels[i], &v, sizeof v);
+    StoreAt(&pixels[i], v);
   }
 }
 

@@ -12,6 +12,7 @@
 
 #include "aura/Error.h"
 #include "aura/Texture.h"
+#include "core/base/Bytes.h"
 #include "core/io/FieldText.h"
 #include "core/io/Inflater.h"
 #include "core/io/VolumeFile.h"
@@ -36,13 +37,11 @@ class HeaderReader {
   HeaderReader(std::span<const std::byte> header, bool swap) : header_(header), swap_(swap) {}
 
   std::int16_t i16(std::size_t offset) const {
-    std::uint16_t v;
-    std::memcpy(&v, &header_[offset], 2);
+    const auto v = LoadAt<std::uint16_t>(&header_[offset]);
     return std::int16_t(swap_ ? std::uint16_t((v >> 8) | (v << 8)) : v);
   }
   std::uint32_t u32(std::size_t offset) const {
-    std::uint32_t v;
-    std::memcpy(&v, &header_[offset], 4);
+    const auto v = LoadAt<std::uint32_t>(&header_[offset]);
     return swap_ ? __builtin_bswap32(v) : v;
   }
   float f32(std::size_t offset) const { return std::bit_cast<float>(u32(offset)); }

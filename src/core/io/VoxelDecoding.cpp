@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "aura/Texture.h"
+#include "core/base/Bytes.h"
 #include "core/io/FieldText.h"
 #include "core/io/Inflater.h"
 #include "core/io/VolumeFile.h"
@@ -20,14 +21,12 @@ namespace {
 constexpr bool kHostBigEndian = std::endian::native == std::endian::big;
 
 std::uint16_t load16(const std::byte* p, bool swap) {
-  std::uint16_t v;
-  std::memcpy(&v, p, sizeof v);
+  const auto v = LoadAt<std::uint16_t>(p);
   return swap ? std::uint16_t((v >> 8) | (v << 8)) : v;
 }
 
 float loadFloat(const std::byte* p, bool swap) {
-  std::uint32_t v;
-  std::memcpy(&v, p, sizeof v);
+  auto v = LoadAt<std::uint32_t>(p);
   if (swap) v = __builtin_bswap32(v);
   return std::bit_cast<float>(v);
 }

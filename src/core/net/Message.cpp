@@ -7,13 +7,6 @@
 namespace aura::net {
 namespace {
 
-template <class T>
-T load(const std::byte* p) {
-  T v;
-  std::memcpy(&v, p, sizeof v);
-  return v;
-}
-
 std::string hex32(std::uint32_t v) {
   char text[16];
   std::snprintf(text, sizeof text, "0x%08X", unsigned(v));
@@ -308,31 +301,31 @@ void Decoder::advance() {
   if (!haveHeader_) {
     const std::size_t n = pendingSize();
     const std::byte* p = pending_.data() + pos_;
-    if (n >= 4 && load<std::uint32_t>(p) != kMagic)
+    if (n >= 4 && LoadAt<std::uint32_t>(p) != kMagic)
       return fail(MalformedReason::BadMagic,
-                  "bad magic " + hex32(load<std::uint32_t>(p)) + " (expected " + hex32(kMagic) + ", \"AURA\")");
-    if (n >= 6 && load<std::uint16_t>(p + 4) != kProtocolVersion)
+                  "bad magic " + hex32(LoadAt<std::uint32_t>(p)) + " (expected " + hex32(kMagic) + ", \"AURA\")");
+    if (n >= 6 && LoadAt<std::uint16_t>(p + 4) != kProtocolVersion)
       return fail(MalformedReason::BadVersion, "unsupported protocol version " +
-                                                   std::to_string(load<std::uint16_t>(p + 4)) +
+                                                   std::to_string(LoadAt<std::uint16_t>(p + 4)) +
                                                    " (this side speaks " + std::to_string(kProtocolVersion) + ")");
-    if (n >= 8 && !IsKnownType(load<std::uint16_t>(p + 6)))
+    if (n >= 8 && !IsKnownType(LoadAt<std::uint16_t>(p + 6)))
       return fail(MalformedReason::UnknownType,
-                  "unknown message type " + std::to_string(load<std::uint16_t>(p + 6)));
+                  "unknown message type " + std::to_string(LoadAt<std::uint16_t>(p + 6)));
     // Only a field checked before the bad one may name the message, so the
     // verdict does not depend on how many bytes came with the bad field.
-    if (n >= 12 && load<std::uint32_t>(p + 8) > maxPayload_)
+    if (n >= 12 && LoadAt<std::uint32_t>(p + 8) > maxPayload_)
       return fail(MalformedReason::Oversized,
-                  "payload of " + std::to_string(load<std::uint32_t>(p + 8)) + " bytes exceeds the limit of " +
+                  "payload of " + std::to_string(LoadAt<std::uint32_t>(p + 8)) + " bytes exceeds the limit of " +
                       std::to_string(maxPayload_) + " bytes",
-                  TypeName(load<std::uint16_t>(p + 6)));
-    if (n >= 24 && load<std::uint32_t>(p + 20) != 0)
+                  TypeName(LoadAt<std::uint16_t>(p + 6)));
+    if (n >= 24 && LoadAt<std::uint32_t>(p + 20) != 0)
       return fail(MalformedReason::BadReserved,
-                  "reserved header field is " + hex32(load<std::uint32_t>(p + 20)) + " (expected 0)",
-                  TypeName(load<std::uint16_t>(p + 6)));
+                  "reserved header field is " + hex32(LoadAt<std::uint32_t>(p + 20)) + " (expected 0)",
+                  TypeName(LoadAt<std::uint16_t>(p + 6)));
     if (n < kHeaderSize) return;
-    current_.type = MessageType(load<std::uint16_t>(p + 6));
-    current_.frame = load<std::uint64_t>(p + 12);
-    current_.payload.assign(load<std::uint32_t>(p + 8), std::byte{0});
+    current_.type = MessageType(LoadAt<std::uint16_t>(p + 6));
+    current_.frame = LoadAt<std::uint64_t>(p + 12);
+    current_.payload.assign(LoadAt<std::uint32_t>(p + 8), std::byte{0});
     filled_ = 0;
     haveHeader_ = true;
     pos_ += kHeaderSize;
@@ -363,7 +356,7 @@ std::string Decoder::PartialTypeName() const {
   if (reason_ != MalformedReason::None) return failedType_;
   if (haveHeader_ && !complete_) return TypeName(current_.type);
   if (!complete_ && pendingSize() >= 8) {
-    const auto type = load<std::uint16_t>(pending_.data() + pos_ + 6);
+    const auto type = LoadAt<std::uint16_t>(pending_.data() + pos_ + 6);
     if (IsKnownType(type)) return TypeName(type);
   }
   return "";

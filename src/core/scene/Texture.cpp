@@ -7,21 +7,10 @@
 #include <limits>
 
 #include "aura/Error.h"
+#include "core/base/Bytes.h"
 
 namespace aura {
 namespace {
-
-template <class T>
-T load(const std::byte* p) {
-  T v;
-  std::memcpy(&v, p, sizeof v);
-  return v;
-}
-
-template <class T>
-void store(std::byte* p, T v) {
-  std::memcpy(p, &v, sizeof v);
-}
 
 template <class T>
 T quantize(float v) {
@@ -68,22 +57,22 @@ Color Texture::Pixel(unsigned x, unsigned y, unsigned z) const {
   const std::byte* p = data_.data() + offset(x, y, z);
   switch (format_) {
     case Format::R8: {
-      const float v = float(load<std::uint8_t>(p)) / 255.0f;
+      const float v = float(LoadAt<std::uint8_t>(p)) / 255.0f;
       return {v, v, v, 1.0f};
     }
     case Format::R16: {
-      const float v = float(load<std::uint16_t>(p)) / 65535.0f;
+      const float v = float(LoadAt<std::uint16_t>(p)) / 65535.0f;
       return {v, v, v, 1.0f};
     }
     case Format::R32F: {
-      const float v = load<float>(p);
+      const float v = LoadAt<float>(p);
       return {v, v, v, 1.0f};
     }
     case Format::RGBA8:
-      return {float(load<std::uint8_t>(p)) / 255.0f, float(load<std::uint8_t>(p + 1)) / 255.0f,
-              float(load<std::uint8_t>(p + 2)) / 255.0f, float(load<std::uint8_t>(p + 3)) / 255.0f};
+      return {float(LoadAt<std::uint8_t>(p)) / 255.0f, float(LoadAt<std::uint8_t>(p + 1)) / 255.0f,
+              float(LoadAt<std::uint8_t>(p + 2)) / 255.0f, float(LoadAt<std::uint8_t>(p + 3)) / 255.0f};
     case Format::RGBA32F:
-      return {load<float>(p), load<float>(p + 4), load<float>(p + 8), load<float>(p + 12)};
+      return {LoadAt<float>(p), LoadAt<float>(p + 4), LoadAt<float>(p + 8), LoadAt<float>(p + 12)};
   }
   return {};
 }
@@ -91,14 +80,14 @@ Color Texture::Pixel(unsigned x, unsigned y, unsigned z) const {
 void Texture::Pixel(const Color& c, unsigned x, unsigned y, unsigned z) {
   std::byte* p = data_.data() + offset(x, y, z);
   switch (format_) {
-    case Format::R8: store(p, quantize<std::uint8_t>(c.r)); break;
-    case Format::R16: store(p, quantize<std::uint16_t>(c.r)); break;
-    case Format::R32F: store(p, c.r); break;
+    case Format::R8: StoreAt(p, quantize<std::uint8_t>(c.r)); break;
+    case Format::R16: StoreAt(p, quantize<std::uint16_t>(c.r)); break;
+    case Format::R32F: StoreAt(p, c.r); break;
     case Format::RGBA8:
-      for (int i = 0; i < 4; ++i) store(p + i, quantize<std::uint8_t>(c[i]));
+      for (int i = 0; i < 4; ++i) StoreAt(p + i, quantize<std::uint8_t>(c[i]));
       break;
     case Format::RGBA32F:
-      for (int i = 0; i < 4; ++i) store(p + 4 * i, c[i]);
+      for (int i = 0; i < 4; ++i) StoreAt(p + 4 * i, c[i]);
       break;
   }
   ++revision_;
