@@ -1,6 +1,7 @@
-# net/: the wire: message framing and payloads, the incremental decoder,
-# Connection (one peer, with the hello) and Server (an Asio acceptor). It
-# takes tokens, endpoints and limits as typed values and never reads the
-# config or the environment (docs/protocol.md).
+# net/: the wire: one table of message types, the framing and incremental
+# decoder, the payloads, the hello, Connection (one peer) and Server (an Asio
+# acceptor and its sessions). It takes tokens, endpoints and limits as typed
+# values and never reads the config or the environment (docs/protocol.md).
 # may include: base perf
-target_sources(aura PRIVATE Message.cpp Connection.cpp Server.cpp)
+target_sources(aura PRIVATE
+  MessageTable.cpp Framing.cpp MessageBodies.cpp Hello.cpp Connection.cpp Server.cpp)

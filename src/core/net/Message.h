@@ -1,6 +1,9 @@
 // The cluster runtime's wire format: framed messages, their typed payloads,
 // the Hello every connection opens with, and an incremental decoder.
-// docs/protocol.md is the reference for every byte written here.
+// docs/protocol.md is the reference for every byte written here. The code:
+// MessageTable.cpp (every type and its name), Framing.cpp (header and
+// Decoder), Hello.cpp (Hello, Welcome, CheckHello), MessageBodies.cpp (the
+// other payloads).
 #pragma once
 
 #include <array>
