@@ -1,0 +1,309 @@
+#include "core/net/ServerSession.h"
+
+#include <cstdio>
+
+#include "core/perf/PerformanceMonitor.h"
+
+namespace aura::net {
+namespace {
+
+namespace asio = boost::asio;
+using tcp = asio::ip::tcp;
+using Ms = std::chrono::milliseconds;
+
+constexpr std::size_t kReadChunk = 64 * 1024;
+// After our last message (a Refuse or an Error) we read and drop what the
+// peer still sends, so the close is a FIN and not a reset that could destroy
+// that message before the peer reads it; this long at most.
+constexpr Ms kLinger{1000};
+
+std::string ms(Ms t) { return std::to_string(t.count()) + " ms"; }
+
+}  // namespace
+
+SessionImpl::SessionImpl(Server::Impl& server, tcp::socket socket, std::uint64_t id)
+    : server_(server),
+      socket_(std::move(socket)),
+      readTimer_(server.io),
+      writeTimer_(server.io),
+      decoder_(kMaxHandshakeBytes),
+      buffer_(kReadChunk),
+      id_(id) {}
+
+void SessionImpl::start() {
+  boost::system::error_code ec;
+  socket_.set_option(tcp::no_delay(true), ec);
+  const auto remote = socket_.remote_endpoint(ec);
+  peer_ = ec ? std::string("unknown peer") : remote.address().to_string() + ":" + std::to_string(remote.port());
+  // The whole hello must arrive within the timeout, however it trickles in.
+  armRead(server_.options.timeout, "no Hello within " + ms(server_.options.timeout));
+  doRead();
+}
+
+bool SessionImpl::Send(Message message) {
+  const std::size_t size = kHeaderSize + message.payload.size();
+  if (closed_.load() || closing_.load()) return false;
+  const std::size_t queued = queuedBytes_.fetch_add(size) + size;
+  if (queued > server_.options.maxQueuedBytes) {
+    queuedBytes_.fetch_sub(size);
+    const std::string why = "send queue over its limit (" + std::to_string(queued) + " bytes with a " +
+                            TypeName(message.type) + " message, limit " +
+                            std::to_string(server_.options.maxQueuedBytes) + ")";
+    asio::post(server_.io, [self = shared_from_this(), why] { self->guard([&] { self->fail(why); }); });
+    return false;
+  }
+  asio::post(server_.io, [self = shared_from_this(), m = std::move(message)]() mutable {
+    self->guard([&] { self->enqueue(std::move(m), true); });
+  });
+  return true;
+}
+
+void SessionImpl::Refuse(const std::string& reason) {
+  asio::post(server_.io, [self = shared_from_this(), reason] {
+    self->guard([&] {
+      self->enqueue(PackText(MessageType::Refuse, reason), false);
+      self->closeAfterFlush("closed by us");
+    });
+  });
+}
+
+void SessionImpl::Close() {
+  asio::post(server_.io, [self = shared_from_this()] { self->guard([&] { self->closeAfterFlush("closed by us"); }); });
+}
+
+std::string SessionImpl::Describe() const {
+  return peerHello_.name.empty() ? peer_ : peer_ + " (" + peerHello_.name + ")";
+}
+
+void SessionImpl::closeNow(const std::string& reason, bool callHandler) {
+  if (closed_.exchange(true)) return;
+  boost::system::error_code ignored;
+  readTimer_.cancel();
+  writeTimer_.cancel();
+  socket_.shutdown(tcp::socket::shutdown_both, ignored);
+  socket_.close(ignored);
+  queue_.clear();
+  auto self = shared_from_this();
+  server_.sessions.erase(id_);
+  if (callHandler && opened_ && server_.handlers.closed) {
+    try {
+      server_.handlers.closed(self, reason);
+    } catch (const std::exception& e) {
+      server_.log(Describe() + ": closed handler failed: " + e.what());
+    } catch (...) {
+      server_.log(Describe() + ": closed handler failed");
+    }
+  }
+}
+
+template <class F>
+void SessionImpl::guard(F&& f) {
+  try {
+    f();
+  } catch (const std::exception& e) {
+    fail(std::string("internal error: ") + e.what());
+  } catch (...) {
+    fail("internal error");
+  }
+}
+
+void SessionImpl::fail(const std::string& why) {
+  if (closed_.load()) return;
+  server_.log(Describe() + ": " + why + "; closing the session");
+  closeNow(why);
+}
+
+void SessionImpl::arm(asio::steady_timer& timer, std::uint64_t& generation, Ms after, std::string why) {
+  // The generation tells a stale expiry (one already queued when the timer
+  // was re-armed) from the current one.
+  const std::uint64_t g = ++generation;
+  timer.expires_after(after);
+  timer.async_wait([self = shared_from_this(), &generation, g, why = std::move(why)](const boost::system::error_code& ec) {
+    self->guard([&] {
+      if (ec || g != generation || self->closed_.load()) return;
+      if (self->closing_.load())
+        self->closeNow(self->closeReason_);  // the linger or the last write ran out: nothing to report
+      else
+        self->fail(why);
+    });
+  });
+}
+
+void SessionImpl::disarm(asio::steady_timer& timer, std::uint64_t& generation) {
+  ++generation;
+  timer.cancel();
+}
+
+void SessionImpl::doRead() {
+  socket_.async_read_some(asio::buffer(buffer_), [self = shared_from_this()](const boost::system::error_code& ec,
+                                                                             std::size_t n) {
+    self->guard([&] { self->onRead(ec, n); });
+  });
+}
+
+void SessionImpl::onRead(const boost::system::error_code& ec, std::size_t n) {
+  if (closed_.load() || ec == asio::error::operation_aborted) return;
+  received_ += n;
+  if (server_.options.monitor) server_.options.monitor->AddBytesReceived(n);
+  if (closing_.load()) {  // lingering: drop what arrives until the peer closes
+    if (ec) return closeNow(closeReason_);
+    return doRead();
+  }
+  if (n > 0) decoder_.Feed(std::span(buffer_.data(), n));
+  for (;;) {
+    Message m;
+    const DecodeStatus status = decoder_.Next(m);
+    if (status == DecodeStatus::NeedMore) break;
+    if (status == DecodeStatus::Malformed) {
+      malformed();
+      return doRead();  // linger: keep reading until the peer closes
+    }
+    if (!opened_)
+      hello(m);
+    else
+      deliver(std::move(m));
+    if (closed_.load() || closing_.load()) {
+      if (!closed_.load()) doRead();
+      return;
+    }
+  }
+  if (ec) {
+    if (decoder_.InProgress()) return fail("connection closed in the middle of " + inProgressText());
+    return closeNow(ec == asio::error::eof ? "disconnected" : ec.message());
+  }
+  if (opened_) {
+    // Between messages a session may idle; inside one it must keep moving.
+    if (decoder_.InProgress())
+      armRead(server_.options.timeout, "timed out after " + ms(server_.options.timeout) + " in the middle of " +
+                                           inProgressText());
+    else if (server_.options.idleTimeout.count() > 0)
+      armRead(server_.options.idleTimeout, "idle for " + ms(server_.options.idleTimeout));
+    else
+      disarm(readTimer_, readGeneration_);
+  }
+  doRead();
+}
+
+std::string SessionImpl::inProgressText() const {
+  const std::string type = decoder_.PartialTypeName();
+  const std::size_t total = decoder_.PartialTotal();
+  return (type.empty() ? std::string("a message header") : "a " + type + " message") + " (" +
+         std::to_string(decoder_.PartialBytes()) + " of " + std::to_string(total ? total : kHeaderSize) +
+         (total ? "" : " header") + " bytes received)";
+}
+
+void SessionImpl::malformed() {
+  const std::string type = decoder_.PartialTypeName();
+  const std::string what = "malformed " + (type.empty() ? "" : type + " ") + "message: " + decoder_.Error();
+  server_.log(Describe() + ": " + what + "; closing the session");
+  enqueue(PackText(opened_ ? MessageType::Error : MessageType::Refuse, what), false);
+  closeAfterFlush(what);
+}
+
+void SessionImpl::hello(const Message& first) {
+  Hello peer;
+  const auto reason = CheckHello(first, server_.options.self.token, server_.options.accepts, peer);
+  peerHello_ = std::move(peer);
+  if (reason) {
+    server_.log("refused " + Describe() + ": " + *reason);
+    enqueue(PackText(MessageType::Refuse, *reason), false);
+    return closeAfterFlush(*reason);
+  }
+  opened_ = true;
+  disarm(readTimer_, readGeneration_);
+  decoder_.SetMaxPayload(server_.options.maxPayload);
+  const Hello& self = server_.options.self;
+  enqueue(Pack(Welcome{kProtocolVersion, self.role, self.name}), false);
+  if (server_.handlers.opened) callHandler("opened handler", [&] { server_.handlers.opened(shared_from_this()); });
+}
+
+void SessionImpl::deliver(Message m) {
+  if (m.type == MessageType::Bye) return closeNow("bye");
+  if (m.type == MessageType::Error || m.type == MessageType::Refuse) {
+    std::string text;
+    try {
+      text = UnpackText(m);
+    } catch (const DecodeError& e) {
+      text = std::string("(unreadable: ") + e.what() + ")";
+    }
+    return fail("peer reported an error: " + text);
+  }
+  if (!server_.handlers.message) return;
+  const std::string type = TypeName(m.type);
+  callHandler(type + " handler", [&] { server_.handlers.message(shared_from_this(), std::move(m)); });
+}
+
+template <class F>
+void SessionImpl::callHandler(const std::string& what, F&& f) {
+  try {
+    f();
+  } catch (const std::exception& e) {
+    fail(what + " failed: " + e.what());
+  } catch (...) {
+    fail(what + " failed");
+  }
+}
+
+void SessionImpl::enqueue(Message m, bool counted) {
+  if (closed_.load() || closing_.load()) {
+    if (counted) queuedBytes_.fetch_sub(kHeaderSize + m.payload.size());
+    return;
+  }
+  Outgoing out{EncodeHeader(m), std::move(m), 0, counted};
+  queue_.push_back(std::move(out));
+  if (!writing_) doWrite();
+}
+
+void SessionImpl::doWrite() {
+  writing_ = true;
+  Outgoing& out = queue_.front();
+  std::array<asio::const_buffer, 2> bufs;
+  if (out.written < kHeaderSize)
+    bufs = {asio::buffer(out.header.data() + out.written, kHeaderSize - out.written), asio::buffer(out.message.payload)};
+  else
+    bufs = {asio::buffer(out.message.payload.data() + (out.written - kHeaderSize), out.size() - out.written),
+            asio::const_buffer()};
+  // The limit is on progress: a stalled reader is dropped, a slow one is not.
+  arm(writeTimer_, writeGeneration_, server_.options.timeout,
+      "send of a " + TypeName(out.message.type) + " message timed out after " + ms(server_.options.timeout) + " (" +
+          std::to_string(out.written) + " of " + std::to_string(out.size()) + " bytes sent)");
+  socket_.async_write_some(bufs, [self = shared_from_this()](const boost::system::error_code& ec, std::size_t n) {
+    self->guard([&] { self->onWrite(ec, n); });
+  });
+}
+
+void SessionImpl::onWrite(const boost::system::error_code& ec, std::size_t n) {
+  if (closed_.load() || ec == asio::error::operation_aborted) return;
+  sent_ += n;
+  if (server_.options.monitor) server_.options.monitor->AddBytesSent(n);
+  if (ec) {
+    writing_ = false;
+    if (closing_.load()) return closeNow(closeReason_);
+    return fail("send failed: " + ec.message());
+  }
+  Outgoing& out = queue_.front();
+  out.written += n;
+  if (out.written == out.size()) {
+    if (out.counted) queuedBytes_.fetch_sub(out.size());
+    queue_.pop_front();
+  }
+  if (!queue_.empty()) return doWrite();
+  writing_ = false;
+  disarm(writeTimer_, writeGeneration_);
+  if (closing_.load()) linger();
+}
+
+void SessionImpl::closeAfterFlush(const std::string& reason) {
+  if (closed_.load() || closing_.load()) return;
+  closing_ = true;
+  closeReason_ = reason;
+  if (!writing_) linger();
+}
+
+void SessionImpl::linger() {
+  boost::system::error_code ignored;
+  socket_.shutdown(tcp::socket::shutdown_send, ignored);
+  armRead(std::min(kLinger, server_.options.timeout), closeReason_);
+}
+
+}  // namespace aura::net

@@ -1,0 +1,129 @@
+// The internals of Server: its state (Server.cpp: accepting, stopping) and
+// one accepted peer's session (ServerSession.cpp: the hello, reads, queued
+// writes, timeouts and the close). Included by those two files only.
+#pragma once
+
+#include "core/net/Asio.h"
+
+#include <array>
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <cstdio>
+#include <deque>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/net/Server.h"
+
+namespace aura::net {
+
+class SessionImpl;
+
+struct Server::Impl {
+  Impl(ServerOptions o, ServerHandlers h) : options(std::move(o)), handlers(std::move(h)) {}
+
+  boost::asio::io_context io;
+  boost::asio::ip::tcp::acceptor acceptor{io};
+  boost::asio::steady_timer acceptRetry{io};
+  std::optional<boost::asio::signal_set> signals;
+  ServerOptions options;
+  ServerHandlers handlers;
+  std::map<std::uint64_t, std::shared_ptr<SessionImpl>> sessions;
+  std::uint64_t nextId = 1;
+  bool stopping = false;
+  std::string address;
+
+  void log(const std::string& line) const {
+    const std::string text = options.logPrefix + line + "\n";
+    std::fwrite(text.data(), 1, text.size(), stderr);
+    std::fflush(stderr);
+  }
+  void startAccept();
+  void stopNow(bool callHandlers);
+};
+
+// States: Hello (waiting for the peer's Hello), Open, Closing (writing our
+// last messages, then lingering), Closed.
+class SessionImpl : public Session, public std::enable_shared_from_this<SessionImpl> {
+ public:
+  SessionImpl(Server::Impl& server, boost::asio::ip::tcp::socket socket, std::uint64_t id);
+  void start();
+  bool Send(Message message) override;
+  void Refuse(const std::string& reason) override;
+  void Close() override;
+  bool IsOpen() const override { return !closed_.load() && !closing_.load(); }
+  std::uint64_t Id() const override { return id_; }
+  std::string Peer() const override { return peer_; }
+  std::string Describe() const override;
+  const Hello& PeerHello() const override { return peerHello_; }
+  std::uint64_t BytesSent() const override { return sent_.load(); }
+  std::uint64_t BytesReceived() const override { return received_.load(); }
+
+  // Closes at once, without logging; `callHandler` is false when the server
+  // is being destroyed.
+  void closeNow(const std::string& reason, bool callHandler = true);
+
+ private:
+  struct Outgoing {
+    std::array<std::byte, kHeaderSize> header;
+    Message message;
+    std::size_t written = 0;
+    bool counted;  // part of queuedBytes_ (user messages are, our own replies not)
+    std::size_t size() const { return kHeaderSize + message.payload.size(); }
+  };
+
+  // Every completion handler runs inside guard(): no exception leaves an
+  // Asio handler; it closes this session only.
+  template <class F>
+  void guard(F&& f);
+
+  // Logs "<peer>: <why>; closing the session" and closes at once.
+  void fail(const std::string& why);
+  void armRead(std::chrono::milliseconds after, std::string why) { arm(readTimer_, readGeneration_, after, std::move(why)); }
+
+  void arm(boost::asio::steady_timer& timer, std::uint64_t& generation, std::chrono::milliseconds after, std::string why);
+  void disarm(boost::asio::steady_timer& timer, std::uint64_t& generation);
+  void doRead();
+  void onRead(const boost::system::error_code& ec, std::size_t n);
+  std::string inProgressText() const;
+  void malformed();
+  void hello(const Message& first);
+  void deliver(Message m);
+  template <class F>
+  void callHandler(const std::string& what, F&& f);
+  void enqueue(Message m, bool counted);
+  void doWrite();
+  void onWrite(const boost::system::error_code& ec, std::size_t n);
+  void closeAfterFlush(const std::string& reason);
+
+  // Our side is done: send FIN, then drop incoming bytes until the peer
+  // closes or kLinger passes (a read is always pending).
+  void linger();
+
+  Server::Impl& server_;
+  boost::asio::ip::tcp::socket socket_;
+  boost::asio::steady_timer readTimer_;
+  boost::asio::steady_timer writeTimer_;
+  std::uint64_t readGeneration_ = 0;
+  std::uint64_t writeGeneration_ = 0;
+  Decoder decoder_;
+  std::vector<std::byte> buffer_;
+  std::deque<Outgoing> queue_;
+  bool writing_ = false;
+  bool opened_ = false;
+  std::atomic<bool> closing_{false};
+  std::atomic<bool> closed_{false};
+  std::atomic<std::size_t> queuedBytes_{0};
+  std::atomic<std::uint64_t> sent_{0};
+  std::atomic<std::uint64_t> received_{0};
+  std::string closeReason_;
+  std::uint64_t id_;
+  std::string peer_;
+  Hello peerHello_;
+};
+
+}  // namespace aura::net
