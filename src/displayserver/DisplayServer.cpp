@@ -14,6 +14,7 @@
 
 #include "aura/Config.h"
 #include "aura/Error.h"
+#include "core/cluster/ConnectAs.h"
 #include "core/cluster/FramePackets.h"
 #include "core/perf/PerformanceMonitor.h"
 #include "core/gl/RenderContext.h"
@@ -39,7 +40,7 @@ net::ServerOptions serverOptions(const Config& config, std::uint16_t port, Perfo
   net::ServerOptions o;
   o.address = config.server.bind;
   o.port = port;
-  o.self = net::Hello{net::kProtocolVersion, net::Role::Display, config.server.token, "aura-display"};
+  o.self = HelloAs(config, net::Role::Display, "aura-display");
   o.accepts = {net::Role::Slave, net::Role::Master};
   o.timeout = Ms(config.server.timeoutMs);
   o.maxPayload = config.server.maxMessageBytes;

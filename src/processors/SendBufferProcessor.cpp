@@ -7,6 +7,7 @@
 #include "aura/sdk/Frame.h"
 #include "aura/sdk/RenderTarget.h"
 #include "core/cluster/ClusterSession.h"
+#include "core/cluster/ConnectAs.h"
 #include "core/perf/PerformanceMonitor.h"
 #include "core/compositing/GlCompositor.h"
 #include "core/compositing/SwapPlan.h"
@@ -35,13 +36,7 @@ void SendBufferProcessor::doConfigure(ProcessorParams& params, Environment& envi
   if (!config.server.display)
     throw ConfigError(file, 0, "Server.display", "",
                       "the host:port of aura-display, which send_buffer sends pixels to (aura-launch --display sets it)");
-  const Endpoint& ep = *config.server.display;
-  net::Hello self;
-  self.role = net::Role::Slave;
-  self.token = config.server.token;
-  self.name = "slave " + std::to_string(session_->Rank());
-  display_ = net::Connection::Connect(ep.host, ep.port, self, std::chrono::milliseconds(config.server.timeoutMs),
-                                      config.server.maxMessageBytes);
+  display_ = ConnectAs(config, *config.server.display, net::Role::Slave, "slave " + std::to_string(session_->Rank()));
   // <Performance>: "compose" for the blending, and the display link's bytes.
   PerformanceMonitor* performance = environment.Performance().Enabled() ? &environment.Performance() : nullptr;
   compositor_->SetMonitor(performance);

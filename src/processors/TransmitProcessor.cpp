@@ -9,6 +9,7 @@
 #include "core/cluster/FramePackets.h"
 #include "core/perf/PerformanceMonitor.h"
 #include "core/cluster/ArsClient.h"
+#include "core/cluster/ConnectAs.h"
 #include "core/net/Connection.h"
 
 namespace aura {
@@ -29,19 +30,9 @@ void TransmitProcessor::doConfigure(ProcessorParams& params, Environment& enviro
   framesInFlight_ = config.server.framesInFlight;
   const ArsAccessPoint ap = ArsClient::QueryAccessPoint(config);
   worldSize_ = ap.worldSize;
-  net::Hello self;
-  self.role = net::Role::Master;
-  self.token = config.server.token;
-  self.name = "master";
-  connection_ = net::Connection::Connect(ap.endpoint.host, ap.endpoint.port, self,
-                                         std::chrono::milliseconds(config.server.timeoutMs),
-                                         config.server.maxMessageBytes);
+  connection_ = ConnectAs(config, ap.endpoint, net::Role::Master, "master");
   // With a display server, a frame is done when the display has shown it.
-  if (config.server.display) {
-    const Endpoint& ep = *config.server.display;
-    display_ = net::Connection::Connect(ep.host, ep.port, self, std::chrono::milliseconds(config.server.timeoutMs),
-                                        config.server.maxMessageBytes);
-  }
+  if (config.server.display) display_ = ConnectAs(config, *config.server.display, net::Role::Master, "master");
   if (environment.Performance().Enabled()) {
     performance_ = &environment.Performance();
     connection_->SetMonitor(performance_);

@@ -17,6 +17,7 @@
 #include "core/cluster/ArsClient.h"
 #include "core/cluster/ArsService.h"
 #include "core/cluster/ClusterSession.h"
+#include "core/cluster/ConnectAs.h"
 #include "core/net/Connection.h"
 
 namespace aura::test {
@@ -61,10 +62,7 @@ class LoopbackCluster {
   // Connects to rank 0 as the master does (the ARS names the access point).
   std::unique_ptr<net::Connection> ConnectMaster() const {
     const ArsAccessPoint ap = ArsClient::QueryAccessPoint(config_);
-    const net::Hello hello{net::kProtocolVersion, net::Role::Master, config_.server.token, "master"};
-    return net::Connection::Connect(ap.endpoint.host, ap.endpoint.port, hello,
-                                    std::chrono::milliseconds(config_.server.timeoutMs),
-                                    config_.server.maxMessageBytes);
+    return ConnectAs(config_, ap.endpoint, net::Role::Master, "master");
   }
 
   // Slave `rank`'s session, once its join is done (rethrows its error).

@@ -1,18 +1,12 @@
 #include "core/cluster/ArsClient.h"
 
 #include "aura/Config.h"
+#include "core/cluster/ConnectAs.h"
 
 namespace aura {
 namespace {
 
 using Ms = std::chrono::milliseconds;
-
-std::unique_ptr<net::Connection> connectToArs(const Config& config, net::Role role, const std::string& name) {
-  const Endpoint& ars = config.server.ars;
-  const net::Hello self{net::kProtocolVersion, role, config.server.token, name};
-  return net::Connection::Connect(ars.host, ars.port, self, Ms(config.server.timeoutMs),
-                                  config.server.maxMessageBytes);
-}
 
 // The next message, which must be of `type` (a Refuse or Error throws in Receive).
 template <class T>
@@ -32,7 +26,7 @@ std::string ms(Ms t) { return std::to_string(t.count()) + " ms"; }
 
 ArsRegistration ArsClient::Register(const Config& config, const std::string& host, std::uint16_t port, int rankHint,
                                     std::optional<Ms> wait, std::uint16_t pixelPort) {
-  auto c = connectToArs(config, net::Role::Slave, "slave " + (host.empty() ? "port " + std::to_string(port)
+  auto c = ConnectAs(config, config.server.ars, net::Role::Slave, "slave " + (host.empty() ? "port " + std::to_string(port)
                                                                            : Endpoint{host, port}.ToString()));
   c->Send(net::Pack(net::Register{host, port, rankHint, pixelPort}));
   const auto registered = expect<net::Registered>(*c, c->Receive(), ms(c->Timeout()));
@@ -52,7 +46,7 @@ ArsRegistration ArsClient::Register(const Config& config, const std::string& hos
 }
 
 ArsAccessPoint ArsClient::QueryAccessPoint(const Config& config, std::optional<Ms> wait) {
-  auto c = connectToArs(config, net::Role::Master, "master");
+  auto c = ConnectAs(config, config.server.ars, net::Role::Master, "master");
   c->Send(net::Message{net::MessageType::QueryAccessPoint, 0, {}});
   const Ms limit = wait.value_or(Ms(config.server.timeoutMs));
   const auto ap = expect<net::AccessPoint>(*c, c->Poll(limit), ms(limit) + " (the session is not complete)");

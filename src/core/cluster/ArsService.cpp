@@ -8,6 +8,7 @@
 #include "aura/Config.h"
 #include "aura/Error.h"
 #include "core/cluster/Advertise.h"
+#include "core/cluster/ConnectAs.h"
 #include "core/net/Server.h"
 
 namespace aura {
@@ -21,7 +22,7 @@ net::ServerOptions serverOptions(const Config& config, std::optional<std::uint16
   net::ServerOptions o;
   o.address = config.server.bind;
   o.port = port ? *port : config.server.ars.port;
-  o.self = net::Hello{net::kProtocolVersion, net::Role::Ars, config.server.token, "aura-ars"};
+  o.self = HelloAs(config, net::Role::Ars, "aura-ars");
   o.accepts = {net::Role::Slave, net::Role::Master, net::Role::Display};
   o.timeout = std::chrono::milliseconds(config.server.timeoutMs);
   o.maxPayload = std::min<std::size_t>(config.server.maxMessageBytes, kArsMaxPayload);

@@ -3,4 +3,4 @@
 # peers), the scene codec (full and delta) and the frame packets.
 # may include: base scene config perf net compositing
 target_sources(aura PRIVATE
-  Advertise.cpp ArsService.cpp ArsClient.cpp ClusterSession.cpp SceneRecords.cpp SceneEncoder.cpp SceneReplica.cpp FramePackets.cpp)
+  Advertise.cpp ArsService.cpp ArsClient.cpp ClusterSession.cpp ConnectAs.cpp SceneRecords.cpp SceneEncoder.cpp SceneReplica.cpp FramePackets.cpp)

@@ -4,19 +4,12 @@
 #include <iostream>
 
 #include "core/cluster/Advertise.h"
+#include "core/cluster/ConnectAs.h"
 
 namespace aura {
 namespace {
 
 using std::chrono::milliseconds;
-
-net::Hello helloFor(const Config& config, const std::string& name) {
-  net::Hello h;
-  h.role = net::Role::Slave;
-  h.token = config.server.token;
-  h.name = name;
-  return h;
-}
 
 }  // namespace
 
@@ -40,7 +33,7 @@ std::unique_ptr<ClusterSession> ClusterSession::Join(const Config& config, int r
   const milliseconds timeout(config.server.timeoutMs);
   std::unique_ptr<ClusterSession> s(new ClusterSession());
   s->listener_ = std::make_unique<net::Listener>(
-      config.server.bind, 0, helloFor(config, "slave"), std::vector<net::Role>{net::Role::Master, net::Role::Slave},
+      config.server.bind, 0, HelloAs(config, net::Role::Slave, "slave"), std::vector<net::Role>{net::Role::Master, net::Role::Slave},
       timeout, config.server.maxMessageBytes);
   // The compositing listener is bound before registering: its port goes
   // in the session table, so every rank can reach every other directly.
@@ -62,9 +55,7 @@ std::unique_ptr<ClusterSession> ClusterSession::Join(const Config& config, int r
   // Children first, then upstream: the tree is wired bottom-up, so when
   // the master's connection is accepted every slave is reachable.
   for (unsigned c : ForwardChildren(s->rank_, s->WorldSize(), config.server.forward)) {
-    const Endpoint& ep = s->table_.at(c);
-    s->children_.push_back(
-        {c, net::Connection::Connect(ep.host, ep.port, helloFor(config, self), timeout, config.server.maxMessageBytes)});
+    s->children_.push_back({c, ConnectAs(config, s->table_.at(c), net::Role::Slave, self)});
   }
   const net::Role upstreamRole = s->rank_ == 0 ? net::Role::Master : net::Role::Slave;
   const auto deadline = std::chrono::steady_clock::now() + timeout;
