@@ -9,9 +9,6 @@
 namespace aura {
 namespace {
 
-constexpr const char* kWhat = "DisplayTiles message";
-// i32 layer, 4 x u32 region, u8 format: the bytes of a tile without pixels.
-constexpr std::size_t kTileHeaderBytes = 21;
 // How many finished frame numbers are remembered to recognise late pieces.
 constexpr std::size_t kRememberedFrames = 256;
 
@@ -33,50 +30,6 @@ std::vector<std::byte> backgroundPixels(const Color& background, const Image& li
 }
 
 }  // namespace
-
-net::Message PackDisplayTiles(const DisplayPiece& piece, std::uint64_t frame) {
-  ByteWriter w;
-  w.Put(piece.rank);
-  w.Put(piece.worldSize);
-  w.Put(piece.width);
-  w.Put(piece.height);
-  w.Put(std::uint8_t(piece.format));
-  w.Put(std::uint32_t(piece.tiles.size()));
-  for (const Tile& tile : piece.tiles) WriteTile(w, tile);
-  return net::Message{net::MessageType::DisplayTiles, frame, w.Take()};
-}
-
-DisplayPiece UnpackDisplayTiles(const net::Message& message) {
-  net::ExpectType(message, net::MessageType::DisplayTiles);
-  ByteReader r(message.payload, kWhat);
-  DisplayPiece piece;
-  piece.rank = r.Get<std::uint32_t>("rank");
-  piece.worldSize = r.Get<std::uint32_t>("world size");
-  piece.width = r.Get<std::uint32_t>("width");
-  piece.height = r.Get<std::uint32_t>("height");
-  const auto format = r.Get<std::uint8_t>("format");
-  if (format > std::uint8_t(Image::Format::RGBA32F)) r.Fail("format: unknown value " + std::to_string(format));
-  piece.format = Image::Format(format);
-  const auto count = r.Get<std::uint32_t>("tile count");
-  // Checked before reserving, so a hostile count cannot make us allocate.
-  if (count > r.Remaining() / kTileHeaderBytes)
-    r.Fail("tile count: " + std::to_string(count) + " tiles need more than the " + std::to_string(r.Remaining()) +
-           " bytes left");
-  piece.tiles.reserve(count);
-  const std::string prefix = std::string(kWhat) + ": ";
-  for (std::uint32_t i = 0; i < count; ++i) {
-    try {
-      piece.tiles.push_back(ReadTile(r));
-    } catch (const DecodeError& e) {
-      // ReadTile names the field; put the tile's index in front of it.
-      std::string text = e.what();
-      if (text.starts_with(prefix)) text.erase(0, prefix.size());
-      throw DecodeError(prefix + "tile " + std::to_string(i) + ": " + text);
-    }
-  }
-  r.ExpectEnd();
-  return piece;
-}
 
 std::string FrameAssembly::Dropped::Describe() const {
   std::string text = "frame " + std::to_string(frame) + " incomplete after " + std::to_string(age.count()) +

@@ -16,30 +16,11 @@
 #include "aura/Math.h"
 #include "core/compositing/CpuCompositor.h"
 #include "core/compositing/Tile.h"
+#include "core/cluster/FramePackets.h"
 #include "core/net/Message.h"
 #include "displayserver/StencilCompositor.h"
 
 namespace aura {
-
-// What one rank sends to the display for one frame: the payload of its one
-// DisplayTiles message.
-struct DisplayPiece {
-  std::uint32_t rank = 0;
-  std::uint32_t worldSize = 0;
-  std::uint32_t width = 0, height = 0;  // of the final image
-  Image::Format format = Image::Format::RGBA8;
-  std::vector<Tile> tiles;  // may be empty (binary swap's extra ranks)
-};
-
-// u32 rank, u32 worldSize, u32 width, u32 height, u8 format (0 RGBA8,
-// 1 RGBA32F), u32 tileCount, then the tiles (WriteTile); the frame is in
-// the header.
-net::Message PackDisplayTiles(const DisplayPiece& piece, std::uint64_t frame);
-// DecodeError "DisplayTiles message: <field>: <what>" if malformed.
-DisplayPiece UnpackDisplayTiles(const net::Message& message);
-
-// The largest final image a piece may announce (as Display width/height).
-inline constexpr std::uint32_t kMaxDisplaySize = 16384;
 
 class FrameAssembly {
  public:

@@ -1,6 +1,5 @@
 #include "processors/SendBufferProcessor.h"
 
-#include <chrono>
 
 #include "aura/Environment.h"
 #include "aura/Error.h"
@@ -8,11 +7,11 @@
 #include "aura/sdk/RenderTarget.h"
 #include "core/cluster/ClusterSession.h"
 #include "core/cluster/ConnectAs.h"
+#include "core/cluster/FramePackets.h"
 #include "core/perf/PerformanceMonitor.h"
 #include "core/compositing/GlCompositor.h"
 #include "core/compositing/SwapPlan.h"
 #include "core/net/Connection.h"
-#include "displayserver/FrameAssembly.h"
 
 namespace aura {
 

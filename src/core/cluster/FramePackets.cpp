@@ -4,6 +4,9 @@ namespace aura {
 namespace {
 
 constexpr std::uint32_t kMaxEvents = 1u << 16;
+constexpr const char* kDisplayTiles = "DisplayTiles message";
+// i32 layer, 4 x u32 region, u8 format: the bytes of a tile without pixels.
+constexpr std::size_t kTileHeaderBytes = 21;
 
 }  // namespace
 
@@ -68,6 +71,50 @@ std::vector<ReplicaReport> UnpackFrameDone(const net::Message& message) {
     rep.sceneHash = r.Get<std::uint64_t>("scene hash");
   }
   return reports;
+}
+
+net::Message PackDisplayTiles(const DisplayPiece& piece, std::uint64_t frame) {
+  ByteWriter w;
+  w.Put(piece.rank);
+  w.Put(piece.worldSize);
+  w.Put(piece.width);
+  w.Put(piece.height);
+  w.Put(std::uint8_t(piece.format));
+  w.Put(std::uint32_t(piece.tiles.size()));
+  for (const Tile& tile : piece.tiles) WriteTile(w, tile);
+  return net::Message{net::MessageType::DisplayTiles, frame, w.Take()};
+}
+
+DisplayPiece UnpackDisplayTiles(const net::Message& message) {
+  net::ExpectType(message, net::MessageType::DisplayTiles);
+  ByteReader r(message.payload, kDisplayTiles);
+  DisplayPiece piece;
+  piece.rank = r.Get<std::uint32_t>("rank");
+  piece.worldSize = r.Get<std::uint32_t>("world size");
+  piece.width = r.Get<std::uint32_t>("width");
+  piece.height = r.Get<std::uint32_t>("height");
+  const auto format = r.Get<std::uint8_t>("format");
+  if (format > std::uint8_t(Image::Format::RGBA32F)) r.Fail("format: unknown value " + std::to_string(format));
+  piece.format = Image::Format(format);
+  const auto count = r.Get<std::uint32_t>("tile count");
+  // Checked before reserving, so a hostile count cannot make us allocate.
+  if (count > r.Remaining() / kTileHeaderBytes)
+    r.Fail("tile count: " + std::to_string(count) + " tiles need more than the " + std::to_string(r.Remaining()) +
+           " bytes left");
+  piece.tiles.reserve(count);
+  const std::string prefix = std::string(kDisplayTiles) + ": ";
+  for (std::uint32_t i = 0; i < count; ++i) {
+    try {
+      piece.tiles.push_back(ReadTile(r));
+    } catch (const DecodeError& e) {
+      // ReadTile names the field; put the tile's index in front of it.
+      std::string text = e.what();
+      if (text.starts_with(prefix)) text.erase(0, prefix.size());
+      throw DecodeError(prefix + "tile " + std::to_string(i) + ": " + text);
+    }
+  }
+  r.ExpectEnd();
+  return piece;
 }
 
 }  // namespace aura

@@ -1,12 +1,15 @@
-// The per-frame messages between master and slaves (docs/protocol.md):
-// SceneUpdate carries the scene delta and the master's input events of a
-// frame; FrameDone flows back up the forwarding tree once a frame is done.
+// The per-frame messages (docs/protocol.md): SceneUpdate carries the scene
+// delta and the master's input events of a frame; FrameDone flows back up
+// the forwarding tree once a frame is done; DisplayTiles carries a rank's
+// part of the final image to the display server.
 #pragma once
 
 #include <cstdint>
 #include <vector>
 
 #include "aura/Event.h"
+#include "aura/Image.h"
+#include "core/compositing/Tile.h"
 #include "core/net/Message.h"
 
 namespace aura {
@@ -27,5 +30,25 @@ net::Message PackFrameUpdate(const FrameUpdate& update, std::uint64_t frame);
 FrameUpdate UnpackFrameUpdate(const net::Message& message);  // DecodeError
 net::Message PackFrameDone(const std::vector<ReplicaReport>& reports, std::uint64_t frame);
 std::vector<ReplicaReport> UnpackFrameDone(const net::Message& message);  // DecodeError
+
+// What one rank sends to the display for one frame: the payload of its one
+// DisplayTiles message.
+struct DisplayPiece {
+  std::uint32_t rank = 0;
+  std::uint32_t worldSize = 0;
+  std::uint32_t width = 0, height = 0;  // of the final image
+  Image::Format format = Image::Format::RGBA8;
+  std::vector<Tile> tiles;  // may be empty (binary swap's extra ranks)
+};
+
+// u32 rank, u32 worldSize, u32 width, u32 height, u8 format (0 RGBA8,
+// 1 RGBA32F), u32 tileCount, then the tiles (WriteTile); the frame is in
+// the header.
+net::Message PackDisplayTiles(const DisplayPiece& piece, std::uint64_t frame);
+// DecodeError "DisplayTiles message: <field>: <what>" if malformed.
+DisplayPiece UnpackDisplayTiles(const net::Message& message);
+
+// The largest final image a piece may announce (as Display width/height).
+inline constexpr std::uint32_t kMaxDisplaySize = 16384;
 
 }  // namespace aura
