@@ -1,24 +1,31 @@
 #include "aura/Environment.h"
 
+#include <optional>
+
 #include "aura/Error.h"
 #include "aura/Viewport.h"
 #include "aura/sdk/Processor.h"
 #include "core/cluster/ClusterSession.h"
 #include "core/perf/PerformanceMonitor.h"
+#include "core/runtime/BuiltinModules.h"
 #include "core/runtime/PluginLibraries.h"
 #include "core/gl/RenderContext.h"
-#include "processors/registration.h"
 
 namespace aura {
 namespace {
 
-// Used when aura.cfg has no <Viewport type="default">: render, then show or write.
-ViewportConfig defaultViewport() {
-  ViewportConfig v;
-  v.type = "default";
-  v.processors = {ProcessorConfig{"opengl", {}, "built-in default", 0},
-                  ProcessorConfig{"present", {}, "built-in default", 0}};
-  return v;
+// Used when aura.cfg has no <Viewport type="default">: the chain a built-in
+// module offers (the processors': render, then show or write).
+std::optional<ViewportConfig> defaultViewport() {
+  for (const BuiltinModule& module : BuiltinModules()) {
+    if (module.defaultChain.empty()) continue;
+    ViewportConfig v;
+    v.type = "default";
+    for (const std::string& name : module.defaultChain)
+      v.processors.push_back(ProcessorConfig{name, {}, "built-in default", 0});
+    return v;
+  }
+  return std::nullopt;
 }
 
 // The %s of <Performance output>: "slave3", "master" or "local".
@@ -35,13 +42,13 @@ Environment::Environment(Config config, const std::string& viewportType, Cluster
       performance_(std::make_unique<PerformanceMonitor>(config_.performance, performanceRole(viewportType, cluster))),
       plugins_(std::make_unique<PluginLibraries>()),
       registry_(std::make_unique<ProcessorRegistry>()) {
-  RegisterBuiltinProcessors(*registry_);
+  for (const BuiltinModule& module : BuiltinModules()) module.init(*registry_);
   for (const auto& path : config_.plugins) plugins_->Load(path, config_.file, *registry_);
   ViewportConfig viewport;
   if (const ViewportConfig* v = config_.FindViewport(viewportType)) {
     viewport = *v;
-  } else if (viewportType == "default") {
-    viewport = defaultViewport();
+  } else if (const auto fallback = viewportType == "default" ? defaultViewport() : std::nullopt) {
+    viewport = *fallback;
   } else {
     throw ConfigError(config_.file.empty() ? "aura.cfg" : config_.file, 0, "Viewport", "",
                       "no <Viewport type=\"" + viewportType + "\"> for this process");

@@ -6,7 +6,7 @@
 #include "aura/Scene.h"
 #include "aura/sdk/Frame.h"
 #include "aura/sdk/Processor.h"
-#include "processors/registration.h"
+#include "core/runtime/BuiltinModules.h"
 
 namespace aura {
 namespace {
@@ -37,7 +37,7 @@ Environment& environment() {
 
 TEST(ProcessorRegistry, builtinsAreRegistered) {
   ProcessorRegistry r;
-  RegisterBuiltinProcessors(r);
+  for (const BuiltinModule& module : BuiltinModules()) module.init(r);
   EXPECT_TRUE(r.contains("opengl"));
   EXPECT_TRUE(r.contains("present"));
 }
