@@ -17,6 +17,12 @@ function(aura_add_test file)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endfunction()
 
+# The include rules of docs/architecture.md (CI runs CTest, so it fails when
+# one breaks), and a check that the script does catch each kind of break.
+add_test(NAME CheckLayers COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-layers.sh)
+add_test(NAME CheckLayersCatchesBrokenRules
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/CheckLayersTest.sh ${PROJECT_SOURCE_DIR})
+
 aura_add_test(core/base/EndpointTest.cpp)
 aura_add_test(core/scene/SceneGraphTest.cpp)
 aura_add_test(core/scene/TextureTest.cpp)
