@@ -55,6 +55,7 @@ aura_add_test(processors/TransmitProcessorTest.cpp)
 aura_add_test(processors/SortLastProcessorTest.cpp)
 aura_add_test(processors/SendBufferProcessorTest.cpp)
 aura_add_test(core/cluster/SceneCodecTest.cpp)
+aura_add_test(core/cluster/FramePacketsTest.cpp)
 aura_add_test(core/runtime/PluginTest.cpp)
 target_compile_definitions(PluginTest PRIVATE
   AURA_TINT_PLUGIN="$<TARGET_FILE:aura_tint>" AURA_TINT_WRONG_API_PLUGIN="$<TARGET_FILE:aura_tint_wrong_api>"

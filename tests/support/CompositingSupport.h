@@ -13,6 +13,7 @@
 
 #include "aura/Error.h"
 #include "aura/Image.h"
+#include "core/compositing/Tile.h"
 #include "core/compositing/Region.h"
 
 namespace aura::test {
@@ -49,6 +50,18 @@ inline Image Solid(unsigned w, unsigned h, Rgba c) {
   Image image(Image::Format::RGBA8, w, h);
   for (std::size_t i = 0; i < image.ByteSize(); i += 4) std::memcpy(image.Data() + i, c.data(), 4);
   return image;
+}
+
+// A tile of one colour over `region` (Tile::kFinalLayer: finished pixels).
+inline Tile SolidTile(Region region, Rgba c, int layer = Tile::kFinalLayer) {
+  return Tile{region, Solid(region.w, region.h, c), layer};
+}
+
+// The same with one window depth d at every pixel (stencil mode).
+inline Tile DepthTile(Region region, Rgba c, float d) {
+  Tile t = SolidTile(region, c);
+  t.depth.assign(region.Pixels(), d);
+  return t;
 }
 
 inline Rgba PixelAt(const Image& image, unsigned x, unsigned y) {

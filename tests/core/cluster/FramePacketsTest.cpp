@@ -1,0 +1,123 @@
+// The DisplayTiles packet (core/cluster/FramePackets.h): a rank's tiles of
+// one frame, for the display server.
+#include "core/cluster/FramePackets.h"
+
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <cstring>
+
+#include "core/base/Bytes.h"
+#include "support/CompositingSupport.h"
+
+namespace aura {
+namespace {
+
+using test::Rgba;
+
+constexpr unsigned kW = 16, kH = 12;
+
+DisplayPiece piece(std::uint32_t rank, std::uint32_t world, std::vector<Tile> tiles = {}) {
+  return DisplayPiece{rank, world, kW, kH, Image::Format::RGBA8, std::move(tiles)};
+}
+
+TEST(FramePackets, displayTilesRoundTripThroughTheWire) {
+  DisplayPiece p =
+      piece(2, 3, {test::SolidTile(Region{1, 2, 3, 4}, {9, 8, 7, 6}, 1), test::SolidTile(Region{0, 0, 0, 0}, {0, 0, 0, 0})});
+  const net::Message m = PackDisplayTiles(p, 42);
+  EXPECT_EQ(m.type, net::MessageType::DisplayTiles);
+  EXPECT_EQ(m.frame, 42u);
+  EXPECT_EQ(m.payload.size(), 21u + 2 * 21 + 3 * 4 * 4);
+  const DisplayPiece q = UnpackDisplayTiles(m);
+  EXPECT_EQ(q.rank, 2u);
+  EXPECT_EQ(q.worldSize, 3u);
+  EXPECT_EQ(q.width, kW);
+  EXPECT_EQ(q.height, kH);
+  EXPECT_EQ(q.format, Image::Format::RGBA8);
+  ASSERT_EQ(q.tiles.size(), 2u);
+  EXPECT_EQ(q.tiles[0].region, (Region{1, 2, 3, 4}));
+  EXPECT_EQ(q.tiles[0].layer, 1);
+  EXPECT_EQ(test::PixelAt(q.tiles[0].pixels, 2, 3), (Rgba{9, 8, 7, 6}));
+  EXPECT_TRUE(q.tiles[1].region.Empty());
+}
+
+TEST(FramePackets, malformedDisplayTilesNameTheField) {
+  net::Message m = PackDisplayTiles(piece(0, 1, {test::SolidTile(Region{0, 0, 2, 2}, {1, 1, 1, 1})}), 0);
+  m.payload.resize(m.payload.size() - 1);
+  try {
+    UnpackDisplayTiles(m);
+    FAIL() << "accepted";
+  } catch (const DecodeError& e) {
+    EXPECT_STREQ(e.what(), "DisplayTiles message: tile 0: pixels: 2x2 RGBA8 pixels need more than the 15 bytes left");
+  }
+  ByteWriter w;
+  for (std::uint32_t v : {0u, 1u, kW, kH}) w.Put(v);
+  w.Put(std::uint8_t(0));
+  w.Put(std::uint32_t(1000000));
+  try {
+    UnpackDisplayTiles(net::Message{net::MessageType::DisplayTiles, 0, w.Take()});
+    FAIL() << "accepted";
+  } catch (const DecodeError& e) {
+    EXPECT_STREQ(e.what(), "DisplayTiles message: tile count: 1000000 tiles need more than the 0 bytes left");
+  }
+}
+
+TEST(FramePackets, depthPlanesRoundTripAndTilesWithoutOneKeepTheirFormerBytes) {
+  Tile t = test::DepthTile(Region{0, 0, 2, 2}, {1, 2, 3, 4}, 0.5f);
+  t.depth[3] = 0.25f;
+  const net::Message m = PackDisplayTiles(piece(0, 1, {t}), 9);
+  EXPECT_EQ(m.payload.size(), 21u + 21 + 4 * 4 + 4 * 4);
+  EXPECT_EQ(m.payload[21 + 20], std::byte{0x80});  // the format byte: RGBA8 with the depth flag
+  const DisplayPiece q = UnpackDisplayTiles(m);
+  ASSERT_EQ(q.tiles.size(), 1u);
+  EXPECT_EQ(q.tiles[0].depth, (std::vector<float>{0.5f, 0.5f, 0.5f, 0.25f}));
+  EXPECT_EQ(test::PixelAt(q.tiles[0].pixels, 1, 1), (Rgba{1, 2, 3, 4}));
+
+  // A tile as written before depth existed: format byte 0, no plane.
+  ByteWriter w;
+  for (std::uint32_t v : {0u, 1u, kW, kH}) w.Put(v);
+  w.Put(std::uint8_t(0));
+  w.Put(std::uint32_t(1));
+  w.Put(std::int32_t(-1));
+  for (std::uint32_t v : {0u, 0u, 1u, 1u}) w.Put(v);
+  w.Put(std::uint8_t(0));
+  w.PutArray(std::array<std::uint8_t, 4>{5, 6, 7, 8}.data(), 4);
+  const net::Message old{net::MessageType::DisplayTiles, 0, w.Take()};
+  const DisplayPiece o = UnpackDisplayTiles(old);
+  ASSERT_EQ(o.tiles.size(), 1u);
+  EXPECT_TRUE(o.tiles[0].depth.empty());
+  EXPECT_EQ(test::PixelAt(o.tiles[0].pixels, 0, 0), (Rgba{5, 6, 7, 8}));
+  EXPECT_EQ(PackDisplayTiles(o, 0).payload, old.payload);
+}
+
+TEST(FramePackets, malformedDepthPlanesNameTheField) {
+  const auto rejected = [](net::Message m) {
+    try {
+      UnpackDisplayTiles(m);
+    } catch (const DecodeError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  const net::Message good = PackDisplayTiles(piece(0, 1, {test::DepthTile(Region{0, 0, 2, 2}, {1, 1, 1, 1}, 0.5f)}), 0);
+  net::Message truncated = good;
+  truncated.payload.resize(good.payload.size() - 1);
+  EXPECT_EQ(rejected(truncated),
+            "DisplayTiles message: tile 0: pixels: 2x2 RGBA8+depth pixels need more than the 31 bytes left");
+  net::Message outside = good;
+  const float bad = 1.5f;
+  std::memcpy(outside.payload.data() + good.payload.size() - 4, &bad, 4);
+  EXPECT_EQ(rejected(outside),
+            "DisplayTiles message: tile 0: depth: pixel 3 is 1.500000 (expected a window depth in [0, 1])");
+  net::Message nan = good;
+  const float notANumber = std::nanf("");
+  std::memcpy(nan.payload.data() + good.payload.size() - 8, &notANumber, 4);
+  EXPECT_NE(rejected(nan).find("tile 0: depth: pixel 2 is "), std::string::npos) << rejected(nan);
+  net::Message flags = good;
+  flags.payload[21 + 20] = std::byte{0x42};
+  EXPECT_EQ(rejected(flags), "DisplayTiles message: tile 0: format: unknown value 66");
+}
+
+}  // namespace
+}  // namespace aura
