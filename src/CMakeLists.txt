@@ -8,6 +8,8 @@ target_include_directories(aura
   PRIVATE ${PROJECT_SOURCE_DIR}/src ${AURA_GENERATED_DIR})
 target_compile_definitions(aura PRIVATE AURA_DEFAULT_CONFIG="${PROJECT_SOURCE_DIR}/config/aura.cfg")
 target_link_libraries(aura
-  PUBLIC glm::glm
+  # CLI11 is public: Application::Options() hands the app the CLI11 parser
+  # (docs/architecture.md).
+  PUBLIC glm::glm CLI11::CLI11
   PRIVATE aura_warnings PkgConfig::OSMESA PkgConfig::EGL PkgConfig::GLFW PkgConfig::TINYXML2
-          PNG::PNG ZLIB::ZLIB Boost::headers CLI11::CLI11 Threads::Threads ${CMAKE_DL_LIBS})
+          PNG::PNG ZLIB::ZLIB Boost::headers Threads::Threads ${CMAKE_DL_LIBS})

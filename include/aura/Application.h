@@ -23,6 +23,8 @@ class Application {
  public:
   virtual ~Application();
 
+  // Adds the app's own options. CLI11 is a public dependency of Aura:
+  // include <CLI/CLI.hpp> to use `cli` (docs/architecture.md says why).
   virtual void Options(CLI::App& cli) { (void)cli; }
   virtual void Build(Scene& scene) = 0;
   virtual void Step(double dt) { (void)dt; }
