@@ -13,6 +13,17 @@ Role readRole(ByteReader& r) {
   return Role(value);
 }
 
+// Hello and Welcome both open with the protocol version and the sender's role.
+void writeOpening(ByteWriter& w, std::uint16_t version, Role role) {
+  w.Put(version);
+  w.Put(std::uint8_t(role));
+}
+
+void readOpening(ByteReader& r, std::uint16_t& version, Role& role) {
+  version = r.Get<std::uint16_t>("version");
+  role = readRole(r);
+}
+
 }  // namespace
 
 std::string RoleName(Role role) {
@@ -26,31 +37,27 @@ std::string RoleName(Role role) {
 }
 
 void Hello::Write(ByteWriter& w) const {
-  w.Put(version);
-  w.Put(std::uint8_t(role));
+  writeOpening(w, version, role);
   w.PutString(token);
   w.PutString(name);
 }
 
 Hello Hello::Read(ByteReader& r) {
   Hello h;
-  h.version = r.Get<std::uint16_t>("version");
-  h.role = readRole(r);
+  readOpening(r, h.version, h.role);
   h.token = r.GetString("token", kMaxTokenLength);
   h.name = r.GetString("name", kMaxNameLength);
   return h;
 }
 
 void Welcome::Write(ByteWriter& w) const {
-  w.Put(version);
-  w.Put(std::uint8_t(role));
+  writeOpening(w, version, role);
   w.PutString(name);
 }
 
 Welcome Welcome::Read(ByteReader& r) {
   Welcome h;
-  h.version = r.Get<std::uint16_t>("version");
-  h.role = readRole(r);
+  readOpening(r, h.version, h.role);
   h.name = r.GetString("name", kMaxNameLength);
   return h;
 }
