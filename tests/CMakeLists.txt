@@ -17,6 +17,13 @@ function(aura_add_test file)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endfunction()
 
+# The include rules of docs/architecture.md (CI runs CTest, so it fails when
+# one breaks), and a check that the script does catch each kind of break.
+add_test(NAME CheckLayers COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-layers.sh)
+add_test(NAME CheckLayersCatchesBrokenRules
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/CheckLayersTest.sh ${PROJECT_SOURCE_DIR})
+
+aura_add_test(core/base/EndpointTest.cpp)
 aura_add_test(core/scene/SceneGraphTest.cpp)
 aura_add_test(core/scene/TextureTest.cpp)
 aura_add_test(core/io/ImageTest.cpp)
@@ -52,6 +59,7 @@ aura_add_test(processors/TransmitProcessorTest.cpp)
 aura_add_test(processors/SortLastProcessorTest.cpp)
 aura_add_test(processors/SendBufferProcessorTest.cpp)
 aura_add_test(core/cluster/SceneCodecTest.cpp)
+aura_add_test(core/cluster/FramePacketsTest.cpp)
 aura_add_test(core/runtime/PluginTest.cpp)
 target_compile_definitions(PluginTest PRIVATE
   AURA_TINT_PLUGIN="$<TARGET_FILE:aura_tint>" AURA_TINT_WRONG_API_PLUGIN="$<TARGET_FILE:aura_tint_wrong_api>"

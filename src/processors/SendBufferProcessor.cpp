@@ -1,17 +1,17 @@
 #include "processors/SendBufferProcessor.h"
 
-#include <chrono>
 
 #include "aura/Environment.h"
 #include "aura/Error.h"
 #include "aura/sdk/Frame.h"
 #include "aura/sdk/RenderTarget.h"
 #include "core/cluster/ClusterSession.h"
+#include "core/cluster/ConnectAs.h"
+#include "core/cluster/FramePackets.h"
 #include "core/perf/PerformanceMonitor.h"
 #include "core/compositing/GlCompositor.h"
 #include "core/compositing/SwapPlan.h"
 #include "core/net/Connection.h"
-#include "displayserver/FrameAssembly.h"
 
 namespace aura {
 
@@ -31,17 +31,11 @@ void SendBufferProcessor::doConfigure(ProcessorParams& params, Environment& envi
   // compose="gl": blends in this slave's own context, where opengl rendered.
   compositor_ = CreateCompositor(config, &environment.Context());
   treeOrder_ = config.sortLast.order == "bsp";
-  sparse_ = ParseSparse(config.sortLast.sparse);  // the config parser has checked the name
-  if (config.server.display.empty())
+  sparse_ = config.sortLast.sparse;
+  if (!config.server.display)
     throw ConfigError(file, 0, "Server.display", "",
                       "the host:port of aura-display, which send_buffer sends pixels to (aura-launch --display sets it)");
-  const net::Endpoint ep = net::ParseEndpoint(config.server.display);
-  net::Hello self;
-  self.role = net::Role::Slave;
-  self.token = net::SessionToken(config);
-  self.name = "slave " + std::to_string(session_->Rank());
-  display_ = net::Connection::Connect(ep.host, ep.port, self, std::chrono::milliseconds(config.server.timeoutMs),
-                                      config.server.maxMessageBytes);
+  display_ = ConnectAs(config, *config.server.display, net::Role::Slave, "slave " + std::to_string(session_->Rank()));
   // <Performance>: "compose" for the blending, and the display link's bytes.
   PerformanceMonitor* performance = environment.Performance().Enabled() ? &environment.Performance() : nullptr;
   compositor_->SetMonitor(performance);
