@@ -8,6 +8,7 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE RelWithDebInfo)
 endif()
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+include(GNUInstallDirs)
 
 option(AURA_WERROR "Treat warnings in Aura's own code as errors" OFF)
 option(AURA_BUILD_TESTS "Build the test suite" ON)
@@ -37,7 +38,7 @@ set(AURA_GENERATED_DIR ${PROJECT_BINARY_DIR}/generated)
 
 add_subdirectory(src)
 add_subdirectory(apps)
-add_subdirectory(plugins)
+add_subdirectory(cmake)  # the installed package: AuraConfig.cmake, aura.pc
 
 if(AURA_BUILD_TESTS)
   enable_testing()

@@ -30,3 +30,10 @@ target_include_directories(aura-slave PRIVATE ${PROJECT_SOURCE_DIR}/src)
 add_executable(aura-display aura-display.cpp)
 target_link_libraries(aura-display PRIVATE aura aura_warnings CLI11::CLI11 Boost::headers)
 target_include_directories(aura-display PRIVATE ${PROJECT_SOURCE_DIR}/src)
+
+# Installed next to libaura: RUNPATH relative to the program ($ORIGIN), so
+# the prefix can move; no build-tree path stays in the installed files.
+file(RELATIVE_PATH lib_from_bin ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_LIBDIR})
+set(apps aura-volume aura-ars aura-launch aura-slave aura-display)
+set_target_properties(${apps} PROPERTIES INSTALL_RPATH "$ORIGIN/${lib_from_bin}")
+install(TARGETS ${apps} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

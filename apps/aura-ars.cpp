@@ -18,7 +18,7 @@ int main(int argc, char** argv) {
   unsigned expect = 0;
   int port = -1;
   std::vector<std::string> overrides;
-  cli.add_option("--config", configPath, "aura.cfg to read (default: $AURA_CONFIG, else ./config/aura.cfg, else the built-in default)");
+  cli.add_option("--config", configPath, "aura.cfg to read (default: " + aura::DefaultConfigSearch() + ")");
   cli.add_option("--expect", expect, "number of slaves in the session")->required()->check(CLI::Range(1, 4096));
   cli.add_option("--port", port, "port to listen on (default: the port of Server.ars; 0: any free port)")
       ->check(CLI::Range(0, 65535));

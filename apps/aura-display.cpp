@@ -19,7 +19,7 @@ int main(int argc, char** argv) {
   unsigned port = 0;
   unsigned expect = 0;
   std::vector<std::string> overrides;
-  cli.add_option("--config", configPath, "aura.cfg to read (default: $AURA_CONFIG, else ./config/aura.cfg, else the built-in default)");
+  cli.add_option("--config", configPath, "aura.cfg to read (default: " + aura::DefaultConfigSearch() + ")");
   cli.add_option("--set", overrides, "override a config value: Tag.attribute=value (repeatable)");
   cli.add_option("--port", port, "port to listen on (default 0: any free port)")->check(CLI::Range(0, 65535));
   cli.add_option("--out", outDir, "write the frames to DIR/frame_%04d.png instead of Display output");

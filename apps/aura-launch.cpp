@@ -61,7 +61,7 @@ int main(int argc, char** argv) {
   auto* slavesOption = cli.add_option("-n,--slaves", options.slaves,
                                       "number of slaves (default: the slots of --host-file, else 1)");
   cli.add_option("--config", options.config,
-                 "aura.cfg for every process (default: $AURA_CONFIG, else ./config/aura.cfg, else the built-in)");
+                 "aura.cfg for every process (default: " + aura::DefaultConfigSearch() + ")");
   cli.add_option("--set", options.overrides,
                  "override a config value in every process (ARS, display, slaves, master): Tag.attribute=value "
                  "(repeatable), e.g. --set SortLast.mode=pipeline --set Display.width=512");

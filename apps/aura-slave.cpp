@@ -48,7 +48,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> overrides;
   int rankHint = -1;
   std::string dumpDir;
-  cli.add_option("--config", configPath, "aura.cfg to read (default: $AURA_CONFIG, else ./config/aura.cfg)");
+  cli.add_option("--config", configPath, "aura.cfg to read (default: " + aura::DefaultConfigSearch() + ")");
   cli.add_option("--set", overrides, "override a config value: Tag.attribute=value (repeatable)");
   cli.add_option("--rank-hint", rankHint,
                  "ask the ARS for this rank (default: $OMPI_COMM_WORLD_RANK, $PMI_RANK or $SLURM_PROCID, else any)");

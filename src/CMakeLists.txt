@@ -4,10 +4,34 @@ add_subdirectory(core)
 add_subdirectory(processors)
 add_subdirectory(displayserver)
 target_include_directories(aura
-  PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${PROJECT_SOURCE_DIR}/src ${AURA_GENERATED_DIR})
-target_compile_definitions(aura PRIVATE AURA_DEFAULT_CONFIG="${PROJECT_SOURCE_DIR}/config/aura.cfg")
+target_compile_features(aura PUBLIC cxx_std_20)
+set_target_properties(aura PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
+  EXPORT_NAME aura
+  # The build tree has the prefix's lib/ and share/aura/ layout, so libaura
+  # finds its default aura.cfg the same way in both (InstalledConfig.cpp).
+  LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR})
+file(RELATIVE_PATH AURA_DATA_FROM_LIB ${CMAKE_INSTALL_FULL_LIBDIR} ${CMAKE_INSTALL_FULL_DATADIR}/aura)
+set_source_files_properties(core/config/InstalledConfig.cpp PROPERTIES
+  COMPILE_DEFINITIONS AURA_DATA_FROM_LIB="${AURA_DATA_FROM_LIB}")
+foreach(cfg aura.cfg sortlast.cfg)
+  configure_file(${PROJECT_SOURCE_DIR}/config/${cfg} ${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_DATADIR}/aura/${cfg} COPYONLY)
+endforeach()
 target_link_libraries(aura
   PUBLIC glm::glm
   PRIVATE aura_warnings PkgConfig::OSMESA PkgConfig::EGL PkgConfig::GLFW PkgConfig::TINYXML2
           PNG::PNG ZLIB::ZLIB Boost::headers CLI11::CLI11 Threads::Threads ${CMAKE_DL_LIBS})
+
+# Aura::sdk, for processor plugins: libaura, and only the plugin's entry
+# point (AURA_PLUGIN marks it) visible from the module.
+add_library(aura_sdk INTERFACE)
+target_link_libraries(aura_sdk INTERFACE aura)
+target_compile_options(aura_sdk INTERFACE -fvisibility=hidden -fvisibility-inlines-hidden)
+set_target_properties(aura_sdk PROPERTIES EXPORT_NAME sdk)
+
+install(TARGETS aura aura_sdk EXPORT AuraTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} NAMELINK_COMPONENT Development)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/include/aura DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES ${PROJECT_SOURCE_DIR}/config/aura.cfg ${PROJECT_SOURCE_DIR}/config/sortlast.cfg
+  DESTINATION ${CMAKE_INSTALL_DATADIR}/aura)

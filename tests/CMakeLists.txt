@@ -1,5 +1,7 @@
 include(GoogleTest)
 
+add_subdirectory(api)
+
 # Data prepared by scripts/setup.sh (Debian's scans); tests that need it skip
 # with a message when it is missing.
 set(AURA_TEST_DATA_DIR "${PROJECT_SOURCE_DIR}/data")
@@ -49,6 +51,14 @@ aura_add_test(processors/SortLastProcessorTest.cpp)
 aura_add_test(processors/SendBufferProcessorTest.cpp)
 aura_add_test(core/cluster/SceneCodecTest.cpp)
 aura_add_test(core/runtime/PluginTest.cpp)
+# The example plugin (examples/tint-plugin, also built out of tree by
+# InstallTest), and the same claiming another processor API version.
+add_library(aura_tint MODULE ${PROJECT_SOURCE_DIR}/examples/tint-plugin/TintProcessor.cpp)
+add_library(aura_tint_wrong_api MODULE ${PROJECT_SOURCE_DIR}/examples/tint-plugin/TintProcessor.cpp)
+foreach(plugin aura_tint aura_tint_wrong_api)
+  target_link_libraries(${plugin} PRIVATE aura_sdk aura_warnings)
+endforeach()
+target_compile_definitions(aura_tint_wrong_api PRIVATE AURA_PLUGIN_BUILT_FOR_API=999)
 target_compile_definitions(PluginTest PRIVATE
   AURA_TINT_PLUGIN="$<TARGET_FILE:aura_tint>" AURA_TINT_WRONG_API_PLUGIN="$<TARGET_FILE:aura_tint_wrong_api>"
   AURA_LIBRARY="$<TARGET_FILE:aura>")
@@ -97,3 +107,11 @@ aura_add_test(displayserver/DisplayServerTest.cpp)
 add_dependencies(DisplayServerTest aura-display)
 aura_add_test(apps/AuraVolumeTest.cpp)
 add_dependencies(AuraVolumeTest aura-volume)
+aura_add_test(apps/CommandLineTest.cpp)
+add_dependencies(CommandLineTest aura-volume aura-ars aura-slave aura-display aura-launch)
+
+# Installs into a temporary prefix and builds and runs examples/ against it
+# (tests/install/install-test.sh).
+add_test(NAME InstallTest COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install-test.sh
+         ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/install-test)
+set_tests_properties(InstallTest PROPERTIES TIMEOUT 300)

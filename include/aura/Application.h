@@ -21,7 +21,12 @@ class Environment;
 // give exit code 1.
 class Application {
  public:
+  // Out of line: Environment is incomplete here, and the implicit ones
+  // would need its destructor in every app.
+  Application();
   virtual ~Application();
+  Application(const Application&) = delete;
+  Application& operator=(const Application&) = delete;
 
   virtual void Options(CLI::App& cli) { (void)cli; }
   virtual void Build(Scene& scene) = 0;

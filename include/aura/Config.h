@@ -85,8 +85,15 @@ std::string FramePath(const std::string& pattern, std::uint64_t frame);
 Config LoadConfig(const std::string& path, const std::vector<std::string>& overrides);
 
 // The config a process reads when none is named: $AURA_CONFIG, else
-// ./config/aura.cfg, else the default of the source tree Aura was built from.
+// ./config/aura.cfg, else InstalledConfigPath().
 std::string DefaultConfigPath();
+
+// The aura.cfg installed with this libaura: share/aura/aura.cfg of its prefix
+// (in the build tree: build/share/aura/aura.cfg, a copy of config/aura.cfg).
+std::string InstalledConfigPath();
+
+// That search in words, with the real installed path, for --help.
+std::string DefaultConfigSearch();
 
 // Applies "Tag.attribute=value" overrides (as given with --set on the command
 // line), with the same validation as the file.

@@ -499,7 +499,7 @@ void ApplyOverride(Config& config, const std::string& assignment) {
 std::string DefaultConfigPath() {
   if (const char* env = std::getenv("AURA_CONFIG")) return env;
   if (std::filesystem::exists("config/aura.cfg")) return "config/aura.cfg";
-  return AURA_DEFAULT_CONFIG;
+  return InstalledConfigPath();
 }
 
 std::string FramePath(const std::string& pattern, std::uint64_t frame) {

@@ -28,6 +28,7 @@ double median(std::vector<double> v) {
 }  // namespace
 
 Application::~Application() = default;
+Application::Application() = default;
 
 int RunApplication(Application& app, int argc, char** argv) {
   const std::string program = std::filesystem::path(argc > 0 ? argv[0] : "aura").filename().string();
@@ -39,7 +40,7 @@ int RunApplication(Application& app, int argc, char** argv) {
   unsigned frames = 0;
   bool framesGiven = false;
   cli.add_option("--config", configPath,
-                 "aura.cfg to read (default: $AURA_CONFIG, else ./config/aura.cfg, else the installed default)");
+                 "aura.cfg to read (default: " + DefaultConfigSearch() + ")");
   cli.add_option_function<unsigned>("--frames", [&](unsigned n) { frames = n; framesGiven = true; },
                                     "number of frames to render (headless default 36; window: until closed)")
       ->check(CLI::PositiveNumber);

@@ -1,5 +1,5 @@
 // Example processor plugin: multiplies the frame's colour by a tint, e.g.
-//   <Plugin path="plugins/libaura_tint.so"/>
+//   <Plugin path="build/libaura_tint.so"/>
 //   <Viewport type="default"> <Processor name="opengl"/> <Processor name="tint" color="1 0.5 0.5"/>
 //                             <Processor name="present"/> </Viewport>
 // It reads the render target back into Frame::image (once per frame, as
