@@ -68,6 +68,16 @@ int main(int argc, char** argv) {
       aura::ApplyOverride(config, "Display.output=" + (std::filesystem::path(dumpDir) /
                                                         ("rank" + std::to_string(rank) + "-frame_%04d.png")).string());
       for (auto& v : config.viewports)
+    if (rank == 0)
+      for (const std::string& warning : aura::IneffectiveSettings(config))
+        std::cerr << "aura-slave: " << warning << "\n";
+    // The frame size is the master's, for the whole session: read it from
+    // the first update (the full scene) before the render target is made.
+    if (const aura::net::Message& first = session->PeekUpstream(); first.type == aura::net::MessageType::SceneUpdate) {
+      const aura::FrameSize size = aura::FrameSizeOf(first);
+      config.display.width = size.width;
+      config.display.height = size.height;
+    }
         if (v.type == "slave") v.processors.push_back(aura::ProcessorConfig{"present", {}, "--dump", 0});
     }
     if (rank == 0)

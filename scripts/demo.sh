@@ -3,7 +3,7 @@
 # the main job: a real sort-last render on localhost. aura-launch starts the
 # ARS, 4 slaves, the display server and the master (aura-volume); each slave
 # renders one brick of the CT head, the slaves composite by binary swap
-# (config/sortlast.cfg) and the display server writes the final frames of a
+# (config/aura.cfg, <SortLast mode>) and the display server writes the final frames of a
 # camera orbit at 512x512 as PNGs into out/demo/. Extra arguments go to
 # aura-launch before the master command (e.g. --set SortLast.mode=pipeline).
 set -euo pipefail
@@ -13,7 +13,6 @@ bash "$root/scripts/setup.sh"
 bash "$root/scripts/build.sh"
 out="$root/out/demo"
 rm -rf "$out"
-"$build/apps/aura-launch" -n 4 --config "$root/config/sortlast.cfg" --display --out "$out" \
-  --set Display.width=512 --set Display.height=512 "$@" -- \
-  aura-volume --volume "$root/data/ct-head.mhd" --tf ct-bone --frames 12
+"$build/apps/aura-launch" -n 4 --config "$root/config/aura.cfg" --display --out "$out" "$@" -- \
+  aura-volume --volume "$root/data/ct-head.mhd" --tf ct-bone --frames 12 --size 512x512
 echo "demo: frames in $out"

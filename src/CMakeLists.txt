@@ -15,7 +15,7 @@ set_target_properties(aura PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PRO
 file(RELATIVE_PATH AURA_DATA_FROM_LIB ${CMAKE_INSTALL_FULL_LIBDIR} ${CMAKE_INSTALL_FULL_DATADIR}/aura)
 set_source_files_properties(core/config/InstalledConfig.cpp PROPERTIES
   COMPILE_DEFINITIONS AURA_DATA_FROM_LIB="${AURA_DATA_FROM_LIB}")
-foreach(cfg aura.cfg sortlast.cfg)
+foreach(cfg aura.cfg sortlast.cfg replica.cfg)
   configure_file(${PROJECT_SOURCE_DIR}/config/${cfg} ${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_DATADIR}/aura/${cfg} COPYONLY)
 endforeach()
 target_link_libraries(aura
@@ -34,4 +34,5 @@ install(TARGETS aura aura_sdk EXPORT AuraTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} NAMELINK_COMPONENT Development)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/include/aura DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(FILES ${PROJECT_SOURCE_DIR}/config/aura.cfg ${PROJECT_SOURCE_DIR}/config/sortlast.cfg
+  ${PROJECT_SOURCE_DIR}/config/replica.cfg
   DESTINATION ${CMAKE_INSTALL_DATADIR}/aura)

@@ -66,6 +66,9 @@ struct Config {
   } performance;
 
   std::string file;  // the file it was read from ("" for defaults)
+  // Where each setting was written: "Tag.attribute" -> its line in `file`,
+  // 0 for the command line (ApplyOverride); absent: the default.
+  std::map<std::string, int> origins;
 
   const ViewportConfig* FindViewport(const std::string& type) const;  // null if absent
 };
@@ -94,6 +97,21 @@ std::string InstalledConfigPath();
 
 // That search in words, with the real installed path, for --help.
 std::string DefaultConfigSearch();
+
+// The rules between settings, checked before a process creates its GL
+// context: Display mode="window" needs Renderer context="glfw", and the
+// render target (width x height at 16 bytes per pixel, 8 for rgba16f) must
+// fit kMaxRenderTargetBytes. ConfigError naming the setting and its line.
+void CheckConfigRules(const Config& config);
+// Mesa llvmpipe's largest texture (1 GiB): 8192x8192 rgba8 or rgba32f,
+// 16384x8192 rgba16f. Larger targets fail inside GL as "incomplete".
+inline constexpr std::uint64_t kMaxRenderTargetBytes = std::uint64_t(1) << 30;
+
+// Settings that are valid but cannot take effect in this config, each a
+// warning naming where it was written (file:line, or the command line),
+// e.g. a <SortLast> when the slave chain has no sort_last or send_buffer.
+// Empty when everything written is used.
+std::vector<std::string> IneffectiveSettings(const Config& config);
 
 // Applies "Tag.attribute=value" overrides (as given with --set on the command
 // line), with the same validation as the file.

@@ -53,6 +53,8 @@ void TransmitProcessor::doProcess(Frame& frame) {
   SceneUpdateStats stats;
   FrameUpdate update;
   update.verify = verify_;
+  const Config::Display& display = frame.environment.GetConfig().display;
+  update.size = {display.width, display.height};  // the session's frame size
   update.events = frame.events;
   update.scene = encoder_.Encode(frame.scene, &stats);
   const net::Message message = PackFrameUpdate(update, frame.number);

@@ -69,6 +69,11 @@ TEST_P(Replication, everySlaveReplicaEqualsTheMasterAfterCameraMotion) {
   // The master checked every slave's replica hash against its scene in every frame.
   EXPECT_NE(log.find("[master] transmit: 4 slaves;"), std::string::npos) << log;
   EXPECT_NE(log.find("8 frames verified: every replica equals the master"), std::string::npos) << log;
+  // Its <SortLast> cannot take effect in this chain: rank 0 says where it is written.
+  EXPECT_NE(log.find("[slave 0] aura-slave: " + cfg + ":5: warning: SortLast has no effect: the slave chain (" + cfg +
+                     ":7) has no sort_last"),
+            std::string::npos)
+      << log;
   // Identical replicas render identical frames.
   const Image first = Image::ReadPng(dir + "/dump/rank0-frame_0007.png");
   unsigned covered = 0;
@@ -147,6 +152,25 @@ std::vector<int> findProcesses(const std::vector<std::string>& words) {
   }
   closedir(proc);
   return pids;
+}
+
+// The file says 40x32 for every process; the master's --size wins
+// everywhere: the slaves render at it and the display writes it.
+TEST(Cluster, theMastersSizeIsTheSessionsFrameSize) {
+  const std::string dir = test::TempDir("ClusterFrameSize");
+  const std::string cfg = writeConfig(dir, "tree", true, true, "binaryswap");
+  const std::string vol = writeVolume(dir);
+  test::Process launch({test::Program("aura-launch"), "-n", "2", "--config", cfg, "--display", "--out",
+                        dir + "/frames", "--", "aura-volume", "--volume", vol, "--tf", "grayscale", "--frames", "2",
+                        "--size", "48x24"},
+                       dir + "/launch.log");
+  ASSERT_EQ(launch.Wait(90), 0) << launch.Log();
+  EXPECT_EQ(launch.Log().find("warning"), std::string::npos) << launch.Log();
+  for (const char* name : {"frame_0000.png", "frame_0001.png"}) {
+    const Image frame = Image::ReadPng(dir + "/frames/" + name);
+    EXPECT_EQ(frame.Width(), 48u) << name;
+    EXPECT_EQ(frame.Height(), 24u) << name;
+  }
 }
 
 TEST(Cluster, aSlaveKilledMidSessionIsReportedByTheMasterWithinSeconds) {

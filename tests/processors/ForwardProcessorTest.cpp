@@ -35,6 +35,7 @@ net::Message sceneUpdate(std::uint64_t frame) {
   scene.AddGraph(test::VolumeGeometry("volume", 4, 4, 4, Box(-1, -1, -1, 1, 1, 1)));
   FrameUpdate update;
   update.verify = true;
+  update.size = {test::LoopbackConfig().display.width, test::LoopbackConfig().display.height};
   update.scene = SceneEncoder().Encode(scene);
   return PackFrameUpdate(update, frame);
 }

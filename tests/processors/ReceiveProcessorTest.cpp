@@ -47,6 +47,7 @@ struct Master {
   Scene scene;
   std::shared_ptr<Transform> spin = std::make_shared<Transform>("spin");
   SceneEncoder encoder;
+  FrameSize size{test::LoopbackConfig().display.width, test::LoopbackConfig().display.height};  // the slave's
 
   Master() {
     spin->AddChild(test::VolumeGeometry("volume", 6, 5, 4, Box(-1, -1, -1, 1, 1, 1)));
@@ -56,6 +57,7 @@ struct Master {
   void send(net::Connection& link, std::uint64_t frame, bool verify = false, std::vector<InputEvent> events = {}) {
     FrameUpdate update;
     update.verify = verify;
+    update.size = size;
     update.events = std::move(events);
     update.scene = encoder.Encode(scene);
     link.Send(PackFrameUpdate(update, frame));
@@ -132,8 +134,30 @@ TEST(ReceiveProcessor, theMastersByeEndsTheSession) {
 TEST(ReceiveProcessor, aCorruptSceneUpdateIsADecodeError) {
   ReceivingSlave slave;
   FrameUpdate update;
+  update.size = Master().size;
   update.scene = {std::byte{0xff}, std::byte{0x01}, std::byte{0x02}};
   slave.link->Send(PackFrameUpdate(update, 0));
+  EXPECT_THROW(slave.run(), DecodeError);
+}
+
+TEST(ReceiveProcessor, aMasterFrameSizeOtherThanTheSlavesIsAnErrorNamingBoth) {
+  ReceivingSlave slave;
+  Master master;
+  master.size = {16, 4};
+  master.send(*slave.link, 0);
+  try {
+    slave.run();
+    FAIL() << "no error";
+  } catch (const RenderError& e) {
+    EXPECT_STREQ(e.what(), "the master's frames are 16x4, this slave renders 8x4 (the frame size is fixed for the session)");
+  }
+}
+
+TEST(ReceiveProcessor, aSceneUpdateWithoutAFrameSizeIsADecodeError) {
+  ReceivingSlave slave;
+  Master master;
+  master.size = {0, 4};
+  master.send(*slave.link, 0);
   EXPECT_THROW(slave.run(), DecodeError);
 }
 

@@ -77,6 +77,9 @@ TEST(TransmitProcessor, sendsTheWholeSceneFirstThenOnlyWhatChanged) {
   EXPECT_EQ(first.frame, 0u);
   const FrameUpdate full = UnpackFrameUpdate(first);
   EXPECT_FALSE(full.verify);
+  // The master's Display size, the session's frame size (LoopbackConfig: 8x4).
+  EXPECT_EQ(full.size, (FrameSize{8, 4}));
+  EXPECT_EQ(FrameSizeOf(first), (FrameSize{8, 4}));
   ASSERT_EQ(full.events.size(), 1u);
   EXPECT_EQ(full.events[0].key, 32);
   EXPECT_GT(full.scene.size(), kTextureBytes);  // the texture goes with the first frame

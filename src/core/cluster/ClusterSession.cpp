@@ -92,7 +92,14 @@ std::unique_ptr<ClusterSession> ClusterSession::Join(const Config& config, int r
 }
 
 const net::Message& ClusterSession::ReceiveFromUpstream() {
-  current_ = upstream_->Receive();
+  if (!peeked_) current_ = upstream_->Receive();
+  peeked_ = false;
+  return current_;
+}
+
+const net::Message& ClusterSession::PeekUpstream() {
+  if (!peeked_) current_ = upstream_->Receive();
+  peeked_ = true;
   return current_;
 }
 

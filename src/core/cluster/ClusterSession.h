@@ -49,6 +49,9 @@ class ClusterSession {
   // The next message from upstream (a SceneUpdate or a Bye); it stays
   // current until the next call.
   const net::Message& ReceiveFromUpstream();
+  // The next message from upstream without consuming it: the following
+  // ReceiveFromUpstream() returns it (aura-slave reads the frame size so).
+  const net::Message& PeekUpstream();
   const net::Message& Current() const { return current_; }
   void ForwardCurrent();  // to every child, as received
 
@@ -83,6 +86,7 @@ class ClusterSession {
   std::vector<Child> children_;
   std::unique_ptr<TcpCommunicator> peers_;
   net::Message current_;
+  bool peeked_ = false;  // current_ is the next message, not yet received
   std::uint64_t replicaHash_ = 0;
   std::vector<unsigned> visibility_;
 };

@@ -4,12 +4,25 @@ namespace aura {
 namespace {
 
 constexpr std::uint32_t kMaxEvents = 1u << 16;
+constexpr std::uint32_t kMaxFrameSide = 16384;  // Config's Display width and height limit
+
+FrameSize readSize(ByteReader& r) {
+  FrameSize size;
+  size.width = r.Get<std::uint32_t>("width");
+  size.height = r.Get<std::uint32_t>("height");
+  if (size.width == 0 || size.height == 0 || size.width > kMaxFrameSide || size.height > kMaxFrameSide)
+    r.Fail("frame size " + std::to_string(size.width) + "x" + std::to_string(size.height) + " outside 1.." +
+           std::to_string(kMaxFrameSide));
+  return size;
+}
 
 }  // namespace
 
 net::Message PackFrameUpdate(const FrameUpdate& update, std::uint64_t frame) {
   ByteWriter w;
   w.Put<std::uint8_t>(update.verify ? 1 : 0);
+  w.Put(update.size.width);
+  w.Put(update.size.height);
   w.Put(std::uint32_t(update.events.size()));
   for (const InputEvent& e : update.events) {
     w.Put(e.kind);
@@ -30,6 +43,7 @@ FrameUpdate UnpackFrameUpdate(const net::Message& message) {
   const auto flags = r.Get<std::uint8_t>("flags");
   if (flags > 1) r.Fail("flags: unknown bits " + std::to_string(flags));
   u.verify = flags == 1;
+  u.size = readSize(r);
   const auto n = r.Get<std::uint32_t>("event count");
   if (n > kMaxEvents) r.Fail("event count " + std::to_string(n) + " exceeds " + std::to_string(kMaxEvents));
   u.events.resize(n);
@@ -45,6 +59,13 @@ FrameUpdate UnpackFrameUpdate(const net::Message& message) {
   const auto scene = r.GetBytes(r.Remaining(), "scene");
   u.scene.assign(scene.begin(), scene.end());
   return u;
+}
+
+FrameSize FrameSizeOf(const net::Message& message) {
+  net::ExpectType(message, net::MessageType::SceneUpdate);
+  ByteReader r(message.payload, "SceneUpdate message");
+  (void)r.Get<std::uint8_t>("flags");
+  return readSize(r);
 }
 
 net::Message PackFrameDone(const std::vector<ReplicaReport>& reports, std::uint64_t frame) {

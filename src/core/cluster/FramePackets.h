@@ -11,8 +11,16 @@
 
 namespace aura {
 
+// The frame size is the master's, a property of the session: every slave
+// renders at it (aura-slave reads it from the first update, FrameSizeOf).
+struct FrameSize {
+  std::uint32_t width = 0, height = 0;
+  friend bool operator==(const FrameSize&, const FrameSize&) = default;
+};
+
 struct FrameUpdate {
   bool verify = false;  // slaves report their replica's SceneHash in FrameDone
+  FrameSize size;       // the master's Display width x height
   std::vector<InputEvent> events;
   std::vector<std::byte> scene;  // SceneEncoder records
 };
@@ -25,6 +33,7 @@ struct ReplicaReport {
 
 net::Message PackFrameUpdate(const FrameUpdate& update, std::uint64_t frame);
 FrameUpdate UnpackFrameUpdate(const net::Message& message);  // DecodeError
+FrameSize FrameSizeOf(const net::Message& message);          // of a SceneUpdate, without the scene; DecodeError
 net::Message PackFrameDone(const std::vector<ReplicaReport>& reports, std::uint64_t frame);
 std::vector<ReplicaReport> UnpackFrameDone(const net::Message& message);  // DecodeError
 

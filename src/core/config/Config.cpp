@@ -381,6 +381,7 @@ class Parser {
     }
     for (auto* a = element.FirstAttribute(); a != nullptr; a = a->Next()) {
       setAttribute(config_, element.Name(), a->Name(), a->Value(), at(element));
+      config_.origins[std::string(element.Name()) + "." + a->Name()] = element.GetLineNum();
     }
     noChildren(element);
   }
@@ -494,6 +495,7 @@ void ApplyOverride(Config& config, const std::string& assignment) {
   }
   setAttribute(config, tag, assignment.substr(dot + 1, equals - dot - 1),
                assignment.substr(equals + 1), origin);
+  config.origins[assignment.substr(0, equals)] = 0;
 }
 
 std::string DefaultConfigPath() {

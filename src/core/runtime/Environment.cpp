@@ -35,6 +35,7 @@ Environment::Environment(Config config, const std::string& viewportType, Cluster
       performance_(std::make_unique<PerformanceMonitor>(config_.performance, performanceRole(viewportType, cluster))),
       plugins_(std::make_unique<PluginLibraries>()),
       registry_(std::make_unique<ProcessorRegistry>()) {
+  CheckConfigRules(config_);  // window without glfw, a frame GL cannot allocate: before any GL call
   RegisterBuiltinProcessors(*registry_);
   for (const auto& path : config_.plugins) plugins_->Load(path, config_.file, *registry_);
   ViewportConfig viewport;

@@ -64,6 +64,7 @@ void expectSameSettings(const Config& a, const Config& b) {
   EXPECT_EQ(a.sortLast.premultiplied, b.sortLast.premultiplied);
   EXPECT_EQ(a.sortLast.order, b.sortLast.order);
   EXPECT_EQ(a.sortLast.compose, b.sortLast.compose);
+  EXPECT_EQ(a.sortLast.sparse, b.sortLast.sparse);
   EXPECT_EQ(a.performance.enabled, b.performance.enabled);
   EXPECT_EQ(a.performance.interval, b.performance.interval);
   EXPECT_EQ(a.performance.output, b.performance.output);
@@ -118,8 +119,9 @@ TEST(ConfigTest, defaultConfigFileHasTheDocumentedValues) {
   EXPECT_EQ(processorNames(*config.FindViewport("default")),
             (std::vector<std::string>{"opengl", "present"}));
   EXPECT_EQ(processorNames(*config.FindViewport("remote")), (std::vector<std::string>{"transmit"}));
+  // The shipped job is sort-last: a <SortLast> edit there takes effect.
   EXPECT_EQ(processorNames(*config.FindViewport("slave")),
-            (std::vector<std::string>{"receive", "forward", "opengl"}));
+            (std::vector<std::string>{"receive", "forward", "sort_last", "opengl", "send_buffer"}));
   for (const auto& viewport : config.viewports) {
     EXPECT_GT(viewport.line, 0) << viewport.type;
     for (const auto& processor : viewport.processors) {
