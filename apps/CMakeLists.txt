@@ -22,6 +22,7 @@ target_link_libraries(aura_launch PUBLIC aura PRIVATE aura_warnings)
 
 add_executable(aura-launch aura-launch.cpp)
 target_link_libraries(aura-launch PRIVATE aura_launch aura aura_warnings CLI11::CLI11)
+target_include_directories(aura-launch PRIVATE ${PROJECT_SOURCE_DIR}/src)
 
 add_executable(aura-slave aura-slave.cpp)
 target_link_libraries(aura-slave PRIVATE aura aura_warnings CLI11::CLI11 Boost::headers)

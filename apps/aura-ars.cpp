@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "aura/Config.h"
+#include "core/runtime/CommandLine.h"
 #include "core/cluster/ArsService.h"
 
 int main(int argc, char** argv) {
@@ -26,7 +27,7 @@ int main(int argc, char** argv) {
   try {
     cli.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return cli.exit(e);
+    return aura::ExitOnParseError(cli, e, "aura-ars");
   }
 
   try {

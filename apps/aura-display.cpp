@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "aura/Config.h"
+#include "core/runtime/CommandLine.h"
 #include "core/base/Allocator.h"
 #include "displayserver/DisplayServer.h"
 
@@ -28,7 +29,7 @@ int main(int argc, char** argv) {
   try {
     cli.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return cli.exit(e);
+    return aura::ExitOnParseError(cli, e, "aura-display");
   }
 
   try {

@@ -11,6 +11,7 @@
 #include <string_view>
 
 #include "aura/Config.h"
+#include "core/runtime/CommandLine.h"
 #include "launch/Launcher.h"
 
 namespace {
@@ -85,7 +86,7 @@ int main(int argc, char** argv) {
   try {
     cli.parse(split, argv);
   } catch (const CLI::ParseError& e) {
-    return cli.exit(e);
+    return aura::ExitOnParseError(cli, e, "aura-launch");
   }
 
   try {
@@ -112,8 +113,8 @@ int main(int argc, char** argv) {
       return 0;
     }
   } catch (const std::exception& e) {
-    std::cerr << "aura-launch: " << e.what() << "\n";
-    return 1;
+    std::cerr << "aura-launch: error: " << e.what() << "\n";
+    return aura::kExitError;
   }
   return aura::Launch(options, binDir, std::cout, std::cerr);
 }

@@ -17,6 +17,7 @@
 #include "core/base/Allocator.h"
 #include "core/cluster/ClusterSession.h"
 #include "core/perf/PerformanceMonitor.h"
+#include "core/runtime/CommandLine.h"
 #include "core/gl/RenderContext.h"
 #include "core/gl/GL.h"
 
@@ -55,7 +56,11 @@ int main(int argc, char** argv) {
   cli.add_option("--dump", dumpDir,
                  "also write every frame this rank renders to DIR/rank<R>-frame_NNNN.png (and, with sort_last, rank 0 "
                  "the visibility order to DIR/order-frame_NNNN.txt)");
-  CLI11_PARSE(cli, argc, argv);
+  try {
+    cli.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return aura::ExitOnParseError(cli, e, "aura-slave");
+  }
   if (rankHint < 0) rankHint = launcherRank();
 
   std::unique_ptr<aura::ClusterSession> session;
@@ -63,11 +68,6 @@ int main(int argc, char** argv) {
     aura::Config config = aura::LoadConfig(configPath, overrides);
     session = aura::ClusterSession::Join(config, rankHint);
     const unsigned rank = session->Rank();
-    if (!dumpDir.empty()) {
-      std::filesystem::create_directories(dumpDir);
-      aura::ApplyOverride(config, "Display.output=" + (std::filesystem::path(dumpDir) /
-                                                        ("rank" + std::to_string(rank) + "-frame_%04d.png")).string());
-      for (auto& v : config.viewports)
     if (rank == 0)
       for (const std::string& warning : aura::IneffectiveSettings(config))
         std::cerr << "aura-slave: " << warning << "\n";
@@ -78,6 +78,11 @@ int main(int argc, char** argv) {
       config.display.width = size.width;
       config.display.height = size.height;
     }
+    if (!dumpDir.empty()) {
+      std::filesystem::create_directories(dumpDir);
+      aura::ApplyOverride(config, "Display.output=" + (std::filesystem::path(dumpDir) /
+                                                        ("rank" + std::to_string(rank) + "-frame_%04d.png")).string());
+      for (auto& v : config.viewports)
         if (v.type == "slave") v.processors.push_back(aura::ProcessorConfig{"present", {}, "--dump", 0});
     }
     if (rank == 0)

@@ -51,7 +51,6 @@ aura_add_test(processors/TransmitProcessorTest.cpp)
 aura_add_test(processors/SortLastProcessorTest.cpp)
 aura_add_test(processors/SendBufferProcessorTest.cpp)
 aura_add_test(core/cluster/SceneCodecTest.cpp)
-aura_add_test(core/runtime/PluginTest.cpp)
 # The example plugin (examples/tint-plugin, also built out of tree by
 # InstallTest), and the same claiming another processor API version.
 add_library(aura_tint MODULE ${PROJECT_SOURCE_DIR}/examples/tint-plugin/TintProcessor.cpp)
@@ -60,6 +59,7 @@ foreach(plugin aura_tint aura_tint_wrong_api)
   target_link_libraries(${plugin} PRIVATE aura_sdk aura_warnings)
 endforeach()
 target_compile_definitions(aura_tint_wrong_api PRIVATE AURA_PLUGIN_BUILT_FOR_API=999)
+aura_add_test(core/runtime/PluginTest.cpp)
 target_compile_definitions(PluginTest PRIVATE
   AURA_TINT_PLUGIN="$<TARGET_FILE:aura_tint>" AURA_TINT_WRONG_API_PLUGIN="$<TARGET_FILE:aura_tint_wrong_api>"
   AURA_LIBRARY="$<TARGET_FILE:aura>")

@@ -37,7 +37,7 @@ int Launch(const LaunchOptions& options, const std::string& binDir, std::ostream
     if (std::any_of(plan.begin(), plan.end(), [](const ProcessSpec& p) { return !p.host.empty(); }))
       CheckArsHost(options.arsHost);
   } catch (const std::exception& e) {
-    err << "aura-launch: " << e.what() << "\n";
+    err << "aura-launch: error: " << e.what() << "\n";
     return 1;
   }
 

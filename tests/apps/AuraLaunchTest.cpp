@@ -113,18 +113,18 @@ TEST_F(AuraLaunch, missingProgramIsAnErrorNamingWhereItLooked) {
   fs::remove(bin_ + "/aura-slave");
   const Result r = run("PATH=/nonexistent", "-n 2 --config " + kConfig + " --bin-dir " + bin_ + " -- master");
   EXPECT_EQ(r.status, 1);
-  EXPECT_EQ(r.output, "aura-launch: cannot find aura-slave (looked in " + bin_ + " and PATH)\n");
+  EXPECT_EQ(r.output, "aura-launch: error: cannot find aura-slave (looked in " + bin_ + " and PATH)\n");
 }
 
 TEST_F(AuraLaunch, missingMasterCommandAndBadSlaveCountAreErrors) {
   Result r = run("", "-n 2 --config " + kConfig + " --bin-dir " + bin_);
   EXPECT_EQ(r.status, 1);
-  EXPECT_EQ(r.output, "aura-launch: no master command after --\n");
+  EXPECT_EQ(r.output, "aura-launch: error: no master command after --\n");
   r = run("", "-n 2 --config " + kConfig + " --bin-dir " + bin_ + " --");
-  EXPECT_EQ(r.output, "aura-launch: no master command after --\n");
+  EXPECT_EQ(r.output, "aura-launch: error: no master command after --\n");
   r = run("", "-n 0 --config " + kConfig + " --bin-dir " + bin_ + " -- master");
   EXPECT_EQ(r.status, 1);
-  EXPECT_EQ(r.output, "aura-launch: -n must be at least 1 (got 0)\n");
+  EXPECT_EQ(r.output, "aura-launch: error: -n must be at least 1 (got 0)\n");
 }
 
 TEST_F(AuraLaunch, badHostFileNamesFileAndLine) {
@@ -132,14 +132,14 @@ TEST_F(AuraLaunch, badHostFileNamesFileAndLine) {
   const Result r = run("", "--host-file " + bin_ + "/hosts --config " + kConfig + " --bin-dir " + bin_ +
                                " --dry-run -- master");
   EXPECT_EQ(r.status, 1);
-  EXPECT_EQ(r.output, "aura-launch: " + bin_ + "/hosts:2: bad slots value \"two\" (expected a positive integer)\n");
+  EXPECT_EQ(r.output, "aura-launch: error: " + bin_ + "/hosts:2: bad slots value \"two\" (expected a positive integer)\n");
 }
 
 TEST_F(AuraLaunch, badConfigIsReportedOnceBeforeAnythingStarts) {
   std::ofstream(bin_ + "/bad.cfg") << "<Aura>\n  <Server mode=\"sideways\"/>\n</Aura>\n";
   const Result r = run("", "-n 1 --config " + bin_ + "/bad.cfg --bin-dir " + bin_ + " -- master");
   EXPECT_EQ(r.status, 1);
-  EXPECT_EQ(r.output.rfind("aura-launch: " + bin_ + "/bad.cfg:2: Server.mode", 0), 0u) << r.output;
+  EXPECT_EQ(r.output.rfind("aura-launch: error: " + bin_ + "/bad.cfg:2: Server.mode", 0), 0u) << r.output;
   EXPECT_EQ(r.output.find("[ars]"), std::string::npos) << r.output;
 }
 
@@ -149,7 +149,7 @@ TEST_F(AuraLaunch, aWrongArsHostIsReportedBeforeAnythingStarts) {
                                " --bin-dir " + bin_ + " -- master");
   EXPECT_EQ(r.status, 1);
   EXPECT_EQ(r.output,
-            "aura-launch: --ars-host 198.51.100.7 is not an address of this machine; the remote slaves reach the ARS "
+            "aura-launch: error: --ars-host 198.51.100.7 is not an address of this machine; the remote slaves reach the ARS "
             "and the display there (give --ars-host this machine's address on the slaves' network)\n");
 }
 

@@ -14,6 +14,7 @@
 #include "aura/Viewport.h"
 #include "aura/sdk/Frame.h"
 #include "core/perf/PerformanceMonitor.h"
+#include "core/runtime/CommandLine.h"
 
 namespace aura {
 namespace {
@@ -27,8 +28,8 @@ double median(std::vector<double> v) {
 
 }  // namespace
 
-Application::~Application() = default;
 Application::Application() = default;
+Application::~Application() = default;
 
 int RunApplication(Application& app, int argc, char** argv) {
   const std::string program = std::filesystem::path(argc > 0 ? argv[0] : "aura").filename().string();
@@ -47,18 +48,24 @@ int RunApplication(Application& app, int argc, char** argv) {
   cli.add_option("--size", size, "image size WxH, overrides <Display width height>");
   cli.add_option("--out", outDir, "folder for the PNG frames, overrides <Display output> with DIR/frame_%04d.png");
   cli.add_option("--set", overrides, "override a config value: Tag.attribute=value (repeatable)");
+  bool quiet = false;
+  cli.add_flag("--quiet", quiet, "print nothing but errors (no progress line on a terminal, no summary)");
   app.Options(cli);
   try {
     cli.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return cli.exit(e);
+    return ExitOnParseError(cli, e, program);
   }
 
   try {
     Config config = LoadConfig(configPath, overrides);
     if (!size.empty()) {
       const auto x = size.find('x');
-      if (x == std::string::npos) throw ConfigError("command line", 0, "--size", size, "WxH, e.g. 512x512");
+      if (x == std::string::npos) {
+        std::cerr << program << ": error: --size " << size << ": expected WxH, e.g. 512x512 (see " << program
+                  << " --help)\n";
+        return kExitUsage;
+      }
       ApplyOverride(config, "Display.width=" + size.substr(0, x));
       ApplyOverride(config, "Display.height=" + size.substr(x + 1));
     }
@@ -70,10 +77,14 @@ int RunApplication(Application& app, int argc, char** argv) {
     if (!framesGiven) frames = window ? 0 : 36;
     app.frames_ = frames;
 
+    Progress progress(program, quiet);
     const std::string viewportType = config.server.mode == "local" ? "default" : "remote";
+    progress.Show("starting (" + config.renderer.context + ")");
     app.environment_ = std::make_unique<Environment>(std::move(config), viewportType);
     Environment& env = *app.environment_;
+    progress.Show("building the scene (loading its data)");
     app.Build(app.scene_);
+    progress.Show(frames ? "frame 1/" + std::to_string(frames) + " (uploading the scene)" : "frame 1 (uploading the scene)");
 
     using Clock = std::chrono::steady_clock;
     std::vector<double> frameMs;
@@ -95,14 +106,17 @@ int RunApplication(Application& app, int argc, char** argv) {
       env.GetViewport().Run(frame);
       frameMs.push_back(std::chrono::duration<double, std::milli>(Clock::now() - start).count());
       performance.EndFrame(n);
+      progress.Frame(n + 1, frames);
     }
     env.GetViewport().Finish();
     performance.Flush();
-    std::cout << program << ": " << frameMs.size() << " frames, median " << median(frameMs)
-              << " ms per frame\n";
+    progress.Done();
+    if (!quiet)
+      std::cout << program << ": " << frameMs.size() << " frames, median " << median(frameMs)
+                << " ms per frame\n";
   } catch (const std::exception& e) {
     std::cerr << program << ": error: " << e.what() << "\n";
-    return 1;
+    return kExitError;
   }
   return 0;
 }

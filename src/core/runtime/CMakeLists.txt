@@ -3,4 +3,5 @@
 # Application/Run. The top of the core: it may use every layer below, and
 # names no processor (they register themselves, src/processors).
 # may include: base scene io config perf net gl sortlast compositing cluster
-target_sources(aura PRIVATE Processor.cpp Viewport.cpp Environment.cpp Application.cpp PluginLibraries.cpp)
+target_sources(aura PRIVATE Processor.cpp Viewport.cpp Environment.cpp Application.cpp PluginLibraries.cpp
+  CommandLine.cpp)

@@ -83,7 +83,7 @@ TEST_F(LaunchFakeCluster, missingProgramStartsNothing) {
   PathGuard path("/nonexistent");
   std::ostringstream out, err;
   EXPECT_EQ(Launch(options_, dir_, out, err), 1);
-  EXPECT_EQ(err.str(), "aura-launch: cannot find aura-ars (looked in " + dir_ + " and PATH)\n");
+  EXPECT_EQ(err.str(), "aura-launch: error: cannot find aura-ars (looked in " + dir_ + " and PATH)\n");
   EXPECT_EQ(out.str(), "");
 }
 
