@@ -52,3 +52,11 @@ aura_extract_cpp(${PROJECT_SOURCE_DIR}/README.md 0 ${CMAKE_CURRENT_BINARY_DIR}/r
 add_executable(readme_example ${CMAKE_CURRENT_BINARY_DIR}/readme_example.cpp)
 target_link_libraries(readme_example PRIVATE aura aura_warnings)
 
+# One source of truth: the README's example and the tutorial's blocks, put
+# together, are examples/head-viewer/main.cpp, which InstallTest builds out
+# of tree and runs.
+aura_extract_cpp(${PROJECT_SOURCE_DIR}/docs/tutorial.md ALL ${CMAKE_CURRENT_BINARY_DIR}/tutorial.cpp)
+foreach(extract readme_example.cpp tutorial.cpp)
+  add_test(NAME DocExample.${extract} COMMAND diff -u
+           ${CMAKE_CURRENT_BINARY_DIR}/${extract} ${PROJECT_SOURCE_DIR}/examples/head-viewer/main.cpp)
+endforeach()
