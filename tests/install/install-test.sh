@@ -60,6 +60,12 @@ if [[ -f $source/data/ct-head.mhd ]]; then
   (cd head && "$work/head-viewer/build/head-viewer" --frames 2 --size 96x96 --out frames --quiet) ||
     fail "head-viewer did not run"
   [[ $(png_count head/frames) == 2 ]] || fail "head-viewer wrote $(png_count head/frames) frames, not 2"
+  # The same app as the master of a sort-last run of the installed programs
+  # and aura.cfg: the master's size reaches the frames the display writes.
+  (cd head && "$prefix/bin/aura-launch" -n 2 --display --out sortlast -- "$work/head-viewer/build/head-viewer" \
+    --frames 2 --size 80x48 --quiet >"$work/sortlast.log" 2>&1) || { cat "$work/sortlast.log" >&2; fail "sort-last run failed"; }
+  size=$(od -An -tu1 -j16 -N8 head/sortlast/frame_0001.png | tr -s ' ')
+  [[ $size == " 0 0 0 80 0 0 0 48" ]] || fail "sort-last frame is not 80x48 (IHDR bytes:$size)"
 else
   echo "install-test: data/ct-head.mhd missing (scripts/setup.sh makes it): head-viewer built, not run"
 fi
