@@ -17,6 +17,7 @@
 #include "core/base/Allocator.h"
 #include "core/cluster/ClusterSession.h"
 #include "core/perf/PerformanceMonitor.h"
+#include "core/runtime/CommandLine.h"
 #include "core/gl/RenderContext.h"
 #include "core/gl/GL.h"
 
@@ -48,14 +49,18 @@ int main(int argc, char** argv) {
   std::vector<std::string> overrides;
   int rankHint = -1;
   std::string dumpDir;
-  cli.add_option("--config", configPath, "aura.cfg to read (default: $AURA_CONFIG, else ./config/aura.cfg)");
+  cli.add_option("--config", configPath, "aura.cfg to read (default: " + aura::DefaultConfigSearch() + ")");
   cli.add_option("--set", overrides, "override a config value: Tag.attribute=value (repeatable)");
   cli.add_option("--rank-hint", rankHint,
                  "ask the ARS for this rank (default: $OMPI_COMM_WORLD_RANK, $PMI_RANK or $SLURM_PROCID, else any)");
   cli.add_option("--dump", dumpDir,
                  "also write every frame this rank renders to DIR/rank<R>-frame_NNNN.png (and, with sort_last, rank 0 "
                  "the visibility order to DIR/order-frame_NNNN.txt)");
-  CLI11_PARSE(cli, argc, argv);
+  try {
+    cli.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return aura::ExitOnParseError(cli, e, "aura-slave");
+  }
   if (rankHint < 0) rankHint = launcherRank();
 
   std::unique_ptr<aura::ClusterSession> session;
@@ -63,6 +68,16 @@ int main(int argc, char** argv) {
     aura::Config config = aura::LoadConfig(configPath, overrides);
     session = aura::ClusterSession::Join(config, rankHint);
     const unsigned rank = session->Rank();
+    if (rank == 0)
+      for (const std::string& warning : aura::IneffectiveSettings(config))
+        std::cerr << "aura-slave: " << warning << "\n";
+    // The frame size is the master's, for the whole session: read it from
+    // the first update (the full scene) before the render target is made.
+    if (const aura::net::Message& first = session->PeekUpstream(); first.type == aura::net::MessageType::SceneUpdate) {
+      const aura::FrameSize size = aura::FrameSizeOf(first);
+      config.display.width = size.width;
+      config.display.height = size.height;
+    }
     if (!dumpDir.empty()) {
       std::filesystem::create_directories(dumpDir);
       aura::ApplyOverride(config, "Display.output=" + (std::filesystem::path(dumpDir) /

@@ -21,7 +21,12 @@ class Environment;
 // give exit code 1.
 class Application {
  public:
+  // Out of line: Environment is incomplete here, and the implicit ones
+  // would need its destructor in every app.
+  Application();
   virtual ~Application();
+  Application(const Application&) = delete;
+  Application& operator=(const Application&) = delete;
 
   // Adds the app's own options. CLI11 is a public dependency of Aura:
   // include <CLI/CLI.hpp> to use `cli` (docs/architecture.md says why).

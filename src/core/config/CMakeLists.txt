@@ -3,4 +3,5 @@
 # The strategy and sparse names come from the compositing layer's table,
 # whose header includes only the standard library and aura/Config.h.
 # may include: base core/compositing/StrategyTable.h
-target_sources(aura PRIVATE Config.cpp ConfigXml.cpp AttributeRules.cpp ValueText.cpp)
+target_sources(aura PRIVATE Config.cpp ConfigXml.cpp AttributeRules.cpp ValueText.cpp
+  InstalledConfig.cpp ConfigRules.cpp)

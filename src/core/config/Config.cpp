@@ -35,12 +35,13 @@ void ApplyOverride(Config& config, const std::string& assignment) {
   }
   setAttribute(config, tag, assignment.substr(dot + 1, equals - dot - 1),
                assignment.substr(equals + 1), origin);
+  config.origins[assignment.substr(0, equals)] = 0;
 }
 
 std::string DefaultConfigPath() {
   if (const char* env = std::getenv("AURA_CONFIG")) return env;
   if (std::filesystem::exists("config/aura.cfg")) return "config/aura.cfg";
-  return AURA_DEFAULT_CONFIG;
+  return InstalledConfigPath();
 }
 
 std::string FramePath(const std::string& pattern, std::uint64_t frame) {

@@ -112,6 +112,7 @@ class Parser {
     }
     for (auto* a = element.FirstAttribute(); a != nullptr; a = a->Next()) {
       setAttribute(config_, element.Name(), a->Name(), a->Value(), at(element));
+      config_.origins[std::string(element.Name()) + "." + a->Name()] = element.GetLineNum();
     }
     noChildren(element);
   }

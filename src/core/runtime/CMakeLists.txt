@@ -4,4 +4,4 @@
 # names no processor (they register themselves, src/processors).
 # may include: base scene io config perf net gl sortlast compositing cluster
 target_sources(aura PRIVATE Processor.cpp Viewport.cpp Environment.cpp Application.cpp PluginLibraries.cpp
-  BuiltinModules.cpp)
+  BuiltinModules.cpp CommandLine.cpp)
