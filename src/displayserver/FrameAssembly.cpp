@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "core/base/Bytes.h"
+#include "core/compositing/AlphaConversion.h"
 
 namespace aura {
 namespace {
@@ -126,6 +127,14 @@ Image FrameAssembly::assemble(Pending& pending) {
   const DepthCompositor& depth = options_.depthCompositor ? *options_.depthCompositor : cpuDepthCompositor_;
   Image image = pending.depth ? depth.Resolve(pending.width, pending.height, pending.format, tiles)
                               : AssembleFinalImage(pending.width, pending.height, pending.format, tiles, compositor);
+  if (options_.alpha == AlphaMode::Straight) {
+    // The slaves composited straight colour (ToStraightAlpha): back to the
+    // premultiplied image that the background and the PNG writer expect.
+    ToPremultipliedAlpha(image);
+    static const CpuCompositor premultiplied;
+    premultiplied.OverBackground(image, options_.background);
+    return image;
+  }
   compositor.OverBackground(image, options_.background);
   return image;
 }

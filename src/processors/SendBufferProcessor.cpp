@@ -8,6 +8,7 @@
 #include "core/cluster/ClusterSession.h"
 #include "core/cluster/ConnectAs.h"
 #include "core/cluster/FramePackets.h"
+#include "core/compositing/AlphaConversion.h"
 #include "core/perf/PerformanceMonitor.h"
 #include "core/compositing/GlCompositor.h"
 #include "core/compositing/SwapPlan.h"
@@ -32,6 +33,7 @@ void SendBufferProcessor::doConfigure(ProcessorParams& params, Environment& envi
   compositor_ = CreateCompositor(config, &environment.Context());
   treeOrder_ = config.sortLast.order == "bsp";
   sparse_ = config.sortLast.sparse;
+  straight_ = !config.sortLast.premultiplied;
   if (!config.server.display)
     throw ConfigError(file, 0, "Server.display", "",
                       "the host:port of aura-display, which send_buffer sends pixels to (aura-launch --display sets it)");
@@ -49,6 +51,9 @@ void SendBufferProcessor::doProcess(Frame& frame) {
   }
   Image image = std::move(*frame.image);
   frame.image.reset();
+  // The render is premultiplied; the straight `over` wants straight colour
+  // (the display converts the final image back).
+  if (straight_) ToStraightAlpha(image);
   const std::vector<int> order(session_->Visibility().begin(), session_->Visibility().end());
   AURA_ASSERT(order.size() == session_->WorldSize(),
               "aura::SendBufferProcessor: no visibility order (put sort_last before opengl)");

@@ -17,7 +17,8 @@ namespace {
 // frames through n ranks and the display, and compares them.
 void checkOracle(const test::VolumeOracle& o, int ranks) {
   const std::string dir = test::TempDir("SortLastOracle-" + o.method + "-" + o.mode + "-" + std::to_string(ranks) +
-                                        "-" + o.framebuffer + (o.volume.empty() ? "" : "-ct"));
+                                        "-" + o.framebuffer + (o.volume.empty() ? "" : "-ct") +
+                                        (o.premultiplied ? "" : "-straight"));
   const test::OracleScene scene = test::WriteVolumeScene(dir, o);
   ASSERT_NO_FATAL_FAILURE(test::RenderReference(scene));
   ASSERT_NO_FATAL_FAILURE(test::RenderOnRanks(scene, ranks, "sortlast"));
@@ -56,6 +57,26 @@ INSTANTIATE_TEST_SUITE_P(Slicing, SortLastOracle,
                                             ::testing::Values(3, 5, 8), ::testing::Values("rgba32f")),
                          oracleName);
 
+// Straight alpha (premultiplied="off"): the slaves composite straight colour
+// and the display converts back, so the frames meet the same tolerances.
+class SortLastOracleStraight : public ::testing::TestWithParam<Param> {};
+
+TEST_P(SortLastOracleStraight, nRanksCompositeToTheOneRankImage) {
+  const auto& [method, mode, ranks, framebuffer] = GetParam();
+  test::VolumeOracle o;
+  o.method = method;
+  o.mode = mode;
+  o.framebuffer = framebuffer;
+  o.premultiplied = false;
+  checkOracle(o, ranks);
+}
+
+INSTANTIATE_TEST_SUITE_P(Raycast, SortLastOracleStraight,
+                         ::testing::Combine(::testing::Values("raycast"),
+                                            ::testing::Values("normal", "binaryswap", "directsend", "pipeline"),
+                                            ::testing::Values(4), ::testing::Values("rgba8", "rgba32f")),
+                         oracleName);
+
 // The CT head at 256x256 with 4 ranks, every mode.
 class SortLastOracleCt : public ::testing::TestWithParam<std::string> {};
 
@@ -66,6 +87,14 @@ TEST_P(SortLastOracleCt, theCtHeadOnFourRanksEqualsOneRank) {
 
 INSTANTIATE_TEST_SUITE_P(EveryMode, SortLastOracleCt,
                          ::testing::Values("normal", "binaryswap", "directsend", "pipeline"));
+
+// Where the seams showed: the CT head on four ranks in straight alpha.
+TEST(SortLastOracleCtStraight, theCtHeadOnFourRanksEqualsOneRank) {
+  AURA_REQUIRE_DATA(ct, "ct-head.mhd");
+  test::VolumeOracle o{"binaryswap", "rgba8", ct, "ct-bone", 256, 256, 0};
+  o.premultiplied = false;
+  checkOracle(o, 4);
+}
 
 }  // namespace
 }  // namespace aura

@@ -55,7 +55,8 @@ OracleScene WriteVolumeScene(const std::string& dir, const VolumeOracle& o) {
       // Early termination would stop each brick's rays on their own; a
       // transparent background keeps every pixel's alpha in the comparison.
       << "\" earlyTermination=\"1\" background=\"0 0 0 0\"/>\n"
-      << "  <SortLast mode=\"" << o.mode << "\" order=\"bsp\"/>\n"
+      << "  <SortLast mode=\"" << o.mode << "\" order=\"bsp\" premultiplied=\"" << (o.premultiplied ? "on" : "off")
+      << "\"/>\n"
       << kViewports << "</Aura>\n";
   // Along -y, oblique, and close on the diagonal (volume radius 1).
   OracleScene scene{dir, dir + "/aura.cfg",

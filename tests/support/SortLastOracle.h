@@ -37,6 +37,7 @@ struct VolumeOracle {
   std::string tf = "grayscale";
   unsigned width = 96, height = 80, slices = 48;
   std::string method = "raycast";  // Renderer method
+  bool premultiplied = true;       // SortLast premultiplied: off composites straight alpha
 };
 
 // A volume seen from three viewpoints, the last one close to the volume on

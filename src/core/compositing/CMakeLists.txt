@@ -3,7 +3,7 @@
 # strategy behind the strategy table (docs/compositing/).
 # may include: base config perf net gl
 target_sources(aura PRIVATE
-  OverKernels.cpp Region.cpp Tile.cpp Compositor.cpp CpuCompositor.cpp GlCompositor.cpp
+  OverKernels.cpp AlphaConversion.cpp Region.cpp Tile.cpp Compositor.cpp CpuCompositor.cpp GlCompositor.cpp
   Sparse.cpp SparseRect.cpp SparseRle.cpp
   Communicator.cpp Mailbox.cpp InProcessGroup.cpp TcpCommunicator.cpp
   CompositingStrategy.cpp StrategyTable.cpp PixelExchange.cpp SwapPlan.cpp

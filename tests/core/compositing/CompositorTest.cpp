@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdint>
 #include <cstring>
 #include <random>
 #include <span>
@@ -12,6 +14,7 @@
 #include <vector>
 
 #include "aura/Error.h"
+#include "core/compositing/AlphaConversion.h"
 #include "core/compositing/Sparse.h"
 #include "support/CompositingSupport.h"
 
@@ -133,6 +136,37 @@ TEST(Compositor, aCompositorWithoutItsOwnRunBlendingGetsOneCallPerEncodedRegion)
     counting.OverEncoded(untouched, r, EncodeRegion(Image(format, 13, 11), r, Sparse::Rle), Side::Front);
     EXPECT_EQ(counting.calls, 1);
   }
+}
+
+TEST(Compositor, straightAlphaConversionIsUndoneExactlyInRgba8AndCloselyInFloat) {
+  // Every valid premultiplied RGBA8 pixel (colour <= alpha) survives the round trip.
+  Image bytes(Image::Format::RGBA8, 256, 256);
+  auto* p = reinterpret_cast<std::uint8_t*>(bytes.Data());
+  for (unsigned a = 0; a < 256; ++a)
+    for (unsigned c = 0; c < 256; ++c) {
+      std::uint8_t* q = p + (std::size_t(a) * 256 + c) * 4;
+      q[0] = q[1] = q[2] = std::uint8_t(std::min(c, a));
+      q[3] = std::uint8_t(a);
+    }
+  Image straight = bytes;
+  ToStraightAlpha(straight);
+  // Half alpha, quarter colour: straight 128 (127.5 rounded up).
+  EXPECT_EQ(reinterpret_cast<const std::uint8_t*>(straight.Data())[(128 * 256 + 64) * 4], 128);
+  ToPremultipliedAlpha(straight);
+  EXPECT_EQ(std::memcmp(straight.Data(), bytes.Data(), bytes.ByteSize()), 0);
+
+  Image floats(Image::Format::RGBA32F, 3, 1);
+  floats.Set(0, 0, Color(0.1f, 0.2f, 0.3f, 0.4f));
+  floats.Set(1, 0, Color(1e-6f, 0.0f, 2e-6f, 4e-6f));
+  floats.Set(2, 0, Color(0.0f));
+  Image wide = floats;
+  ToStraightAlpha(wide);
+  EXPECT_NEAR(wide.At(0, 0).g, 0.5f, 1e-6f);
+  EXPECT_NEAR(wide.At(1, 0).b, 0.5f, 1e-6f);
+  EXPECT_EQ(wide.At(2, 0), Color(0.0f));
+  ToPremultipliedAlpha(wide);
+  for (unsigned x = 0; x < 3; ++x)
+    for (int c = 0; c < 4; ++c) EXPECT_NEAR(wide.At(x, 0)[c], floats.At(x, 0)[c], 1e-7f) << x << " " << c;
 }
 
 }  // namespace
