@@ -62,6 +62,7 @@ aura_add_test(processors/TransmitProcessorTest.cpp)
 aura_add_test(processors/SortLastProcessorTest.cpp)
 aura_add_test(processors/SendBufferProcessorTest.cpp)
 aura_add_test(core/cluster/SceneCodecTest.cpp)
+aura_add_test(core/cluster/SceneReplicaHostileTest.cpp)
 aura_add_test(core/cluster/FramePacketsTest.cpp)
 # The example plugin (examples/tint-plugin, also built out of tree by
 # InstallTest), and the same claiming another processor API version.

@@ -6,6 +6,10 @@
 namespace aura {
 
 using NodeId = std::uint64_t;
+// The largest id AssignId takes (for nodes and textures). The id counters
+// move past every assigned id; stopping at 2^63 - 1 keeps them from
+// wrapping to 0 and handing out ids twice.
+constexpr std::uint64_t kMaxAssignedId = (std::uint64_t(1) << 63) - 1;
 
 class Node;
 class Graph;

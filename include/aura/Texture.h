@@ -3,6 +3,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -30,6 +31,9 @@ class Texture {
   glm::uvec3 Size() const;                  // unused sizes as 1
   std::size_t BytesPerPixel() const;
   static std::size_t BytesPerPixel(Format format);
+  // The bytes a texture of this format and size holds (unused sizes as 0 or
+  // 1), or none where that does not fit in std::size_t.
+  static std::optional<std::size_t> DataSize(Format format, unsigned x, unsigned y, unsigned z);
 
   Color Pixel(unsigned x, unsigned y = 0, unsigned z = 0) const;
   void Pixel(const Color& c, unsigned x, unsigned y = 0, unsigned z = 0);

@@ -86,7 +86,8 @@ class ByteReader {
   }
   template <class T>
   void GetArray(T* out, std::size_t n, const char* field) {
-    std::memcpy(out, need(n * sizeof(T), field), n * sizeof(T));
+    const std::byte* p = need(n * sizeof(T), field);
+    if (n > 0) std::memcpy(out, p, n * sizeof(T));  // an empty array's out and p may be null
   }
   std::size_t Remaining() const { return bytes_.size() - pos_; }
   void ExpectEnd() const {

@@ -51,8 +51,9 @@ void putShape(ByteWriter& w, const Shape& s) {
   } else {
     const auto& m = static_cast<const Mesh&>(s);
     w.Put(std::uint32_t(m.Positions().size()));
-    w.PutArray(&m.Positions().data()->x, 3 * m.Positions().size());
-    w.PutArray(&m.Normals().data()->x, 3 * m.Normals().size());
+    // Through the pointer, not data()->x: an empty mesh has a null data().
+    w.PutArray(reinterpret_cast<const float*>(m.Positions().data()), 3 * m.Positions().size());
+    w.PutArray(reinterpret_cast<const float*>(m.Normals().data()), 3 * m.Normals().size());
     w.Put(std::uint32_t(m.Indices().size()));
     w.PutArray(m.Indices().data(), m.Indices().size());
   }

@@ -29,6 +29,15 @@ std::shared_ptr<Node> makeNode(NodeType type, ByteReader& r) {
   r.Fail("node type " + std::to_string(int(type)) + " cannot be created");
 }
 
+// Ids that AssignId refuses (0, and those that would bring the id counter
+// near wrapping) are malformed input here, not a usage error.
+std::uint64_t getId(ByteReader& r, const char* field) {
+  const auto id = r.Get<std::uint64_t>(field);
+  if (id == 0 || id > kMaxAssignedId)
+    r.Fail(std::string(field) + " " + std::to_string(id) + " is reserved");
+  return id;
+}
+
 }  // namespace
 
 SceneReplica::SceneReplica(Scene& scene) : scene_(scene) {}
@@ -50,7 +59,7 @@ void SceneReplica::Apply(std::span<const std::byte> update) {
     const auto kind = r.Get<Record>("record kind");
     switch (kind) {
       case Record::Texture: {
-        const auto id = r.Get<std::uint64_t>("texture id");
+        const auto id = getId(r, "texture id");
         const auto format = r.Get<Texture::Format>("texture format");
         if (std::uint8_t(format) > std::uint8_t(Texture::Format::RGBA32F)) r.Fail("unknown texture format");
         const auto x = r.Get<std::uint32_t>("texture size"), y = r.Get<std::uint32_t>("texture size"),
@@ -60,7 +69,12 @@ void SceneReplica::Apply(std::span<const std::byte> update) {
         glm::vec2 range;
         r.GetArray(&range[0], 2, "texture value range");
         const auto n = r.Get<std::uint64_t>("texture bytes");
-        const std::uint64_t expected = std::uint64_t(x) * std::max(y, 1u) * std::max(z, 1u) * Texture::BytesPerPixel(format);
+        const auto size = Texture::DataSize(format, x, y, z);
+        if (!size)
+          r.Fail("texture " + std::to_string(id) + ": texture size " + std::to_string(x) + " x " + std::to_string(y) +
+                 " x " + std::to_string(z) + " at " + std::to_string(Texture::BytesPerPixel(format)) +
+                 " bytes per texel overflows");
+        const std::uint64_t expected = *size;
         if (n != expected) r.Fail("texture " + std::to_string(id) + " has " + std::to_string(n) + " bytes, expected " + std::to_string(expected));
         const auto bytes = r.GetBytes(n, "texture data");
         auto t = std::make_shared<Texture>(format, x, y, z);
@@ -82,7 +96,7 @@ void SceneReplica::Apply(std::span<const std::byte> update) {
       }
       case Record::Create:
       case Record::Update: {
-        const auto id = r.Get<NodeId>("node id");
+        const auto id = getId(r, "node id");
         const auto type = r.Get<NodeType>("node type");
         if (std::uint8_t(type) > std::uint8_t(NodeType::Light)) r.Fail("unknown node type " + std::to_string(int(type)));
         std::string name = r.GetString("node name");
@@ -161,8 +175,8 @@ void SceneReplica::Apply(std::span<const std::byte> update) {
                   const auto nv = p.Get<std::uint32_t>("vertex count");
                   if (std::uint64_t(nv) * 24 > p.Remaining()) p.Fail("vertex count exceeds the payload");
                   std::vector<glm::vec3> pos(nv), nor(nv);
-                  p.GetArray(&pos.data()->x, 3 * std::size_t(nv), "positions");
-                  p.GetArray(&nor.data()->x, 3 * std::size_t(nv), "normals");
+                  p.GetArray(reinterpret_cast<float*>(pos.data()), 3 * std::size_t(nv), "positions");
+                  p.GetArray(reinterpret_cast<float*>(nor.data()), 3 * std::size_t(nv), "normals");
                   const auto ni = p.Get<std::uint32_t>("index count");
                   if (std::uint64_t(ni) * 4 > p.Remaining()) p.Fail("index count exceeds the payload");
                   std::vector<std::uint32_t> idx(ni);

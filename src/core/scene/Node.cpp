@@ -1,6 +1,7 @@
 #include "aura/Node.h"
 
 #include <atomic>
+#include <string>
 
 #include "aura/Error.h"
 #include "aura/Graph.h"
@@ -26,6 +27,7 @@ bool Node::IsAncestorOf(const Node& other) const {
 
 void Node::AssignId(NodeId id) {
   AURA_ASSERT(id != 0, "aura::Node::AssignId(): id 0 is reserved");
+  AURA_ASSERT(id <= kMaxAssignedId, "aura::Node::AssignId(): id " + std::to_string(id) + " is above 2^63-1");
   id_ = id;
   NodeId seen = nextId.load();
   while (seen <= id && !nextId.compare_exchange_weak(seen, id + 1)) {

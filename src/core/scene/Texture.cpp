@@ -4,9 +4,10 @@
 #include <atomic>
 #include <cmath>
 #include <cstring>
-#include <limits>
+#include <string>
 
 #include "aura/Error.h"
+#include "aura/Fwd.h"
 #include "core/base/Bytes.h"
 
 namespace aura {
@@ -26,8 +27,18 @@ Texture::Texture(Format format, unsigned x, unsigned y, unsigned z)
     : format_(format), x_(x), y_(y), z_(z), id_(nextId.fetch_add(1)) {
   AURA_ASSERT(x > 0, "aura::Texture::Texture(): size x must be positive");
   AURA_ASSERT(z == 0 || y > 0, "aura::Texture::Texture(): a 3D texture needs a y size");
-  const glm::uvec3 s = Size();
-  data_.resize(std::size_t(s.x) * s.y * s.z * BytesPerPixel(format));
+  const auto bytes = DataSize(format, x, y, z);
+  AURA_ASSERT(bytes.has_value(), "aura::Texture::Texture(): size " + std::to_string(x) + " x " + std::to_string(y) +
+                                     " x " + std::to_string(z) + " at " + std::to_string(BytesPerPixel(format)) +
+                                     " bytes per texel overflows");
+  data_.resize(*bytes);
+}
+
+std::optional<std::size_t> Texture::DataSize(Format format, unsigned x, unsigned y, unsigned z) {
+  std::size_t n = BytesPerPixel(format);
+  for (std::size_t s : {x, std::max(y, 1u), std::max(z, 1u)})
+    if (__builtin_mul_overflow(n, s, &n)) return std::nullopt;
+  return n;
 }
 
 unsigned Texture::Dimension() const { return z_ > 0 ? 3 : (y_ > 0 ? 2 : 1); }
@@ -95,6 +106,7 @@ void Texture::Pixel(const Color& c, unsigned x, unsigned y, unsigned z) {
 
 void Texture::AssignId(std::uint64_t id) {
   AURA_ASSERT(id != 0, "aura::Texture::AssignId(): id 0 is reserved");
+  AURA_ASSERT(id <= kMaxAssignedId, "aura::Texture::AssignId(): id " + std::to_string(id) + " is above 2^63-1");
   id_ = id;
   std::uint64_t seen = nextId.load();
   while (seen <= id && !nextId.compare_exchange_weak(seen, id + 1)) {

@@ -75,6 +75,18 @@ TEST(Texture, outOfRangeAccessIsAUsageError) {
   EXPECT_THROW(Texture(Texture::Format::R8, 0), UsageError);
 }
 
+TEST(Texture, sizeWhoseByteCountWrapsIsAUsageError) {
+  // 769546 x 494770 x 48448661 is 4 modulo 2^64: unchecked, this made a 4-byte texture.
+  try {
+    Texture(Texture::Format::R8, 769546, 494770, 48448661);
+    FAIL() << "expected UsageError";
+  } catch (const UsageError& e) {
+    EXPECT_STREQ(e.what(), "aura::Texture::Texture(): size 769546 x 494770 x 48448661 at 1 bytes per texel overflows");
+  }
+  EXPECT_EQ(Texture::DataSize(Texture::Format::RGBA32F, 3, 2, 0), 96u);
+  EXPECT_EQ(Texture::DataSize(Texture::Format::R16, 1u << 31, 1u << 31, 4), std::nullopt);
+}
+
 TEST(Texture, cropKeepsVoxelsSpacingAndRange) {
   Texture t(Texture::Format::R16, 6, 5, 4);
   for (unsigned z = 0; z < 4; ++z)
