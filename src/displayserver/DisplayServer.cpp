@@ -132,10 +132,15 @@ struct DisplayServer::Impl {
         const PerfScope scope(&performance, "receive");
         piece = UnpackDisplayTiles(m);
       }
-      rankOf[session.get()] = piece.rank;
-      worldSize = piece.worldSize;
-      const PerfScope scope(&performance, "compose");
-      result = assembly.Add(m.frame, std::move(piece), FrameAssembly::Clock::now());
+      // Remembered only once the assembly has checked the piece: a rejected
+      // one must not size the missing-ranks report when its session closes.
+      const std::uint32_t rank = piece.rank, world = piece.worldSize;
+      {
+        const PerfScope scope(&performance, "compose");
+        result = assembly.Add(m.frame, std::move(piece), FrameAssembly::Clock::now());
+      }
+      rankOf[session.get()] = rank;
+      worldSize = world;
     } catch (const DecodeError& e) {
       return reject(session, e.what());
     }

@@ -41,6 +41,9 @@ void FrameAssembly::check(std::uint64_t frame, const DisplayPiece& piece, const 
   const std::string who = "frame " + std::to_string(frame) + ": rank " + std::to_string(piece.rank);
   if (piece.rank >= piece.worldSize)
     throw DecodeError(who + " is outside the world of " + std::to_string(piece.worldSize) + " ranks");
+  if (piece.worldSize > kMaxWorldSize)
+    throw DecodeError(who + " says the world has " + std::to_string(piece.worldSize) + " ranks (at most " +
+                      std::to_string(kMaxWorldSize) + ")");
   if (existing && existing->byRank.contains(piece.rank)) throw DecodeError(who + " sent its tiles twice");
   if (options_.expectWorldSize != 0 && piece.worldSize != options_.expectWorldSize)
     throw DecodeError(who + " says the world has " + std::to_string(piece.worldSize) + " ranks, expected " +
@@ -87,9 +90,10 @@ void FrameAssembly::check(std::uint64_t frame, const DisplayPiece& piece, const 
 
 FrameAssembly::Result FrameAssembly::Add(std::uint64_t frame, DisplayPiece piece, Clock::time_point now) {
   if (const auto done = finished_.find(frame); done != finished_.end()) {
+    // Checked even when ignored, so the caller can trust what it names.
+    check(frame, piece, nullptr);
     if (!done->second) return Result{Status::Late, {}};
     // Every rank of a completed frame has delivered: this one again.
-    check(frame, piece, nullptr);
     throw DecodeError("frame " + std::to_string(frame) + ": rank " + std::to_string(piece.rank) +
                       " sent its tiles twice");
   }

@@ -118,6 +118,15 @@ TEST(FrameAssembly, rankOutsideTheWorldIsRejected) {
   EXPECT_EQ(assembly.InFlight(), 0u);
 }
 
+TEST(FrameAssembly, worldLargerThanASessionIsRejectedBeforeItSizesAnything) {
+  FrameAssembly assembly({});
+  EXPECT_EQ(rejection(assembly, 0, piece(0, 20'000'000)), "frame 0: rank 0 says the world has 20000000 ranks (at most 4096)");
+  EXPECT_EQ(rejection(assembly, 0, piece(0, kMaxWorldSize + 1)), "frame 0: rank 0 says the world has 4097 ranks (at most 4096)");
+  EXPECT_EQ(assembly.InFlight(), 0u);
+  EXPECT_EQ(assembly.Add(0, piece(kMaxWorldSize - 1, kMaxWorldSize), Clock::now()).status,
+            FrameAssembly::Status::Pending);
+}
+
 TEST(FrameAssembly, duplicateRankIsRejectedAndTheFrameStillCompletes) {
   FrameAssembly assembly({});
   assembly.Add(2, stripPiece(0, 2), Clock::now());
@@ -172,6 +181,8 @@ TEST(FrameAssembly, missingRanksAreListedAfterTheDeadline) {
   EXPECT_EQ(assembly.InFlight(), 1u);
   // A straggler of the dropped frame does not start it again.
   EXPECT_EQ(assembly.Add(12, stripPiece(2, 4), t + Ms(600)).status, FrameAssembly::Status::Late);
+  // A straggler is checked all the same, so its world size can be trusted.
+  EXPECT_EQ(rejection(assembly, 12, piece(0, 20'000'000)), "frame 12: rank 0 says the world has 20000000 ranks (at most 4096)");
   EXPECT_EQ(assembly.InFlight(), 1u);
   const auto later = assembly.Expire(t + Ms(700));
   ASSERT_EQ(later.size(), 1u);

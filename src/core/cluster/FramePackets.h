@@ -59,5 +59,8 @@ DisplayPiece UnpackDisplayTiles(const net::Message& message);
 
 // The largest final image a piece may announce (as Display width/height).
 inline constexpr std::uint32_t kMaxDisplaySize = 16384;
+// The most ranks a piece may announce, as aura-ars and aura-display
+// --expect allow: the display sizes its per-frame rank lists by it.
+inline constexpr std::uint32_t kMaxWorldSize = 4096;
 
 }  // namespace aura
