@@ -42,10 +42,8 @@ void Decoder::Feed(std::span<const std::byte> bytes) {
   if (reason_ != MalformedReason::None) return;
   // A payload in progress takes the bytes directly: large messages are copied once.
   if (haveHeader_ && !complete_ && pendingSize() == 0) {
-    const std::size_t n = std::min(bytes.size(), current_.payload.size() - filled_);
-    if (n > 0) std::memcpy(current_.payload.data() + filled_, bytes.data(), n);
-    filled_ += n;
-    complete_ = filled_ == current_.payload.size();
+    const std::size_t n = std::min(bytes.size(), expected_ - current_.payload.size());
+    take(bytes.data(), n);
     bytes = bytes.subspan(n);
   }
   if (pos_ > 0 && pos_ == pending_.size()) {
@@ -65,7 +63,7 @@ DecodeStatus Decoder::Next(Message& out) {
   current_ = Message{};
   haveHeader_ = false;
   complete_ = false;
-  filled_ = 0;
+  expected_ = 0;
   return DecodeStatus::Complete;
 }
 
@@ -98,16 +96,14 @@ void Decoder::advance() {
     if (n < kHeaderSize) return;
     current_.type = MessageType(LoadAt<std::uint16_t>(p + 6));
     current_.frame = LoadAt<std::uint64_t>(p + 12);
-    current_.payload.assign(LoadAt<std::uint32_t>(p + 8), std::byte{0});
-    filled_ = 0;
+    expected_ = LoadAt<std::uint32_t>(p + 8);
+    current_.payload.clear();
     haveHeader_ = true;
     pos_ += kHeaderSize;
   }
-  const std::size_t n = std::min(pendingSize(), current_.payload.size() - filled_);
-  if (n > 0) std::memcpy(current_.payload.data() + filled_, pending_.data() + pos_, n);
-  filled_ += n;
+  const std::size_t n = std::min(pendingSize(), expected_ - current_.payload.size());
+  take(pending_.data() + pos_, n);
   pos_ += n;
-  complete_ = filled_ == current_.payload.size();
   if (pos_ == pending_.size()) {
     pending_.clear();
     pos_ = 0;
@@ -115,6 +111,17 @@ void Decoder::advance() {
     pending_.erase(pending_.begin(), pending_.begin() + std::ptrdiff_t(pos_));
     pos_ = 0;
   }
+}
+
+void Decoder::take(const std::byte* p, std::size_t n) {
+  // The payload grows with the bytes that arrived (doubling, never past the
+  // declared length), not with the length a header declares: a header alone
+  // must not make the receiver allocate up to the payload limit.
+  std::vector<std::byte>& payload = current_.payload;
+  if (payload.size() + n > payload.capacity())
+    payload.reserve(std::min(expected_, std::max(payload.size() + n, 2 * payload.capacity())));
+  payload.insert(payload.end(), p, p + n);
+  complete_ = payload.size() == expected_;
 }
 
 void Decoder::fail(MalformedReason reason, std::string error, std::string typeName) {
@@ -136,11 +143,11 @@ std::string Decoder::PartialTypeName() const {
 }
 
 std::size_t Decoder::PartialBytes() const {
-  return (haveHeader_ && !complete_ ? kHeaderSize + filled_ : 0) + pendingSize();
+  return (haveHeader_ && !complete_ ? kHeaderSize + current_.payload.size() : 0) + pendingSize();
 }
 
 std::size_t Decoder::PartialTotal() const {
-  return haveHeader_ && !complete_ ? kHeaderSize + current_.payload.size() : 0;
+  return haveHeader_ && !complete_ ? kHeaderSize + expected_ : 0;
 }
 
 }  // namespace aura::net

@@ -192,6 +192,9 @@ class Decoder {
   std::size_t PartialBytes() const;
   std::size_t PartialTotal() const;
   bool InProgress() const { return PartialBytes() > 0; }
+  // Bytes held for the message being decoded and those after it (buffer
+  // capacity): what the bytes that arrived cost, never the declared length.
+  std::size_t BufferedCapacity() const { return pending_.capacity() + current_.payload.capacity(); }
 
   void SetMaxPayload(std::size_t maxPayload) { maxPayload_ = maxPayload; }
   std::size_t MaxPayload() const { return maxPayload_; }
@@ -200,6 +203,7 @@ class Decoder {
   void advance();
   std::size_t pendingSize() const { return pending_.size() - pos_; }
   void fail(MalformedReason reason, std::string error, std::string typeName = "");
+  void take(const std::byte* p, std::size_t n);  // appends n bytes to the payload
 
   std::size_t maxPayload_;
   std::string failedType_;          // type name of the malformed message, if known
@@ -208,7 +212,7 @@ class Decoder {
   bool haveHeader_ = false;
   bool complete_ = false;
   Message current_;
-  std::size_t filled_ = 0;  // payload bytes of current_ received
+  std::size_t expected_ = 0;  // current_'s declared payload size; its payload holds what arrived
   MalformedReason reason_ = MalformedReason::None;
   std::string error_;
 };

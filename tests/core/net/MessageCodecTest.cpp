@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <random>
 
@@ -202,6 +203,46 @@ TEST(MessageCodec, malformedHeadersAreRejectedWithTheReason) {
       }
     }
   }
+}
+
+TEST(MessageCodec, payloadAtTheLimitIsTakenAndOneByteOverIsNot) {
+  for (std::size_t size : {std::size_t(1024), std::size_t(1025)}) {
+    Decoder d(1024);
+    d.Feed(Encode(Message{MessageType::SceneUpdate, 0, pattern(size, 6)}));
+    Message m;
+    if (size == 1024) {
+      ASSERT_EQ(d.Next(m), DecodeStatus::Complete);
+      EXPECT_EQ(m.payload.size(), 1024u);
+    } else {
+      ASSERT_EQ(d.Next(m), DecodeStatus::Malformed);
+      EXPECT_EQ(d.Error(), "payload of 1025 bytes exceeds the limit of 1024 bytes");
+    }
+  }
+}
+
+TEST(MessageCodec, aHeaderAloneDoesNotAllocateTheDeclaredPayload) {
+  // A 40 MiB SceneUpdate, under a 64 MiB limit, of which only the header
+  // and 100 bytes arrive: what is held follows those bytes.
+  constexpr std::size_t kDeclared = std::size_t(40) << 20;
+  Message big{MessageType::SceneUpdate, 0, {}};
+  auto header = EncodeHeader(big);
+  const auto size = std::uint32_t(kDeclared);
+  std::memcpy(header.data() + 8, &size, 4);
+  Decoder d(std::size_t(64) << 20);
+  d.Feed(header);
+  d.Feed(pattern(100, 7));
+  Message m;
+  EXPECT_EQ(d.Next(m), DecodeStatus::NeedMore);
+  EXPECT_EQ(d.PartialBytes(), kHeaderSize + 100);
+  EXPECT_EQ(d.PartialTotal(), kHeaderSize + kDeclared);
+  EXPECT_LT(d.BufferedCapacity(), std::size_t(1) << 20);
+  // Fed the rest, in pieces, it still decodes whole.
+  const auto rest = pattern(kDeclared - 100, 8);
+  for (std::size_t at = 0; at < rest.size(); at += 1 << 20)
+    d.Feed(std::span(rest.data() + at, std::min<std::size_t>(1 << 20, rest.size() - at)));
+  ASSERT_EQ(d.Next(m), DecodeStatus::Complete);
+  EXPECT_EQ(m.payload.size(), kDeclared);
+  EXPECT_TRUE(std::equal(rest.begin(), rest.end(), m.payload.begin() + 100));
 }
 
 TEST(MessageCodec, malformedIsFinal) {
