@@ -11,7 +11,6 @@ namespace asio = boost::asio;
 using tcp = asio::ip::tcp;
 using Ms = std::chrono::milliseconds;
 
-constexpr std::size_t kReadChunk = 64 * 1024;
 // After our last message (a Refuse or an Error) we read and drop what the
 // peer still sends, so the close is a FIN and not a reset that could destroy
 // that message before the peer reads it; this long at most.
@@ -27,12 +26,12 @@ SessionImpl::SessionImpl(Server::Impl& server, tcp::socket socket, std::uint64_t
       readTimer_(server.io),
       writeTimer_(server.io),
       decoder_(kMaxHandshakeBytes),
-      buffer_(kReadChunk),
       id_(id) {}
 
 void SessionImpl::start() {
   boost::system::error_code ec;
   socket_.set_option(tcp::no_delay(true), ec);
+  socket_.non_blocking(true, ec);  // doRead's read_some must not block after a spurious wake
   const auto remote = socket_.remote_endpoint(ec);
   peer_ = ec ? std::string("unknown peer") : remote.address().to_string() + ":" + std::to_string(remote.port());
   // The whole hello must arrive within the timeout, however it trickles in.
@@ -135,9 +134,18 @@ void SessionImpl::disarm(asio::steady_timer& timer, std::uint64_t& generation) {
 }
 
 void SessionImpl::doRead() {
-  socket_.async_read_some(asio::buffer(buffer_), [self = shared_from_this()](const boost::system::error_code& ec,
-                                                                             std::size_t n) {
-    self->guard([&] { self->onRead(ec, n); });
+  // Waits until bytes are there, then reads them into the server's one
+  // buffer (the server runs on one thread): a waiting session holds no read
+  // buffer of its own, so thousands of idle ones cost little.
+  socket_.async_wait(tcp::socket::wait_read, [self = shared_from_this()](const boost::system::error_code& ec) {
+    self->guard([&] {
+      if (ec) return self->onRead(ec, 0);
+      boost::system::error_code readError;
+      std::vector<std::byte>& buffer = self->server_.readBuffer;
+      const std::size_t n = self->socket_.read_some(asio::buffer(buffer), readError);
+      if (readError == asio::error::would_block) return self->doRead();
+      self->onRead(readError, n);
+    });
   });
 }
 
@@ -149,7 +157,7 @@ void SessionImpl::onRead(const boost::system::error_code& ec, std::size_t n) {
     if (ec) return closeNow(closeReason_);
     return doRead();
   }
-  if (n > 0) decoder_.Feed(std::span(buffer_.data(), n));
+  if (n > 0) decoder_.Feed(std::span(server_.readBuffer.data(), n));
   for (;;) {
     Message m;
     const DecodeStatus status = decoder_.Next(m);

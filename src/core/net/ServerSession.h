@@ -34,6 +34,9 @@ struct Server::Impl {
   ServerHandlers handlers;
   std::map<std::uint64_t, std::shared_ptr<SessionImpl>> sessions;
   std::uint64_t nextId = 1;
+  // Every session reads into this one (Server runs on one thread), so an
+  // idle session holds no read buffer.
+  std::vector<std::byte> readBuffer = std::vector<std::byte>(64 * 1024);
   bool stopping = false;
   std::string address;
 
@@ -111,7 +114,6 @@ class SessionImpl : public Session, public std::enable_shared_from_this<SessionI
   std::uint64_t readGeneration_ = 0;
   std::uint64_t writeGeneration_ = 0;
   Decoder decoder_;
-  std::vector<std::byte> buffer_;
   std::deque<Outgoing> queue_;
   bool writing_ = false;
   bool opened_ = false;
