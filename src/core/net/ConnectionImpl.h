@@ -1,0 +1,243 @@
+// Connection::Impl and the blocking-with-timeout helpers, shared by
+// Connection.cpp and Listener.cpp only.
+#pragma once
+
+#include <algorithm>
+#include <array>
+#include <functional>
+#include <string>
+
+#include "core/net/Asio.h"
+#include "core/net/Connection.h"
+
+#include "core/perf/PerformanceMonitor.h"
+
+namespace aura::net {
+
+namespace asio = boost::asio;
+using tcp = asio::ip::tcp;
+using Ms = std::chrono::milliseconds;
+using Clock = std::chrono::steady_clock;
+
+inline constexpr std::size_t kReadChunk = 256 * 1024;
+
+inline std::string ms(Ms t) { return std::to_string(t.count()) + " ms"; }
+
+inline std::string endpointText(const tcp::endpoint& e) { return e.address().to_string() + ":" + std::to_string(e.port()); }
+
+inline Ms remaining(Clock::time_point deadline) {
+  return std::max(Ms(0), std::chrono::duration_cast<Ms>(deadline - Clock::now()));
+}
+
+// The blocking-with-timeout pattern: start one async operation, run the
+// io_context until it completes or `limit` passes; on time-out cancel it and
+// run the cancelled handler, so no handler outlives the call. Returns false
+// if the operation was cancelled; one that completed just before the cancel
+// counts as done (its result is in `ec`).
+inline bool runUntilDone(asio::io_context& io, const bool& done, const boost::system::error_code& ec, Ms limit,
+                         const std::function<void()>& cancel) {
+  io.restart();
+  io.poll();
+  if (!done && limit.count() > 0) {
+    io.restart();
+    io.run_for(limit);
+  }
+  if (done) return true;
+  cancel();
+  io.restart();
+  io.run();
+  return ec != asio::error::operation_aborted;
+}
+
+struct Connection::Impl {
+  Impl(Ms timeout, std::size_t maxPayload) : timeout(timeout), maxPayload(maxPayload) {}
+
+  asio::io_context io;
+  tcp::socket socket{io};
+  Decoder decoder{kMaxHandshakeBytes};
+  std::vector<std::byte> buffer = std::vector<std::byte>(kReadChunk);
+  std::string peer;
+  Hello peerHello;
+  Ms timeout;
+  std::size_t maxPayload;
+  std::uint64_t sent = 0;
+  std::uint64_t received = 0;
+  PerformanceMonitor* monitor = nullptr;
+  bool open = false;
+
+  void countSent(std::size_t n) {
+    sent += n;
+    if (monitor) monitor->AddBytesSent(n);
+  }
+
+  std::string describe() const { return peerHello.name.empty() ? peer : peer + " (" + peerHello.name + ")"; }
+
+  void cancel() {
+    boost::system::error_code ignored;
+    socket.cancel(ignored);
+  }
+
+  void closeSocket() {
+    boost::system::error_code ignored;
+    socket.shutdown(tcp::socket::shutdown_both, ignored);
+    socket.close(ignored);
+    open = false;
+  }
+
+  void ensureOpen() const {
+    if (!open) throw NetError(describe() + ": connection is closed");
+  }
+
+  // A short message written only if the socket takes it at once: used on the
+  // way out (Bye, Error, Refuse), where waiting would only delay the close.
+  void sendNow(const Message& m) {
+    const auto bytes = Encode(m);
+    boost::system::error_code ec;
+    socket.non_blocking(true, ec);
+    if (ec) return;
+    const std::size_t n = socket.write_some(asio::buffer(bytes), ec);
+    countSent(n);
+    socket.non_blocking(false, ec);
+  }
+
+  void send(const Message& m) {
+    ensureOpen();
+    const auto header = EncodeHeader(m);
+    const std::size_t total = kHeaderSize + m.payload.size();
+    std::size_t done = 0;
+    while (done < total) {
+      std::array<asio::const_buffer, 2> bufs;
+      if (done < kHeaderSize) {
+        bufs = {asio::buffer(header.data() + done, kHeaderSize - done), asio::buffer(m.payload)};
+      } else {
+        bufs = {asio::buffer(m.payload.data() + (done - kHeaderSize), total - done), asio::const_buffer()};
+      }
+      bool finished = false;
+      boost::system::error_code ec;
+      std::size_t n = 0;
+      socket.async_write_some(bufs, [&](const boost::system::error_code& e, std::size_t bytes) {
+        ec = e;
+        n = bytes;
+        finished = true;
+      });
+      // The limit is on progress, not on the whole message: a large scene on
+      // a slow link may take longer than the timeout, a stalled peer may not.
+      if (!runUntilDone(io, finished, ec, timeout, [this] { cancel(); })) {
+        closeSocket();
+        throw NetError(describe() + ": send of a " + TypeName(m.type) + " message timed out after " + ms(timeout) +
+                       " (" + std::to_string(done) + " of " + std::to_string(total) + " bytes sent)");
+      }
+      countSent(n);
+      done += n;
+      if (ec) {
+        closeSocket();
+        throw NetError(describe() + ": send of a " + TypeName(m.type) + " message failed: " + ec.message());
+      }
+    }
+  }
+
+  // One read. False if nothing arrived within `limit`; throws if the peer
+  // closed or the read failed.
+  bool readOnce(Ms limit) {
+    bool finished = false;
+    boost::system::error_code ec;
+    std::size_t n = 0;
+    socket.async_read_some(asio::buffer(buffer), [&](const boost::system::error_code& e, std::size_t bytes) {
+      ec = e;
+      n = bytes;
+      finished = true;
+    });
+    if (!runUntilDone(io, finished, ec, limit, [this] { cancel(); })) return false;
+    received += n;
+    if (monitor) monitor->AddBytesReceived(n);
+    if (n > 0) decoder.Feed(std::span(buffer.data(), n));
+    if (ec && n == 0) {
+      const std::string what = inProgressText();
+      closeSocket();
+      if (ec == asio::error::eof) {
+        if (!what.empty()) throw NetError(describe() + ": connection closed in the middle of " + what);
+        throw NetError(describe() + ": connection closed by the peer");
+      }
+      throw NetError(describe() + ": receive failed: " + ec.message() + (what.empty() ? "" : " in the middle of " + what));
+    }
+    return true;
+  }
+
+  // "a SceneUpdate message (30 of 124 bytes received)", or "" between messages.
+  std::string inProgressText() const {
+    if (!decoder.InProgress()) return "";
+    const std::string type = decoder.PartialTypeName();
+    const std::string what = type.empty() ? "a message header" : "a " + type + " message";
+    const std::size_t total = decoder.PartialTotal();
+    return what + " (" + std::to_string(decoder.PartialBytes()) + " of " +
+           std::to_string(total ? total : kHeaderSize) + (total ? "" : " header") + " bytes received)";
+  }
+
+  // The next complete message if the decoder has one; throws if malformed.
+  std::optional<Message> next(MessageType replyOnMalformed) {
+    Message m;
+    switch (decoder.Next(m)) {
+      case DecodeStatus::Complete:
+        return m;
+      case DecodeStatus::NeedMore:
+        return std::nullopt;
+      case DecodeStatus::Malformed:
+        break;
+    }
+    const std::string type = decoder.PartialTypeName();
+    const std::string what = "malformed " + (type.empty() ? "" : type + " ") + "message: " + decoder.Error();
+    sendNow(PackText(replyOnMalformed, what));
+    closeSocket();
+    throw NetError(describe() + ": " + what);
+  }
+
+  // Refuse and Error end the connection: they become a NetError.
+  Message checked(Message m) {
+    if (m.type != MessageType::Refuse && m.type != MessageType::Error) return m;
+    std::string text;
+    try {
+      text = UnpackText(m);
+    } catch (const DecodeError& e) {
+      text = std::string("(unreadable reason: ") + e.what() + ")";
+    }
+    closeSocket();
+    if (m.type == MessageType::Refuse) throw NetError(describe() + " refused us: " + text);
+    throw NetError(describe() + " reported an error: " + text);
+  }
+
+  // Waits up to `firstWait` for a message to start, then up to `timeout`
+  // for each further read of it. Nothing if no message started in time.
+  std::optional<Message> receive(Ms firstWait) {
+    ensureOpen();
+    for (;;) {
+      if (auto m = next(MessageType::Error)) return checked(std::move(*m));
+      const bool started = decoder.InProgress();
+      const Ms limit = started ? timeout : firstWait;
+      if (readOnce(limit)) continue;
+      if (!started) return std::nullopt;
+      const std::string what = inProgressText();
+      closeSocket();
+      throw NetError(describe() + ": receive timed out after " + ms(timeout) + " in the middle of " + what);
+    }
+  }
+
+  // The first message of a connection, all of it before `deadline`, so a
+  // peer that trickles its hello cannot hold us. Nothing on time-out.
+  std::optional<Message> receiveHandshake(Clock::time_point deadline, MessageType replyOnMalformed) {
+    for (;;) {
+      if (auto m = next(replyOnMalformed)) return m;
+      const Ms left = remaining(deadline);
+      if (left.count() == 0 || !readOnce(left)) return std::nullopt;
+    }
+  }
+
+  void start() {
+    open = true;
+    boost::system::error_code ec;
+    socket.set_option(tcp::no_delay(true), ec);  // small messages (FrameDone, Events) must not wait for Nagle
+    const auto remote = socket.remote_endpoint(ec);
+    if (!ec) peer = endpointText(remote);
+  }
+};
+
+}  // namespace aura::net

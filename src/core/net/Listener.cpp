@@ -1,0 +1,129 @@
+// Listener: accepts peers and runs their hellos side by side, so a peer that
+// connects and says nothing delays no one: it only holds a place among the
+// waiting until its own hello timeout.
+#include <poll.h>
+
+#include "core/net/Connection.h"
+#include "core/net/ConnectionImpl.h"
+
+namespace aura::net {
+namespace {
+
+// Accepted peers whose hello is not complete yet; beyond this the oldest is
+// closed, so a flood of silent connections cannot exhaust descriptors.
+constexpr std::size_t kMaxWaiting = 64;
+
+}  // namespace
+
+struct Listener::Impl {
+  struct Waiting {
+    std::unique_ptr<Connection::Impl> conn;
+    Clock::time_point deadline;  // of its hello
+  };
+
+  asio::io_context io;
+  tcp::acceptor acceptor{io};
+  Hello self;
+  std::vector<Role> accepts;
+  Ms timeout;
+  std::size_t maxPayload;
+  std::string address;
+  std::vector<Waiting> waiting;  // oldest first; kept from one Accept() to the next
+
+  // Takes every connection the backlog holds, without waiting.
+  void acceptQueued() {
+    for (;;) {
+      auto conn = std::make_unique<Connection::Impl>(timeout, maxPayload);
+      boost::system::error_code ec;
+      acceptor.accept(conn->socket, ec);
+      if (ec) return;  // would_block: the backlog is empty (other errors: the next poll sees them again)
+      conn->start();
+      if (waiting.size() >= kMaxWaiting) {
+        waiting.front().conn->closeSocket();
+        waiting.erase(waiting.begin());
+      }
+      waiting.push_back({std::move(conn), Clock::now() + timeout});
+    }
+  }
+
+  // The hello of waiting[i] if it is complete, after reading what arrived;
+  // throws the refusal (and forgets it) if it is malformed, closed or late.
+  std::optional<Message> progress(std::size_t i) {
+    Connection::Impl& conn = *waiting[i].conn;
+    try {
+      // Nothing but the Hello is read before the token and the role are checked.
+      if (auto m = conn.next(MessageType::Refuse)) return m;
+      if (conn.readOnce(Ms(0)))
+        if (auto m = conn.next(MessageType::Refuse)) return m;
+    } catch (const NetError& e) {
+      waiting.erase(waiting.begin() + std::ptrdiff_t(i));
+      throw NetError(std::string("refused ") + e.what());
+    }
+    if (Clock::now() < waiting[i].deadline) return std::nullopt;
+    const std::string peer = conn.peer;
+    conn.closeSocket();
+    waiting.erase(waiting.begin() + std::ptrdiff_t(i));
+    throw NetError("refused " + peer + ": no Hello within " + ms(timeout));
+  }
+
+  // Blocks until the acceptor or a waiting peer is readable, `until` or the
+  // first hello deadline.
+  void wait(Clock::time_point until) {
+    std::vector<pollfd> fds{{acceptor.native_handle(), POLLIN, 0}};
+    for (const Waiting& w : waiting) {
+      fds.push_back({w.conn->socket.native_handle(), POLLIN, 0});
+      until = std::min(until, w.deadline);
+    }
+    const auto left = std::chrono::ceil<Ms>(until - Clock::now()).count();
+    if (left > 0) ::poll(fds.data(), fds.size(), int(std::min<long long>(left, 1 << 30)));
+  }
+};
+
+Listener::Listener(const std::string& address, std::uint16_t port, Hello self, std::vector<Role> accepts,
+                   std::chrono::milliseconds timeout, std::size_t maxPayload)
+    : impl_(std::make_unique<Impl>()) {
+  impl_->self = std::move(self);
+  impl_->accepts = std::move(accepts);
+  impl_->timeout = timeout;
+  impl_->maxPayload = maxPayload;
+  impl_->address = OpenAcceptor(impl_->acceptor, address, port);
+  boost::system::error_code ec;
+  impl_->acceptor.non_blocking(true, ec);  // Accept() polls; a failure here shows as a blocking accept
+  if (ec) throw NetError("listen on " + impl_->address + ": " + ec.message());
+}
+
+Listener::~Listener() = default;
+
+std::uint16_t Listener::Port() const { return impl_->acceptor.local_endpoint().port(); }
+std::string Listener::Address() const { return impl_->address; }
+
+std::unique_ptr<Connection> Listener::Accept(std::chrono::milliseconds timeout) {
+  const auto until = Clock::now() + timeout;
+  for (;;) {
+    impl_->acceptQueued();
+    for (std::size_t i = 0; i < impl_->waiting.size();) {
+      std::optional<Message> first = impl_->progress(i);
+      if (!first) {
+        ++i;
+        continue;
+      }
+      std::unique_ptr<Connection::Impl> conn = std::move(impl_->waiting[i].conn);
+      impl_->waiting.erase(impl_->waiting.begin() + std::ptrdiff_t(i));
+      Hello peer;
+      if (const auto reason = CheckHello(*first, impl_->self.token, impl_->accepts, peer)) {
+        conn->sendNow(PackText(MessageType::Refuse, *reason));
+        conn->closeSocket();
+        conn->peerHello = peer;
+        throw NetError("refused " + conn->describe() + ": " + *reason);
+      }
+      conn->peerHello = std::move(peer);
+      conn->send(Pack(Welcome{kProtocolVersion, impl_->self.role, impl_->self.name}));
+      conn->decoder.SetMaxPayload(impl_->maxPayload);
+      return std::unique_ptr<Connection>(new Connection(std::move(conn)));
+    }
+    if (Clock::now() >= until) throw NetError("accept on " + impl_->address + ": timed out after " + ms(timeout));
+    impl_->wait(until);
+  }
+}
+
+}  // namespace aura::net
