@@ -96,6 +96,40 @@ TEST(OverKernels, rgba8OverEqualsTheRoundedScalarReferenceForEveryValueTriple) {
   });
 }
 
+TEST(OverKernels, rgba8OverTailsEqualTheRoundedScalarReferenceForEveryPair) {
+  // Every (alpha, other value) pair again, in spans of 1..15 pixels (all
+  // tail) and of 16k + 1..15 (bulk, then tail), so each tail path meets
+  // every pair; the 256-pixel spans above never reach the tails.
+  forEachKernelIsa([] {
+    for (const bool bulk : {false, true}) {
+      for (unsigned fa = 0; fa < 256; ++fa) {
+        std::vector<std::uint8_t> front(256 * 4), others(256 * 4);
+        for (unsigned b = 0; b < 256; ++b) {
+          const std::uint8_t f[4] = {0, std::uint8_t(fa / 2), std::uint8_t(fa), std::uint8_t(fa)};
+          for (int c = 0; c < 4; ++c) {
+            front[4 * b + c] = f[c];
+            others[4 * b + c] = std::uint8_t(b);
+          }
+        }
+        auto viaFront = others, viaBehind = front;
+        std::size_t at = 0;
+        for (std::size_t k = 0; at < 256; ++k) {
+          const std::size_t n = std::min<std::size_t>(256 - at, 1 + k % 15 + (bulk ? 16 * (1 + k % 3) : 0));
+          OverFront(viaFront.data() + 4 * at, front.data() + 4 * at, n);
+          OverBehind(viaBehind.data() + 4 * at, others.data() + 4 * at, n);
+          at += n;
+        }
+        for (unsigned b = 0; b < 256; ++b)
+          for (int c = 0; c < 4; ++c) {
+            const std::uint8_t want = refOver8(front[4 * b + c], b, fa);
+            ASSERT_EQ(viaFront[4 * b + c], want) << "fa " << fa << " b " << b << " channel " << c << " bulk " << bulk;
+            ASSERT_EQ(viaBehind[4 * b + c], want) << "behind, fa " << fa << " b " << b << " channel " << c;
+          }
+      }
+    }
+  });
+}
+
 TEST(OverKernels, rgba8OverIsWithinHalfAStepOfTheRealValue) {
   forEachKernelIsa([] {
     std::mt19937 rng(1);
