@@ -284,9 +284,22 @@ TEST(StrategyOracle, everyStrategyMatchesSequentialCompositingOverTcp) {
           Image off;
           for (const Sparse sparse : {Sparse::Off, Sparse::Rect, Sparse::Rle}) {
             ++frame;
-            for (auto& c : world.ranks) c->SetFrame(frame);
+            std::vector<std::uint64_t> before;
+            for (auto& c : world.ranks) {
+              c->SetFrame(frame);
+              before.push_back(c->BytesSent());
+            }
             const StrategyRun run = runStrategy(info, [&](int r) -> Communicator& { return world.At(r); }, n, images,
                                                 order, &plan, sparse);
+            // Binary swap's byte count holds over TCP too, payload only, no
+            // framing: xy*bpp*(1 - 1/p) a rank (n = p = 4, 64x48 splits evenly).
+            if (info.name == "binaryswap" && sparse == Sparse::Off && w == 64) {
+              for (int r = 0; r < n; ++r) {
+                EXPECT_EQ((world.At(r).BytesSent() - before[std::size_t(r)]) * n,
+                          std::uint64_t(w) * h * BytesPerPixel(format) * (n - 1))
+                    << what << ": rank " << r;
+              }
+            }
             if (sparse == Sparse::Off) {
               check(run.final, images, order, content, what);
               off = run.final;
@@ -296,10 +309,6 @@ TEST(StrategyOracle, everyStrategyMatchesSequentialCompositingOverTcp) {
             }
           }
         }
-  // Binary swap's byte count holds over TCP too: payload only, no framing.
-  std::uint64_t sent = 0;
-  for (auto& c : world.ranks) sent += c->BytesSent();
-  EXPECT_GT(sent, 0u);
 }
 
 // --- failures ----------------------------------------------------------------------
