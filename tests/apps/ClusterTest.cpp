@@ -4,7 +4,11 @@
 
 #include <chrono>
 #include <csignal>
+#include <arpa/inet.h>
 #include <dirent.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -205,6 +209,44 @@ TEST(Cluster, aSlaveKilledMidSessionIsReportedByTheMasterWithinSeconds) {
   EXPECT_NE(log.find("aura-volume: error: "), std::string::npos) << log;
   EXPECT_NE(log.find("slave 2 failed in frame "), std::string::npos) << log;
   EXPECT_EQ(slaves[0]->Wait(5), 1) << slaves[0]->Log();
+}
+
+// A connection that never says a word, made to slave 0's port while the
+// session is wired, once held slave 0's accept for its whole hello timeout,
+// so the master was never accepted and the session failed.
+TEST(Cluster, aSilentConnectionDuringWiringDoesNotKeepTheMasterOut) {
+  const std::string dir = test::TempDir("ClusterSilentPeer");
+  const std::string cfg = writeConfig(dir, "tree");
+  const std::string vol = writeVolume(dir);
+  const std::vector<std::string> env = {"AURA_TOKEN=silent-test", "LP_NUM_THREADS=1"};
+  test::Process ars({test::Program("aura-ars"), "--config", cfg, "--expect", "2", "--port", "0"}, dir + "/ars.log", env);
+  ASSERT_TRUE(ars.WaitForLog("listening on ", 10)) << ars.Log();
+  std::smatch m;
+  std::string log = ars.Log();
+  ASSERT_TRUE(std::regex_search(log, m, std::regex("listening on ([0-9.]+:[0-9]+)")));
+  const std::string arsSet = "Server.ars=" + m[1].str();
+  std::vector<std::unique_ptr<test::Process>> slaves;
+  for (int r = 0; r < 2; ++r)
+    slaves.push_back(std::make_unique<test::Process>(
+        std::vector<std::string>{test::Program("aura-slave"), "--config", cfg, "--set", arsSet, "--rank-hint",
+                                 std::to_string(r)},
+        dir + "/slave" + std::to_string(r) + ".log", env));
+  ASSERT_TRUE(ars.WaitForLog("slave 0 registered: ", 20)) << ars.Log();
+  log = ars.Log();
+  ASSERT_TRUE(std::regex_search(log, m, std::regex("slave 0 registered: ([0-9.]+):([0-9]+)"))) << log;
+  const int silent = ::socket(AF_INET, SOCK_STREAM, 0);
+  ASSERT_GE(silent, 0);
+  sockaddr_in to{};
+  to.sin_family = AF_INET;
+  to.sin_port = htons(std::uint16_t(std::stoi(m[2].str())));
+  ASSERT_EQ(::inet_pton(AF_INET, m[1].str().c_str(), &to.sin_addr), 1);
+  ASSERT_EQ(::connect(silent, reinterpret_cast<const sockaddr*>(&to), sizeof to), 0);
+  test::Process master({test::Program("aura-volume"), "--config", cfg, "--set", "Server.mode=remote", "--set", arsSet,
+                        "--volume", vol, "--frames", "2"},
+                       dir + "/master.log", env);
+  EXPECT_EQ(master.Wait(30), 0) << master.Log() << slaves[0]->Log();
+  for (auto& s : slaves) EXPECT_EQ(s->Wait(10), 0) << s->Log();
+  ::close(silent);
 }
 
 // Sort-last in binary swap: a slave killed mid-session leaves its peers'
