@@ -30,13 +30,14 @@ struct Listener::Impl {
   std::string address;
   std::vector<Waiting> waiting;  // oldest first; kept from one Accept() to the next
 
-  // Takes every connection the backlog holds, without waiting.
-  void acceptQueued() {
+  // Takes every connection the backlog holds, without waiting. False if
+  // accepting failed (e.g. out of descriptors) rather than ran dry.
+  bool acceptQueued() {
     for (;;) {
       auto conn = std::make_unique<Connection::Impl>(timeout, maxPayload);
       boost::system::error_code ec;
       acceptor.accept(conn->socket, ec);
-      if (ec) return;  // would_block: the backlog is empty (other errors: the next poll sees them again)
+      if (ec) return ec == asio::error::would_block || ec == asio::error::try_again;
       conn->start();
       if (waiting.size() >= kMaxWaiting) {
         waiting.front().conn->closeSocket();
@@ -67,9 +68,14 @@ struct Listener::Impl {
   }
 
   // Blocks until the acceptor or a waiting peer is readable, `until` or the
-  // first hello deadline.
-  void wait(Clock::time_point until) {
-    std::vector<pollfd> fds{{acceptor.native_handle(), POLLIN, 0}};
+  // first hello deadline. After a failed accept the acceptor stays readable:
+  // it is left out and retried in 100 ms, so the wait does not spin.
+  void wait(Clock::time_point until, bool acceptFailed) {
+    std::vector<pollfd> fds;
+    if (acceptFailed)
+      until = std::min(until, Clock::now() + Ms(100));
+    else
+      fds.push_back({acceptor.native_handle(), POLLIN, 0});
     for (const Waiting& w : waiting) {
       fds.push_back({w.conn->socket.native_handle(), POLLIN, 0});
       until = std::min(until, w.deadline);
@@ -100,7 +106,7 @@ std::string Listener::Address() const { return impl_->address; }
 std::unique_ptr<Connection> Listener::Accept(std::chrono::milliseconds timeout) {
   const auto until = Clock::now() + timeout;
   for (;;) {
-    impl_->acceptQueued();
+    const bool acceptFailed = !impl_->acceptQueued();
     for (std::size_t i = 0; i < impl_->waiting.size();) {
       std::optional<Message> first = impl_->progress(i);
       if (!first) {
@@ -122,7 +128,7 @@ std::unique_ptr<Connection> Listener::Accept(std::chrono::milliseconds timeout) 
       return std::unique_ptr<Connection>(new Connection(std::move(conn)));
     }
     if (Clock::now() >= until) throw NetError("accept on " + impl_->address + ": timed out after " + ms(timeout));
-    impl_->wait(until);
+    impl_->wait(until, acceptFailed);
   }
 }
 
