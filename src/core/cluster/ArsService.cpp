@@ -25,6 +25,9 @@ net::ServerOptions serverOptions(const Config& config, std::optional<std::uint16
   o.self = HelloAs(config, net::Role::Ars, "aura-ars");
   o.accepts = {net::Role::Slave, net::Role::Master, net::Role::Display};
   o.timeout = std::chrono::milliseconds(config.server.timeoutMs);
+  // Slaves send Register and masters QueryAccessPoint right after the hello:
+  // an authenticated peer that says nothing more is dropped.
+  o.firstMessageTimeout = o.timeout;
   o.maxPayload = std::min<std::size_t>(config.server.maxMessageBytes, kArsMaxPayload);
   o.logPrefix = "aura-ars: ";
   return o;

@@ -51,6 +51,9 @@ struct ServerOptions {
   // The whole hello, any gap inside a message and any stalled write.
   std::chrono::milliseconds timeout{5000};
   std::chrono::milliseconds idleTimeout{0};  // between messages after the hello; 0: unlimited
+  // For services whose peers speak first (the ARS): the first message after
+  // the hello must start within this; 0: no such limit.
+  std::chrono::milliseconds firstMessageTimeout{0};
   std::size_t maxPayload = 512u << 20;       // Server.maxMessageBytes
   std::size_t maxQueuedBytes = 1u << 30;     // per session, headers included
   std::string logPrefix;                     // e.g. "aura-ars: "

@@ -166,10 +166,12 @@ void SessionImpl::onRead(const boost::system::error_code& ec, std::size_t n) {
       malformed();
       return doRead();  // linger: keep reading until the peer closes
     }
-    if (!opened_)
+    if (!opened_) {
       hello(m);
-    else
+    } else {
+      heardSinceHello_ = true;
       deliver(std::move(m));
+    }
     if (closed_.load() || closing_.load()) {
       if (!closed_.load()) doRead();
       return;
@@ -184,6 +186,9 @@ void SessionImpl::onRead(const boost::system::error_code& ec, std::size_t n) {
     if (decoder_.InProgress())
       armRead(server_.options.timeout, "timed out after " + ms(server_.options.timeout) + " in the middle of " +
                                            inProgressText());
+    else if (!heardSinceHello_ && server_.options.firstMessageTimeout.count() > 0)
+      armRead(server_.options.firstMessageTimeout,
+              "no message within " + ms(server_.options.firstMessageTimeout) + " after the Hello");
     else if (server_.options.idleTimeout.count() > 0)
       armRead(server_.options.idleTimeout, "idle for " + ms(server_.options.idleTimeout));
     else

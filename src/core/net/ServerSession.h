@@ -117,6 +117,7 @@ class SessionImpl : public Session, public std::enable_shared_from_this<SessionI
   std::deque<Outgoing> queue_;
   bool writing_ = false;
   bool opened_ = false;
+  bool heardSinceHello_ = false;  // a message has arrived after the hello
   std::atomic<bool> closing_{false};
   std::atomic<bool> closed_{false};
   std::atomic<std::size_t> queuedBytes_{0};

@@ -382,6 +382,21 @@ TEST(ConnectionServer, anIdleTimeoutClosesQuietSessions) {
   EXPECT_NE(log.find(" (master): idle for 150 ms; closing the session\n"), std::string::npos) << log;
 }
 
+TEST(ConnectionServer, aFirstMessageTimeoutDropsAPeerSilentAfterItsHello) {
+  ServerOptions o = echoOptions();
+  o.firstMessageTimeout = Ms(150);
+  testing::internal::CaptureStderr();
+  {
+    EchoServer echo(o);
+    auto c = Connection::Connect("127.0.0.1", echo.server.Port(), kMaster, Ms(5000), kMax);
+    EXPECT_EQ(NetErrorOf([&] { c->Receive(); }), c->Describe() + ": connection closed by the peer");
+  }
+  const std::string log = testing::internal::GetCapturedStderr();
+  EXPECT_NE(log.find(" (master): no message within 150 ms after the Hello; closing the session\n"),
+            std::string::npos)
+      << log;
+}
+
 TEST(ConnectionServer, aMalformedSessionClosesAloneAndIdleSessionsStay) {
   testing::internal::CaptureStderr();
   {
