@@ -63,6 +63,7 @@ aura_add_test(processors/TransmitProcessorTest.cpp)
 aura_add_test(processors/SortLastProcessorTest.cpp)
 aura_add_test(processors/SendBufferProcessorTest.cpp)
 aura_add_test(core/cluster/SceneCodecTest.cpp)
+aura_add_test(core/cluster/SceneReplicaHostileTest.cpp)
 aura_add_test(core/cluster/FramePacketsTest.cpp)
 # The example plugin (examples/tint-plugin, also built out of tree by
 # InstallTest), and the same claiming another processor API version.
@@ -79,6 +80,7 @@ target_compile_definitions(PluginTest PRIVATE
 add_dependencies(PluginTest aura_tint aura_tint_wrong_api)
 aura_add_test(core/net/MessageCodecTest.cpp)
 aura_add_test(core/net/ConnectionTest.cpp)
+aura_add_test(core/net/ListenerTest.cpp)
 aura_add_test(core/cluster/AdvertiseTest.cpp)
 aura_add_test(core/cluster/ArsTest.cpp)
 add_dependencies(ArsTest aura-ars)
