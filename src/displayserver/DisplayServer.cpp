@@ -169,13 +169,15 @@ struct DisplayServer::Impl {
   void onSlaveClosed(const net::SessionPtr& session, const std::string& reason) {
     const auto it = rankOf.find(session.get());
     if (it == rankOf.end()) {
-      if (reason != "bye")
+      if (reason != "bye" && !finished)
         server.Log(session->Describe() + " disconnected without a goodbye (" + reason + ") before its first frame");
       return;
     }
     const std::uint32_t rank = it->second;
     rankOf.erase(it);
-    if (reason == "bye") return;
+    // After the last frame the server closes whoever is left: that is the
+    // session's normal end, not a failure to report.
+    if (reason == "bye" || finished) return;
     std::string missing;
     for (std::uint32_t r : assembly.Missing(nextFrame, worldSize))
       missing += (missing.empty() ? "" : ", ") + std::to_string(r);
@@ -222,7 +224,9 @@ struct DisplayServer::Impl {
 
   // Once the master has left, the session is over when nothing is in flight.
   void stopIfDone() {
-    if (masterGone && assembly.InFlight() == 0) server.Stop();
+    if (!masterGone || assembly.InFlight() != 0) return;
+    finished = true;
+    server.Stop();
   }
 
   // The server has no timer of its own: this thread posts a tick.
@@ -240,6 +244,7 @@ struct DisplayServer::Impl {
   Ms tick;
   net::SessionPtr master;
   bool masterGone = false;
+  bool finished = false;  // the master left and every frame was shown: the server is stopping
   std::map<const net::Session*, std::uint32_t> rankOf;  // slave sessions by the rank their pieces name
   std::uint32_t worldSize = 0;                           // as the last piece said
   std::uint64_t nextFrame = 0;                           // after the newest presented frame

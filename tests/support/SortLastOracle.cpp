@@ -94,6 +94,8 @@ void RenderOnRanks(const OracleScene& scene, int ranks, const std::string& out) 
   launch.insert(launch.end(), scene.app.begin(), scene.app.end());
   Process p(launch, scene.dir + "/" + out + ".log");
   ASSERT_EQ(p.Wait(120), 0) << p.Log();
+  // A session that ends normally reports no failure.
+  EXPECT_EQ(p.Log().find("without a goodbye"), std::string::npos) << p.Log();
 }
 
 Image OracleFrame(const std::string& folder, int f) {
