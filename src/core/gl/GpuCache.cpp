@@ -37,11 +37,19 @@ std::string sizeText(const glm::uvec3& size) {
   return std::to_string(size.x) + "x" + std::to_string(size.y) + "x" + std::to_string(size.z);
 }
 
-// Erases the entries whose owner is gone, once release(entry) has freed its GL objects.
+// An entry is gone with its owner, and a block classification also with
+// the transfer function it was made for.
+template <class Entry>
+bool expired(const Entry& e) {
+  if constexpr (requires { e.tfOwner; }) return e.owner.expired() || e.tfOwner.expired();
+  return e.owner.expired();
+}
+
+// Erases the entries that are gone, once release(entry) has freed its GL objects.
 template <class Map, class Release>
 void pruneExpired(Map& map, Release release) {
   for (auto it = map.begin(); it != map.end();) {
-    if (!it->second.owner.expired()) {
+    if (!expired(it->second)) {
       ++it;
       continue;
     }
@@ -71,10 +79,7 @@ GpuCache::GpuCache(const GL& gl) : gl_(gl) { gl_.GetIntegerv(GL_MAX_3D_TEXTURE_S
 
 GpuCache::~GpuCache() {
   for (auto& [key, t] : textures_) deleteTexture(t.id);
-  for (auto& [key, t] : transfers_) {
-    deleteTexture(t.id);
-    if (t.preIntegratedId) deleteTexture(t.preIntegratedId);
-  }
+  for (auto& [key, t] : transfers_) deleteTransfer(t);
   for (auto& [key, b] : blocks_) deleteTexture(b.id);
   for (auto& [key, m] : meshes_) deleteMesh(m);
 }
@@ -244,25 +249,19 @@ GpuCache::MeshBuffers GpuCache::Buffers(const std::shared_ptr<Shape>& shape) {
 
 void GpuCache::Prune() {
   pruneExpired(textures_, [&](TextureEntry& t) { deleteTexture(t.id); });
-  pruneExpired(transfers_, [&](TransferEntry& t) {
-    deleteTexture(t.id);
-    if (t.preIntegratedId) deleteTexture(t.preIntegratedId);
-  });
+  pruneExpired(transfers_, [&](TransferEntry& t) { deleteTransfer(t); });
   pruneExpired(blocks_, [&](BlockEntry& b) { deleteTexture(b.id); });
-  for (auto it = blocks_.begin(); it != blocks_.end();) {  // and those whose transfer function is gone
-    if (it->second.tfOwner.expired()) {
-      deleteTexture(it->second.id);
-      it = blocks_.erase(it);
-    } else {
-      ++it;
-    }
-  }
   pruneExpired(meshes_, [&](MeshEntry& m) { deleteMesh(m); });
 }
 
 void GpuCache::deleteTexture(GLuint& id) const {
   gl_.DeleteTextures(1, &id);
   id = 0;
+}
+
+void GpuCache::deleteTransfer(TransferEntry& t) const {
+  deleteTexture(t.id);
+  if (t.preIntegratedId) deleteTexture(t.preIntegratedId);
 }
 
 void GpuCache::deleteMesh(MeshEntry& m) const {

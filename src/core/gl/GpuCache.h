@@ -89,7 +89,7 @@ class GpuCache {
   };
   struct BlockEntry {
     std::weak_ptr<Texture> owner;
-    std::weak_ptr<TransferFunction> tfOwner;
+    std::weak_ptr<TransferFunction> tfOwner;  // a classification outlives neither
     std::uint64_t revision = 0, generation = ~std::uint64_t(0);
     std::shared_ptr<const BlockGrid> grid;  // shared by the entries of one texture revision
     GLuint id = 0;
@@ -103,6 +103,7 @@ class GpuCache {
   TransferEntry& transfer(const std::shared_ptr<TransferFunction>& tf, const glm::vec2& range);
   std::shared_ptr<const BlockGrid> grid(const std::shared_ptr<Texture>& texture);
   void deleteTexture(GLuint& id) const;
+  void deleteTransfer(TransferEntry& t) const;
   void deleteMesh(MeshEntry& m) const;
 
   const GL& gl_;

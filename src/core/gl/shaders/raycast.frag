@@ -23,6 +23,10 @@ float viewDepth(float d) {
   return 2.0 * n * f / (f + n - (2.0 * d - 1.0) * (f - n));
 }
 
+// v with its zero components made tiny: a ray parallel to a slab then
+// meets its planes at +-huge t rather than at NaN.
+vec3 nonZero(vec3 v) { return mix(v, vec3(1e-30), equal(v, vec3(0.0))); }
+
 void main() {
   vec3 r = uRay0 + gl_FragCoord.x * uRayX + gl_FragCoord.y * uRayY;
   vec3 origin = uOrthographic ? r : uEye;
@@ -37,8 +41,7 @@ void main() {
 
   vec3 o = (uWorldToObject * vec4(origin, 1.0)).xyz;
   vec3 dO = mat3(uWorldToObject) * dir;
-  vec3 safe = mix(dO, vec3(1e-30), equal(dO, vec3(0.0)));
-  vec3 t1 = (uBoxMin - o) / safe, t2 = (uBoxMax - o) / safe;
+  vec3 t1 = (uBoxMin - o) / nonZero(dO), t2 = (uBoxMax - o) / nonZero(dO);
   vec3 tMin = min(t1, t2), tMax = max(t1, t2);
   float tLo = max(max(max(tMin.x, tMin.y), tMin.z), tNear);
   float tHi = min(min(min(tMax.x, tMax.y), tMax.z), tFar);
@@ -64,7 +67,7 @@ void main() {
         // Jump to the last segment that may leave this clear block: the
         // ones before it start and end inside, and add exactly nothing.
         vec3 exits = (vec3(b) + step(vec3(0.0), tcD)) / uBlockScale;
-        vec3 te = (exits - tcO) / mix(tcD, vec3(1e-30), equal(tcD, vec3(0.0)));
+        vec3 te = (exits - tcO) / nonZero(tcD);
         int next = int(floor(min(min(te.x, te.y), te.z) / uStep)) - 1;
         if (next > k) {
           k = next - 1;
