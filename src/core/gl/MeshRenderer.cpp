@@ -27,11 +27,7 @@ void MeshRenderer::Draw(const View& view, const SceneItems& items, GpuCache& cac
   gl_.Uniform1i(u_.orthographic, view.orthographic);
   gl_.Uniform3fv(u_.eye, 1, glm::value_ptr(view.eye));
   gl_.Uniform3fv(u_.viewDirection, 1, glm::value_ptr(view.direction));
-  const LightList& lights = items.Lights();
-  gl_.Uniform1i(u_.lightCount, lights.count);
-  gl_.Uniform4fv(u_.lightPosition, lights.count, glm::value_ptr(lights.positions[0]));
-  gl_.Uniform3fv(u_.lightColor, lights.count, glm::value_ptr(lights.colors[0]));
-  gl_.Uniform1fv(u_.lightAmbient, lights.count, lights.ambients.data());
+  items.Lights().Upload(gl_, u_.lightCount, u_.lightPosition, u_.lightColor, u_.lightAmbient);
   for (const MeshItem& item : items.Meshes()) {
     const GpuCache::MeshBuffers buffers = cache.Buffers(item.mesh);
     if (buffers.indexCount == 0) continue;

@@ -1,6 +1,7 @@
 #include "core/gl/SceneItems.h"
 
 #include <algorithm>
+#include <glm/gtc/type_ptr.hpp>
 
 #include "aura/Geometry.h"
 #include "aura/Light.h"
@@ -20,6 +21,13 @@ void LightList::Add(const glm::vec4& position, const glm::vec3& color, float amb
   positions[i] = position;
   colors[i] = color;
   ambients[i] = ambient;
+}
+
+void LightList::Upload(const GL& gl, GLint countAt, GLint positionsAt, GLint colorsAt, GLint ambientsAt) const {
+  gl.Uniform1i(countAt, count);
+  gl.Uniform4fv(positionsAt, count, glm::value_ptr(positions[0]));
+  gl.Uniform3fv(colorsAt, count, glm::value_ptr(colors[0]));
+  gl.Uniform1fv(ambientsAt, count, ambients.data());
 }
 
 SceneItems::SceneItems() : defaultTransfer_(std::make_shared<TransferFunction>(TransferFunctionPreset("grayscale"))) {

@@ -31,6 +31,9 @@ struct LightList {
   GLint count = 0;
 
   void Add(const glm::vec4& position, const glm::vec3& color, float ambient);  // ignored once full
+  // Sets the bound program's uLightCount, uLightPosition, uLightColor and
+  // uLightAmbient, at these locations.
+  void Upload(const GL& gl, GLint countAt, GLint positionsAt, GLint colorsAt, GLint ambientsAt) const;
 };
 
 struct MeshItem {

@@ -66,10 +66,7 @@ void VolumeProgram::SetFrame(const View& view, const LightList& lights, const Co
   gl_.Uniform1f(u_.eyeDepth, float(glm::dot(glm::dvec3(view.direction), glm::dvec3(view.eye))));
   gl_.Uniform1i(u_.preIntegration, settings.preIntegration);
   gl_.Uniform1i(u_.shading, settings.shading);
-  gl_.Uniform1i(u_.lightCount, lights.count);
-  gl_.Uniform4fv(u_.lightPosition, lights.count, glm::value_ptr(lights.positions[0]));
-  gl_.Uniform3fv(u_.lightColor, lights.count, glm::value_ptr(lights.colors[0]));
-  gl_.Uniform1fv(u_.lightAmbient, lights.count, lights.ambients.data());
+  lights.Upload(gl_, u_.lightCount, u_.lightPosition, u_.lightColor, u_.lightAmbient);
 }
 
 void VolumeProgram::SetVolume(const VolumeItem& item) const {
