@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <map>
 #include <mutex>
+#include <set>
 #include <system_error>
 #include <thread>
 
@@ -97,6 +98,7 @@ struct DisplayServer::Impl {
       : pattern(options.output.empty() ? checked(config).display.output : options.output),
         gl(checked(config)),
         assembly(assemblyOptions(config, options.expect, gl)),
+        timeout(config.server.timeoutMs),
         tick(std::clamp(Ms(config.server.timeoutMs / 10), Ms(10), Ms(200))),
         performance(config.performance, "display"),
         server(serverOptions(config, options.port, performance),
@@ -108,6 +110,7 @@ struct DisplayServer::Impl {
 
   // Everything below runs on the server thread.
   void onOpened(const net::SessionPtr& session) {
+    if (session->PeerHello().role == net::Role::Slave) slaves.insert(session.get());
     if (session->PeerHello().role != net::Role::Master) return;
     if (master && master->IsOpen()) return reject(session, "a master is already connected");
     master = session;
@@ -161,12 +164,14 @@ struct DisplayServer::Impl {
     if (session != master) return;
     master.reset();
     masterGone = true;
+    masterLeft = FrameAssembly::Clock::now();
     stopIfDone();
   }
 
   // A slave that leaves without its goodbye died or failed: say at once
   // which frame it leaves unfinished, rather than only at the frame's timeout.
   void onSlaveClosed(const net::SessionPtr& session, const std::string& reason) {
+    slaves.erase(session.get());
     const auto it = rankOf.find(session.get());
     if (it == rankOf.end()) {
       if (reason != "bye" && !finished)
@@ -222,9 +227,18 @@ struct DisplayServer::Impl {
     stopIfDone();
   }
 
-  // Once the master has left, the session is over when nothing is in flight.
+  // Once the master has left, the session is over when nothing is in flight
+  // and every slave has gone. The master leaves first also when the session
+  // failed, and a slave's death may be read after it: so the slaves get a
+  // timeout to leave, and whoever is left then is named.
   void stopIfDone() {
-    if (!masterGone || assembly.InFlight() != 0) return;
+    if (!masterGone) return;
+    const bool drained = assembly.InFlight() == 0 && slaves.empty();
+    if (!drained && FrameAssembly::Clock::now() - masterLeft < timeout) return;
+    for (const auto& [session, rank] : rankOf)
+      if (slaves.count(session))
+        server.Log("rank " + std::to_string(rank) + " (" + session->Describe() + ") still connected " +
+                   std::to_string(timeout.count()) + " ms after the master left; closing it");
     finished = true;
     server.Stop();
   }
@@ -241,9 +255,12 @@ struct DisplayServer::Impl {
   std::string pattern;
   GlCompositing gl;  // before the assembly, which composites with it
   FrameAssembly assembly;
+  Ms timeout;  // Server.timeoutMs
   Ms tick;
   net::SessionPtr master;
   bool masterGone = false;
+  FrameAssembly::Clock::time_point masterLeft;
+  std::set<const net::Session*> slaves;  // open slave sessions
   bool finished = false;  // the master left and every frame was shown: the server is stopping
   std::map<const net::Session*, std::uint32_t> rankOf;  // slave sessions by the rank their pieces name
   std::uint32_t worldSize = 0;                           // as the last piece said

@@ -222,8 +222,36 @@ TEST(DisplayServer, acknowledgementsWaitForALateMasterThatEndsTheSession) {
   auto master = display.Connect(net::Role::Master, "master");
   EXPECT_EQ(receiveFrameDone(*master), 0u);
   EXPECT_EQ(receiveFrameDone(*master), 1u);
-  master->Close();  // Bye: nothing is in flight, so the display ends
+  for (auto& rank : ranks) rank->Close();
+  master->Close();  // Bye: nothing is in flight and the slaves have gone, so the display ends
   EXPECT_EQ(display.Process().Wait(3), 0) << display.Log();
+  EXPECT_EQ(display.Log().find("goodbye"), std::string::npos) << display.Log();
+  EXPECT_EQ(display.Log().find("still connected"), std::string::npos) << display.Log();
+}
+
+// A failing master often leaves before the display has read that a slave
+// died, so the slaves get Server.timeoutMs to leave (Cluster's killed-slave
+// test sees the death reported); one still there then is named and closed.
+TEST(DisplayServer, aSlaveStillConnectedAfterTheMasterLeftIsNamedAndClosed) {
+  Display display("master-left");
+  auto master = display.Connect(net::Role::Master, "master");
+  auto ranks = connectRanks(display, 3);
+  sendStrips(ranks, 0);
+  EXPECT_EQ(receiveFrameDone(*master), 0u);
+  master->Close();
+  ranks[0]->Close();
+  ranks[1]->Close();
+  const auto start = std::chrono::steady_clock::now();
+  EXPECT_EQ(display.Process().Wait(3), 0) << display.Log();
+  const auto waited = std::chrono::duration_cast<Ms>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_GE(waited, long(kTimeoutMs) - 50);
+  const std::string log = display.Log();
+  EXPECT_NE(log.find("still connected " + std::to_string(kTimeoutMs) + " ms after the master left; closing it"),
+            std::string::npos)
+      << log;
+  EXPECT_NE(log.find("rank 2 (127.0.0.1:"), std::string::npos) << log;
+  EXPECT_EQ(log.find("rank 0 ("), std::string::npos) << log;  // ranks 0 and 1 said goodbye
+  EXPECT_EQ(log.find("rank 1 ("), std::string::npos) << log;
 }
 
 }  // namespace
