@@ -63,6 +63,7 @@ struct Config {
     bool preIntegration = true;           // pre-integrated transfer function (no wood grain)
     float earlyTermination = 0.99f;       // a ray stops at this opacity; 1: never
     bool emptySpaceSkipping = true;       // rays skip blocks the transfer function leaves clear
+    bool jitter = true;                   // each pixel's samples offset by a fixed hash: no rings
     float background[4] = {0, 0, 0, 1};   // composited under the finished frame
   } renderer;
   struct SortLast {

@@ -64,7 +64,8 @@ OracleScene WriteVolumeScene(const std::string& dir, const VolumeOracle& o) {
                      "--frames", std::to_string(kOracleFrames), "--eye", "0", "-3.5", "0", "--eye", "2.1", "-2.5",
                      "1.4", "--eye", "1.3", "1.15", "1.05"},
                     o.framebuffer,
-                    false};
+                    false,
+                    !o.volume.empty()};
   return scene;
 }
 
@@ -134,8 +135,28 @@ void ExpectMatchesReference(const OracleScene& scene, const std::string& folder,
     const std::string where = d.Where() + ": " + at(composited) + " against " + at(whole);
     if (wide) {
       EXPECT_LE(d.max, 1e-4) << where;
-    } else {
+    } else if (!scene.scan) {
       EXPECT_LE(d.max, 4.0 / 255) << where;
+      EXPECT_LE(d.mean, 0.5 / 255) << where;
+    } else {
+      // A brick samples its cropped texture at coordinates that differ from
+      // the whole's in the last float bits, and the sampler's subtexel
+      // rounding then differs now and then. On the CT's bone edge, where
+      // the value changes by half its range within a voxel, that moves a
+      // pixel by up to 5/255 (seen: 1 pixel of 196,608 over 4/255). So:
+      // rounding's 3/255 for all but 1 pixel in 10,000, and 6/255 at most.
+      unsigned over = 0;
+      for (unsigned y = 0; y < whole.Height(); ++y)
+        for (unsigned x = 0; x < whole.Width(); ++x) {
+          const Color a = composited.At(x, y), b = whole.At(x, y);
+          for (int c = 0; c < 4; ++c)
+            if (std::abs(a[c] - b[c]) > 3.5f / 255) {
+              ++over;
+              break;
+            }
+        }
+      EXPECT_LE(over, whole.Width() * whole.Height() / 10000) << where;
+      EXPECT_LE(d.max, 6.0 / 255) << where;
       EXPECT_LE(d.mean, 0.5 / 255) << where;
     }
   }

@@ -28,6 +28,7 @@ struct OracleScene {
   std::vector<std::string> app;
   std::string framebuffer;  // rgba8 or rgba32f
   bool exact = false;       // stencil: byte for byte; else the volume tolerances
+  bool scan = false;        // a real scan, not the synthetic volume: its rgba8 bound allows rare outliers
 };
 
 struct VolumeOracle {

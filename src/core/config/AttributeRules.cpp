@@ -179,6 +179,7 @@ const std::vector<AttributeRule>& attributeRules() {
       {"Renderer", "preIntegration", onOff(&C::renderer, &C::Renderer::preIntegration)},
       {"Renderer", "earlyTermination", number(&C::renderer, &C::Renderer::earlyTermination, 0.0f, 1.0f)},
       {"Renderer", "emptySpaceSkipping", onOff(&C::renderer, &C::Renderer::emptySpaceSkipping)},
+      {"Renderer", "jitter", onOff(&C::renderer, &C::Renderer::jitter)},
       {"Renderer", "background", background()},
 
       {"SortLast", "mode",

@@ -34,7 +34,7 @@ RaycastRenderer::RaycastRenderer(const GL& gl)
     : gl_(gl), program_(gl, shaders::kRaycastVert, shaders::kRaycastFrag, "ray casting") {
   const auto u = [&](const char* name) { return program_.Uniform(name); };
   u_ = {.mvp = u("uMVP"), .depthRange = u("uDepthRange"), .step = u("uStep"), .termination = u("uTermination"),
-        .skipping = u("uSkipping"), .blockScale = u("uBlockScale"), .meshDepth = u("uMeshDepth")};
+        .skipping = u("uSkipping"), .jitter = u("uJitter"), .blockScale = u("uBlockScale"), .meshDepth = u("uMeshDepth")};
   gl_.GenVertexArrays(1, &array_);
   gl_.GenBuffers(1, &buffer_);
   gl_.BindVertexArray(array_);
@@ -82,6 +82,7 @@ void RaycastRenderer::Draw(const View& view, const SceneItems& items, const Conf
   gl_.Uniform2f(u_.depthRange, float(view.nearPlane), float(view.farPlane));
   gl_.Uniform1f(u_.termination, settings.earlyTermination);
   gl_.Uniform1i(u_.meshDepth, meshes);
+  gl_.Uniform1i(u_.jitter, settings.jitter);
   gl_.BindVertexArray(array_);
   // Back faces only: one fragment per pixel, also with the eye inside the
   // box; depth clamping keeps faces beyond the near and far planes, which

@@ -31,7 +31,7 @@ class RaycastRenderer final : public VolumeRenderer {
   GLuint array_ = 0, buffer_ = 0, depth_ = 0;
   GLsizei depthWidth_ = 0, depthHeight_ = 0;
   struct Uniforms {  // locations
-    GLint mvp, depthRange, step, termination, skipping, blockScale, meshDepth;
+    GLint mvp, depthRange, step, termination, skipping, jitter, blockScale, meshDepth;
   } u_{};
 };
 

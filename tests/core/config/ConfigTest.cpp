@@ -66,6 +66,7 @@ void expectSameSettings(const Config& a, const Config& b) {
   EXPECT_EQ(a.renderer.preIntegration, b.renderer.preIntegration);
   EXPECT_EQ(a.renderer.earlyTermination, b.renderer.earlyTermination);
   EXPECT_EQ(a.renderer.emptySpaceSkipping, b.renderer.emptySpaceSkipping);
+  EXPECT_EQ(a.renderer.jitter, b.renderer.jitter);
   for (int i = 0; i < 4; ++i) EXPECT_EQ(a.renderer.background[i], b.renderer.background[i]) << i;
   EXPECT_EQ(a.sortLast.mode, b.sortLast.mode);
   EXPECT_EQ(a.sortLast.premultiplied, b.sortLast.premultiplied);
@@ -113,6 +114,7 @@ TEST(ConfigTest, defaultConfigFileHasTheDocumentedValues) {
   EXPECT_TRUE(config.renderer.preIntegration);
   EXPECT_EQ(config.renderer.earlyTermination, 0.99f);
   EXPECT_TRUE(config.renderer.emptySpaceSkipping);
+  EXPECT_TRUE(config.renderer.jitter);
   // Opaque black, as users expect of a picture.
   for (int i = 0; i < 3; ++i) EXPECT_EQ(config.renderer.background[i], 0.0f);
   EXPECT_EQ(config.renderer.background[3], 1.0f);
@@ -171,7 +173,7 @@ TEST(ConfigTest, everyAttributeIsReadFromTheFile) {
       "          forward=\"chain\"/>\n"
       "  <Renderer context=\"egl\" framebuffer=\"rgba16f\" slices=\"8192\" method=\"slicing\"\n"
       "            sampling=\"2.5\" shading=\"off\" preIntegration=\"off\" earlyTermination=\"1\"\n"
-      "            emptySpaceSkipping=\"off\"\n"
+      "            emptySpaceSkipping=\"off\" jitter=\"off\"\n"
       "            background=\"0.25 0.5  1\t0\"/>\n"
       "  <SortLast mode=\"directsend\" premultiplied=\"off\" order=\"centroid\" compose=\"gl\"/>\n"
       "  <Performance enabled=\"on\" interval=\"10\" output=\"perf/%s-100%%.csv\"/>\n"
@@ -200,6 +202,7 @@ TEST(ConfigTest, everyAttributeIsReadFromTheFile) {
   EXPECT_FALSE(config.renderer.preIntegration);
   EXPECT_EQ(config.renderer.earlyTermination, 1.0f);
   EXPECT_FALSE(config.renderer.emptySpaceSkipping);
+  EXPECT_FALSE(config.renderer.jitter);
   EXPECT_EQ(config.renderer.background[0], 0.25f);
   EXPECT_EQ(config.renderer.background[1], 0.5f);
   EXPECT_EQ(config.renderer.background[2], 1.0f);
@@ -503,7 +506,7 @@ TEST(ConfigTest, badOverridesAreRejectedWithExactMessages) {
       {"Renderer.framebufer=rgba32f",
        "command line:0: Renderer.framebufer: unknown attribute (expected one of: context, "
        "framebuffer, method, sampling, slices, shading, preIntegration, earlyTermination, "
-       "emptySpaceSkipping, background)"},
+       "emptySpaceSkipping, jitter, background)"},
       {"Renderer.framebuffer=rgba64",
        "command line:0: Renderer.framebuffer: bad value \"rgba64\" (expected one of: rgba8, "
        "rgba16f, rgba32f)"},

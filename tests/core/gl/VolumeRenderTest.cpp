@@ -4,9 +4,11 @@
 // follows the gradient.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <vector>
 
 #include "aura/Camera.h"
 #include "aura/Environment.h"
@@ -154,6 +156,77 @@ TEST_P(VolumeRenderMethod, theCtHeadConvergesWithSampling) {
   const double bound = GetParam() == "raycast" ? 40.0 : 38.0;
   EXPECT_TRUE(d.Psnr() >= bound || d.max <= 2.0 / 255) << d.Psnr() << " dB, max " << d.max;
   EXPECT_GT(test::Compare(reference, Image(reference.GetFormat(), 128, 128), 3).max, 0.3) << "the skull must show";
+}
+
+// How alike neighbouring pixels' errors are, once each 8x8 block's mean
+// error is taken out: near 1 for bands across many pixels (rings), near 0
+// for noise. The error is a - b in the premultiplied colour's sum.
+double neighbourCorrelation(const Image& a, const Image& b) {
+  const unsigned w = a.Width() / 8 * 8, h = a.Height() / 8 * 8;
+  std::vector<double> e(std::size_t(w) * h);
+  for (unsigned y = 0; y < h; ++y)
+    for (unsigned x = 0; x < w; ++x)
+      for (int c = 0; c < 3; ++c) e[y * w + x] += double(a.At(x, y)[c]) - double(b.At(x, y)[c]);
+  for (unsigned by = 0; by < h; by += 8)
+    for (unsigned bx = 0; bx < w; bx += 8) {
+      double mean = 0.0;
+      for (unsigned y = by; y < by + 8; ++y)
+        for (unsigned x = bx; x < bx + 8; ++x) mean += e[y * w + x] / 64.0;
+      for (unsigned y = by; y < by + 8; ++y)
+        for (unsigned x = bx; x < bx + 8; ++x) e[y * w + x] -= mean;
+    }
+  double xy = 0.0, xx = 0.0;
+  for (unsigned y = 0; y + 1 < h; ++y)
+    for (unsigned x = 0; x + 1 < w; ++x) {
+      const double v = e[y * w + x];
+      xy += v * (e[y * w + x + 1] + e[(y + 1) * w + x]) / 2.0;
+      xx += v * v;
+    }
+  return xx > 0.0 ? xy / xx : 0.0;
+}
+
+// A ball whose edge is one voxel wide.
+std::shared_ptr<Texture> ball() {
+  const unsigned n = 48;
+  auto t = std::make_shared<Texture>(Texture::Format::R16, n, n, n);
+  for (unsigned z = 0; z < n; ++z)
+    for (unsigned y = 0; y < n; ++y)
+      for (unsigned x = 0; x < n; ++x) {
+        const float r = glm::length(glm::vec3(x, y, z) + 0.5f - float(n) / 2.0f);
+        t->Pixel(Color(std::clamp(0.5f + (0.4f * float(n) - r), 0.0f, 1.0f)), x, y, z);
+      }
+  return t;
+}
+
+// With one t_k for all pixels the samples lie on shells around the eye,
+// and a thin surface shows where each shell meets it: rings, an error that
+// neighbouring pixels share. A per-pixel offset turns it into noise.
+TEST(VolumeRender, jitterTurnsRingsIntoNoise) {
+  auto tf = std::make_shared<TransferFunction>(std::vector<TransferFunction::Point>{{0.0f, {0, 0, 0, 0}},
+                                                                                    {0.45f, {0, 0, 0, 0}},
+                                                                                    {0.5f, {1.0f, 0.9f, 0.8f, 0.9f}},
+                                                                                    {0.55f, {0, 0, 0, 0}},
+                                                                                    {1.0f, {0, 0, 0, 0}}},
+                                                  true);
+  const auto render = [&](float sampling, bool jitter) {
+    Config config = test::RenderConfig("rgba32f", 128, 128, "raycast");
+    config.renderer.sampling = sampling;
+    config.renderer.jitter = jitter;
+    Environment env(config, "default");
+    Scene scene;
+    scene.GetCamera()->LookAt({0.3f, 0.4f, 1.1f}, {0, 0, 0}, {0, 1, 0});
+    scene.GetCamera()->SetPerspective(1.0f, 0.05f, 10.0f);
+    scene.AddGraph(volume(ball(), tf, Box(-0.5f, -0.5f, -0.5f, 0.5f, 0.5f, 0.5f)));
+    return test::Render(env, scene);
+  };
+  const Image reference = render(8.0f, true), rings = render(1.0f, false), noise = render(1.0f, true);
+  ASSERT_GT(test::Compare(reference, Image(reference.GetFormat(), 128, 128), 3).max, 0.3) << "the ball must show";
+  EXPECT_EQ(test::Compare(noise, render(1.0f, true)).max, 0.0) << "the offsets must not change from frame to frame";
+  const double without = neighbourCorrelation(rings, reference), with = neighbourCorrelation(noise, reference);
+  std::printf("neighbour correlation of the error at sampling 1: %.3f without jitter, %.3f with\n", without, with);
+  // Seen: 0.106 without, 0.007 with.
+  EXPECT_GT(without, 0.08) << "the view must show the rings, or the test proves nothing";
+  EXPECT_LT(with, 0.25 * without);
 }
 
 INSTANTIATE_TEST_SUITE_P(Methods, VolumeRenderMethod, ::testing::Values("raycast", "slicing"));

@@ -1,7 +1,8 @@
 // Compiled after volume.glsl. One fragment per pixel of the box's back
 // faces; the ray runs through the pixel centre and samples at the global
-// ray parameters t_k = k * uStep, so every brick of a volume samples the
-// same points and owns those inside its half-open box.
+// ray parameters t_k = (k + j) * uStep, j a fixed offset per pixel, so every
+// brick of a volume samples the same points and owns those inside its
+// half-open box.
 uniform bool uOrthographic;
 uniform vec3 uRay0, uRayX, uRayY;  // View: direction (perspective) or plane-0 point (orthographic) of a pixel
 uniform vec3 uEye, uViewDirection;
@@ -10,6 +11,7 @@ uniform vec2 uDepthRange;          // near, far: view depths
 uniform float uStep;               // world distance between samples
 uniform float uTermination;        // stop at this opacity
 uniform bool uSkipping;
+uniform bool uJitter;
 uniform usampler3D uBlocks;        // 1: a block the transfer function leaves clear
 uniform vec3 uBlockScale;          // texture coordinates -> block coordinates
 uniform bool uMeshDepth;
@@ -26,6 +28,19 @@ float viewDepth(float d) {
 // v with its zero components made tiny: a ray parallel to a slab then
 // meets its planes at +-huge t rather than at NaN.
 vec3 nonZero(vec3 v) { return mix(v, vec3(1e-30), equal(v, vec3(0.0))); }
+
+// The pixel's sample offset j in [0, 1): with one t_k for all pixels the
+// samples lie on shells around the eye, which cut a surface in rings (wood
+// grain); an offset that varies from pixel to pixel turns them into fine
+// noise. A hash of the pixel (PCG, Jarzynski and Olano 2020), so the same on
+// every rank and in every frame.
+float jitter(uvec2 p) {
+  uint v = p.x * 1664525u + p.y * 22695477u + 1013904223u;
+  v = v * 747796405u + 2891336453u;
+  v = ((v >> ((v >> 28u) + 4u)) ^ v) * 277803737u;
+  v = (v >> 22u) ^ v;
+  return float(v >> 8u) * (1.0 / 16777216.0);
+}
 
 void main() {
   vec3 r = uRay0 + gl_FragCoord.x * uRayX + gl_FragCoord.y * uRayY;
@@ -52,9 +67,10 @@ void main() {
   vec4 acc = vec4(0.0);
   bool carried = false;  // sb holds the value at sample k
   float sb = 0.0;
-  int kEnd = int(ceil(tHi / uStep));
-  for (int k = int(floor(tLo / uStep)); k <= kEnd; ++k) {
-    float t = float(k) * uStep;
+  float j = uJitter ? jitter(uvec2(gl_FragCoord.xy)) : 0.0;
+  int kEnd = int(ceil(tHi / uStep - j));
+  for (int k = int(floor(tLo / uStep - j)); k <= kEnd; ++k) {
+    float t = (float(k) + j) * uStep;
     vec3 q = o + t * dO;
     if (t < tNear || t >= tFar || !owns(q)) {
       carried = false;
@@ -68,7 +84,7 @@ void main() {
         // ones before it start and end inside, and add exactly nothing.
         vec3 exits = (vec3(b) + step(vec3(0.0), tcD)) / uBlockScale;
         vec3 te = (exits - tcO) / nonZero(tcD);
-        int next = int(floor(min(min(te.x, te.y), te.z) / uStep)) - 1;
+        int next = int(floor(min(min(te.x, te.y), te.z) / uStep - j)) - 1;
         if (next > k) {
           k = next - 1;
           carried = false;
@@ -77,11 +93,12 @@ void main() {
       }
     }
     float sf = carried ? sb : valueAt(tc);
-    sb = valueAt(texCoordOf(o + (float(k + 1) * uStep) * dO));
+    sb = valueAt(texCoordOf(o + ((float(k + 1) + j) * uStep) * dO));
     carried = true;
     vec4 c = segment(sf, sb, units);
     if (c.a <= 0.0) continue;
-    c = shade(c, tc, origin + t * dir, -dir);
+    float tS = t + deposit(sf, sb) * uStep;  // lit where the segment's opacity lies
+    c = shade(c, texCoordOf(o + tS * dO), origin + tS * dir, -dir);
     acc += (1.0 - acc.a) * c;
     if (acc.a >= uTermination) break;
   }

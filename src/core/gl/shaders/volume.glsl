@@ -39,6 +39,20 @@ vec4 segment(float sf, float sb, float units) {
   return c * (a / c.a);
 }
 
+// Where along a segment (0 front, 1 back) its opacity lies, for the
+// lighting: the extinction-weighted centre of its two halves. Lit at the
+// front sample instead, a segment that meets a surface in its back half
+// takes the normal of the material before it, and the shading then changes
+// with where the samples fall. Without pre-integration a sample stands for
+// the segment's front.
+float deposit(float sf, float sb) {
+  if (!uPreIntegration) return 0.0;
+  float sm = 0.5 * (sf + sb);
+  float front = textureLod(uPreIntegrated, vec2(sf, sm) * uPreMap.x + uPreMap.y, 0.0).a;
+  float back = textureLod(uPreIntegrated, vec2(sm, sb) * uPreMap.x + uPreMap.y, 0.0).a;
+  return front + back > 0.0 ? (0.25 * front + 0.75 * back) / (front + back) : 0.0;
+}
+
 // Blinn-Phong lighting of the premultiplied colour c at texture coordinate
 // t (world point p, unit vector v towards the eye), two-sided, with the
 // gradient from central differences as the normal. Without a gradient
