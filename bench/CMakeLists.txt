@@ -16,6 +16,10 @@ add_executable(aura-bench-codec CodecBenchmark.cpp)
 target_link_libraries(aura-bench-codec PRIVATE aura aura_warnings benchmark::benchmark)
 target_include_directories(aura-bench-codec PRIVATE ${PROJECT_SOURCE_DIR}/src)
 
+add_executable(aura-bench-netcomposite NetCompositing.cpp)
+target_link_libraries(aura-bench-netcomposite PRIVATE aura aura_warnings CLI11::CLI11)
+target_include_directories(aura-bench-netcomposite PRIVATE ${PROJECT_SOURCE_DIR}/src)
+
 # IceT against Aura's compositing (bench/icet): built only where IceT and MPI
 # are installed (bench/setup-paraview.sh: ParaView's copy of IceT); nothing
 # else depends on it.

@@ -10,7 +10,7 @@
 #   netns-cluster.sh check [PROGRAM...]   says why no cluster can be built here
 #                                         (exit 1), or nothing (exit 0)
 #   netns-cluster.sh up N [--subnet A.B.C] [--owner PID]
-#                                         builds a cluster of N hosts (1-9) and
+#                                         builds a cluster of N hosts (1-16) and
 #                                         prints it as KEY=VALUE lines
 #   netns-cluster.sh down ID              tears cluster ID down (idempotent)
 #   netns-cluster.sh exec ID I CMD...     runs CMD in host I's namespace
@@ -143,7 +143,7 @@ EOF
 
 up() {
   local n=${1:-} subnet="" owner=$PPID
-  [[ "$n" =~ ^[1-9]$ ]] || die "up: the number of hosts must be 1-9 (got \"$n\")"
+  [[ "$n" =~ ^[1-9][0-9]?$ ]] && ((n <= 16)) || die "up: the number of hosts must be 1-16 (got \"$n\")"
   shift
   while (($#)); do
     case $1 in

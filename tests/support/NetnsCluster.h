@@ -20,7 +20,7 @@ class NetnsCluster {
   // openssh missing, or one of `programs`), or "" if one can.
   static std::string Unavailable(const std::vector<std::string>& programs = {});
 
-  explicit NetnsCluster(unsigned hosts);  // 1-9; std::runtime_error with the script's words
+  explicit NetnsCluster(unsigned hosts);  // 1-16; std::runtime_error with the script's words
   ~NetnsCluster();                        // netns-cluster.sh down
   NetnsCluster(const NetnsCluster&) = delete;
   NetnsCluster& operator=(const NetnsCluster&) = delete;
