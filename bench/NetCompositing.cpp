@@ -10,11 +10,11 @@
 // frame, without the render that the slaves of this machine's two cores
 // would spend seconds on. The display checks the last final image against
 // the sequential back-to-front composite of the inputs and prints one line:
-//   n=4 mode=binaryswap sparse=off median_ms=83.2 peer_bytes=786432 display_bytes=1048788 max_diff=0
+//   n=4 mode=binaryswap sparse=off compress=off median_ms=83.2 peer_bytes=786432 display_bytes=1048788 max_diff=0
 // peer_bytes: the most one rank sent to its peers per frame; display_bytes:
 // what the display received per frame (payloads).
 //   aura-bench-netcomposite --hosts "A0 A1 ... An" (--rank R | --display) --images DIR --mode M
-//                           [--sparse off|rect|rle] [--frames 8] [--warmup 2] [--port 7710]
+//                           [--sparse off|rect|rle] [--compress off|lz4] [--frames 8] [--warmup 2] [--port 7710]
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
@@ -50,6 +50,7 @@ struct Options {
   std::string images;
   std::string mode = "binaryswap";
   std::string sparse = "off";
+  std::string compress = "off";
   unsigned frames = 8, warmup = 2;
   std::uint16_t port = 7710;  // the ranks' communicator; the display link's is port + 1
 };
@@ -106,11 +107,13 @@ void runRank(const Options& o) {
   const std::vector<int> order = readOrder(imagePath(o, "order") + ".txt", n);
   const aura::SparseInfo* sparse = aura::FindSparse(o.sparse);
   if (!sparse) throw aura::UsageError("--sparse " + o.sparse + " (known: " + aura::SparseNames() + ")");
+  const aura::CompressInfo* compress = aura::FindCompress(o.compress);
+  if (!compress) throw aura::UsageError("--compress " + o.compress);
   const auto strategy = aura::CreateStrategy(o.mode);
   const aura::SwapPlan plan = aura::SwapPlanFromTree(order);
   auto comm = connect(o, o.rank, n, o.port);
   auto link = connect(o, o.rank, n + 1, std::uint16_t(o.port + 1));
-  const aura::CompositeContext context{*comm, order, &plan, nullptr, {}, sparse->sparse};
+  const aura::CompositeContext context{*comm, order, &plan, nullptr, {}, sparse->sparse, compress->compress};
   link->Send(n, kReadyTag, {});  // both listen: the peers may connect (lazily, on their first send)
   for (std::uint64_t f = 1; f <= o.warmup + o.frames; ++f) {
     comm->SetFrame(f);
@@ -120,7 +123,7 @@ void runRank(const Options& o) {
     aura::CompositeResult result = strategy->Composite(mine, context);
     const aura::DisplayPiece piece{std::uint32_t(o.rank), std::uint32_t(n), mine.Width(), mine.Height(),
                                    Image::Format::RGBA8, std::move(result.tiles)};
-    link->Send(n, kTilesTag, aura::PackDisplayTiles(piece, f).payload);
+    link->Send(n, kTilesTag, aura::PackDisplayTiles(piece, f, compress->compress).payload);
   }
   link->Send(n, kBytesTag, u64(comm->BytesSent() / o.frames));
   link->Receive(n, kGoTag);  // the display has everything: the links may close
@@ -140,6 +143,7 @@ Image sequentialComposite(const Options& o, const std::vector<int>& order) {
 void runDisplay(const Options& o) {
   const int n = ranks(o);
   const std::vector<int> order = readOrder(imagePath(o, "order") + ".txt", n);
+  const auto type = o.compress == "lz4" ? aura::net::MessageType::DisplayTilesLz4 : aura::net::MessageType::DisplayTiles;
   auto link = connect(o, n, n + 1, std::uint16_t(o.port + 1));
   std::cout << "listening" << std::endl;  // the ranks may start
   for (int r = 0; r < n; ++r) link->Receive(r, kReadyTag);
@@ -153,7 +157,7 @@ void runDisplay(const Options& o) {
     std::vector<aura::Tile> tiles;
     unsigned width = 0, height = 0;
     for (int r = 0; r < n; ++r) {
-      const aura::net::Message message{aura::net::MessageType::DisplayTiles, f, link->Receive(r, kTilesTag)};
+      const aura::net::Message message{type, f, link->Receive(r, kTilesTag)};
       aura::DisplayPiece piece = aura::UnpackDisplayTiles(message);
       width = piece.width;
       height = piece.height;
@@ -173,7 +177,7 @@ void runDisplay(const Options& o) {
   for (std::size_t i = 0; i < final.ByteSize(); ++i) worst = std::max(worst, unsigned(std::abs(int(p[i]) - int(q[i]))));
   std::sort(ms.begin(), ms.end());
   const double median = ms.size() % 2 ? ms[ms.size() / 2] : 0.5 * (ms[ms.size() / 2 - 1] + ms[ms.size() / 2]);
-  std::cout << "n=" << n << " mode=" << o.mode << " sparse=" << o.sparse << " median_ms=" << median
+  std::cout << "n=" << n << " mode=" << o.mode << " sparse=" << o.sparse << " compress=" << o.compress << " median_ms=" << median
             << " peer_bytes=" << peerBytes << " display_bytes=" << displayBytes << " max_diff=" << worst << "\n";
 }
 
@@ -189,6 +193,7 @@ int main(int argc, char** argv) {
   cli.add_option("--images", o.images, "folder of rank<R>-frame_0000.png and order-frame_0000.txt")->required();
   cli.add_option("--mode", o.mode, "SortLast mode (not stencil)")->capture_default_str();
   cli.add_option("--sparse", o.sparse, "SortLast sparse")->capture_default_str();
+  cli.add_option("--compress", o.compress, "SortLast compress")->capture_default_str();
   cli.add_option("--frames", o.frames, "timed frames")->check(CLI::PositiveNumber)->capture_default_str();
   cli.add_option("--warmup", o.warmup, "untimed frames before them")->capture_default_str();
   cli.add_option("--port", o.port, "the ranks' port (the display link: port + 1)")->capture_default_str();

@@ -134,7 +134,7 @@ def run_composite(cluster, case, build, images, frames, warmup, port, logs):
     n = case["n"]
     hosts = " ".join(cluster.address(h) for h in range(1, n + 2))
     common = [os.path.join(build, "bench", "aura-bench-netcomposite"), "--hosts", hosts, "--images", images, "--mode",
-              case["mode"], "--sparse", case["sparse"], "--frames", str(frames), "--warmup", str(warmup), "--port",
+              case["mode"], "--sparse", case["sparse"], "--compress", case["compress"], "--frames", str(frames), "--warmup", str(warmup), "--port",
               str(port)]
     env = ["env", f"LP_NUM_THREADS=1"] + [f"{k}={v}" for k, v in case.get("env", {}).items()]
     os.makedirs(os.path.dirname(logs), exist_ok=True)
@@ -338,6 +338,7 @@ def main():
     ap.add_argument("--frames", type=int, default=8, help="timed frames (session: warm-up included)")
     ap.add_argument("--warmup", type=int, default=3)
     ap.add_argument("--sparse", default="off", help="composite: SortLast sparse values to run, e.g. 'off rle'")
+    ap.add_argument("--compress", default="off", help="composite: SortLast compress values to run, e.g. 'off lz4'")
     ap.add_argument("--sets", default="", help="session: extra --set for every process, e.g. 'SortLast.sparse=rle'")
     ap.add_argument("--label", default="", help="a name for this run's table file")
     args = ap.parse_args()
@@ -362,11 +363,12 @@ def main():
                     if mode == "stencil" and scene != args.scenes.split()[0]:
                         continue  # stencil renders boxes, not the volume: once per n
                     for n in ranks:
-                        for sparse in (args.sparse.split() if args.kind == "composite" else ["-"]):
-                            name = f"{rate}-{scene}-{mode}-n{n}" + ("" if sparse in ("off", "-") else f"-{sparse}")
+                        variants = [(s, c) for s in args.sparse.split() for c in args.compress.split()]
+                        for sparse, compress in (variants if args.kind == "composite" else [("-", "-")]):
+                            name = f"{rate}-{scene}-{mode}-n{n}-{sparse}-{compress}"
                             t = time.monotonic()
                             case = {"n": n, "mode": mode, "size": args.size, "volume": volumes[scene], "sets": extra,
-                                    "sparse": sparse}
+                                    "sparse": sparse, "compress": compress}
                             if args.kind == "composite":
                                 images = dump_images(args.build, volumes[scene], n, args.size,
                                                      os.path.join(args.out, "images", f"{scene}-n{n}"))
@@ -378,7 +380,7 @@ def main():
                                              args.frames, args.warmup, rate)
                             peers, display = model_bytes(mode, n, args.size)
                             r.update({"rate": rate, "bw": bw, "scene": "64 boxes" if mode == "stencil" else scene,
-                                      "mode": mode, "n": n, "sparse": sparse, "model_peers": peers,
+                                      "mode": mode, "n": n, "sparse": sparse, "compress": compress, "model_peers": peers,
                                       "model_display": display})
                             print(f"cluster-net: {name}: {r['status']} fps {fmt(r.get('fps'))} "
                                   f"({time.monotonic() - t:.0f} s)", flush=True)
@@ -392,7 +394,7 @@ def main():
 def composite_row(r, bw):
     mb = lambda b: fmt(b / 1e6, 2)
     model_s = (r["model_peers"] + r["model_display"]) / bw
-    cells = [r["scene"], r["mode"], str(r["n"]), r["sparse"]]
+    cells = [r["scene"], r["mode"], str(r["n"]), r["sparse"], r["compress"]]
     if r["status"] != "ok":
         return cells + [r["status"]] + [""] * 6
     wire_s = (r["peer_bytes"] + r["display_bytes"]) / bw
@@ -419,7 +421,7 @@ def write(args, rows):
                   "to its assembled image). MB per frame: out of the busiest rank to its peers, into the display. "
                   "wire fps: B / (both), the measured bytes; model: the dense bytes and B / their sum. max diff: "
                   "of the final image from the sequential composite, /255.", ""]
-        header = ["scene", "mode", "n", "sparse", "fps", "rank MB", "display MB", "wire fps", "model MB",
+        header = ["scene", "mode", "n", "sparse", "compress", "fps", "rank MB", "display MB", "wire fps", "model MB",
                   "model fps", "max diff"]
     else:
         lines += [f"{args.frames} frames per session, the first {args.warmup} not timed; fps = 1000 / the display's "

@@ -10,7 +10,7 @@ root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 packages=(
   build-essential cmake pkg-config
   libosmesa6-dev libegl-dev libegl1-mesa-dev libgl-dev libglfw3-dev libglm-dev
-  libtinyxml2-dev libboost-dev libpng-dev zlib1g-dev libcli11-dev
+  libtinyxml2-dev libboost-dev libpng-dev zlib1g-dev libcli11-dev liblz4-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libgdcm-dev dcmtk nlohmann-json3-dev
   invesalius-examples mricron-data libvolpack1-dev

@@ -22,7 +22,7 @@ target_link_libraries(aura
   # CLI11 is public: Application::Options() hands the app the CLI11 parser
   # (docs/architecture.md).
   PUBLIC glm::glm CLI11::CLI11
-  PRIVATE aura_warnings PkgConfig::OSMESA PkgConfig::EGL PkgConfig::GLFW PkgConfig::TINYXML2
+  PRIVATE aura_warnings PkgConfig::OSMESA PkgConfig::EGL PkgConfig::GLFW PkgConfig::TINYXML2 PkgConfig::LZ4
           PNG::PNG ZLIB::ZLIB Boost::headers Threads::Threads ${CMAKE_DL_LIBS})
 
 # Aura::sdk, for processor plugins: libaura, and only the plugin's entry

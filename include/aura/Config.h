@@ -30,6 +30,9 @@ struct ViewportConfig {
 // rows, or only the pixels with alpha != 0. Its aura.cfg names are in the
 // compositing strategy table.
 enum class Sparse : std::uint8_t { Off, Rect, Rle };
+// LZ4 on top of that form (SortLast compress), for slow links; names in the
+// same table.
+enum class Compress : std::uint8_t { Off, Lz4 };
 
 // Every field has the default that config/aura.cfg documents. Values are
 // parsed once, when the file is read: the fields hold typed values.
@@ -71,6 +74,7 @@ struct Config {
     std::string order = "bsp";            // bsp | centroid
     std::string compose = "cpu";          // cpu | gl
     Sparse sparse = Sparse::Off;          // off | rect | rle: how ranks send mostly transparent images
+    Compress compress = Compress::Off;    // off | lz4: every pixel message compressed, also to the display
   } sortLast;
   std::vector<ViewportConfig> viewports;  // at most one per type
   std::vector<std::string> plugins;       // shared libraries, resolved against the config's folder

@@ -97,6 +97,7 @@ struct DisplayServer::Impl {
       : pattern(options.output.empty() ? checked(config).display.output : options.output),
         gl(checked(config)),
         assembly(assemblyOptions(config, options.expect, gl)),
+        maxMessageBytes(config.server.maxMessageBytes),
         tick(std::clamp(Ms(config.server.timeoutMs / 10), Ms(10), Ms(200))),
         performance(config.performance, "display"),
         server(serverOptions(config, options.port, performance),
@@ -118,7 +119,8 @@ struct DisplayServer::Impl {
   }
 
   void onMessage(const net::SessionPtr& session, net::Message m) {
-    if (m.type != net::MessageType::DisplayTiles || session->PeerHello().role != net::Role::Slave)
+    const bool tiles = m.type == net::MessageType::DisplayTiles || m.type == net::MessageType::DisplayTilesLz4;
+    if (!tiles || session->PeerHello().role != net::Role::Slave)
       return reject(session, "unexpected " + net::TypeName(m.type) + " message from a " +
                                  net::RoleName(session->PeerHello().role) +
                                  " (the display takes DisplayTiles from slaves)");
@@ -130,7 +132,7 @@ struct DisplayServer::Impl {
       DisplayPiece piece;
       {
         const PerfScope scope(&performance, "receive");
-        piece = UnpackDisplayTiles(m);
+        piece = UnpackDisplayTiles(m, maxMessageBytes);
       }
       // Remembered only once the assembly has checked the piece: a rejected
       // one must not size the missing-ranks report when its session closes.
@@ -241,6 +243,7 @@ struct DisplayServer::Impl {
   std::string pattern;
   GlCompositing gl;  // before the assembly, which composites with it
   FrameAssembly assembly;
+  std::size_t maxMessageBytes;  // also the bound of a decompressed DisplayTilesLz4
   Ms tick;
   net::SessionPtr master;
   bool masterGone = false;

@@ -33,6 +33,7 @@ void SendBufferProcessor::doConfigure(ProcessorParams& params, Environment& envi
   compositor_ = CreateCompositor(config, &environment.Context());
   treeOrder_ = config.sortLast.order == "bsp";
   sparse_ = config.sortLast.sparse;
+  compress_ = config.sortLast.compress;
   straight_ = !config.sortLast.premultiplied;
   if (!config.server.display)
     throw ConfigError(file, 0, "Server.display", "",
@@ -72,6 +73,7 @@ void SendBufferProcessor::doProcess(Frame& frame) {
   ctx.swapPlan = info_->usesSwapPlan ? &plan : nullptr;
   ctx.compositor = compositor_.get();
   ctx.sparse = sparse_;
+  ctx.compress = compress_;
   std::vector<float> depth;
   if (info_->needsDepth) {
     const PerfScope scope(&frame.environment.Performance(), "readback");
@@ -79,7 +81,7 @@ void SendBufferProcessor::doProcess(Frame& frame) {
   }
   ctx.depth = depth;
   piece.tiles = strategy_->Composite(std::move(image), ctx).tiles;
-  display_->Send(PackDisplayTiles(piece, frame.number));
+  display_->Send(PackDisplayTiles(piece, frame.number, compress_));
 }
 
 void SendBufferProcessor::doFinish() { display_->Close(); }

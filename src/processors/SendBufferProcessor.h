@@ -39,6 +39,7 @@ class SendBufferProcessor : public Processor {
   std::unique_ptr<CompositingStrategy> strategy_;
   std::unique_ptr<Compositor> compositor_;
   Sparse sparse_ = Sparse::Off;
+  Compress compress_ = Compress::Off;
   bool straight_ = false;  // <SortLast premultiplied="off">: composite straight colour
   bool treeOrder_ = true;  // the order is the k-d tree's (bsp): binary swap pairs by the tree
   std::unique_ptr<net::Connection> display_;

@@ -18,7 +18,7 @@ namespace {
 void checkOracle(const test::VolumeOracle& o, int ranks) {
   const std::string dir = test::TempDir("SortLastOracle-" + o.method + "-" + o.mode + "-" + std::to_string(ranks) +
                                         "-" + o.framebuffer + (o.volume.empty() ? "" : "-ct") +
-                                        (o.premultiplied ? "" : "-straight"));
+                                        (o.premultiplied ? "" : "-straight") + "-" + o.sparse + "-" + o.compress);
   const test::OracleScene scene = test::WriteVolumeScene(dir, o);
   ASSERT_NO_FATAL_FAILURE(test::RenderReference(scene));
   ASSERT_NO_FATAL_FAILURE(test::RenderOnRanks(scene, ranks, "sortlast"));
@@ -76,6 +76,23 @@ INSTANTIATE_TEST_SUITE_P(Raycast, SortLastOracleStraight,
                                             ::testing::Values("normal", "binaryswap", "directsend", "pipeline"),
                                             ::testing::Values(4), ::testing::Values("rgba8", "rgba32f")),
                          oracleName);
+
+// LZ4 on the dense and on the rle pixel messages and the display's tiles
+// (compress="lz4"), every mode on 4 ranks.
+class SortLastOracleLz4 : public ::testing::TestWithParam<std::tuple<std::string, std::string>> {};
+
+TEST_P(SortLastOracleLz4, nRanksCompositeToTheOneRankImage) {
+  test::VolumeOracle o;
+  o.mode = std::get<0>(GetParam());
+  o.sparse = std::get<1>(GetParam());
+  o.compress = "lz4";
+  checkOracle(o, 4);
+}
+
+INSTANTIATE_TEST_SUITE_P(EveryMode, SortLastOracleLz4,
+                         ::testing::Combine(::testing::Values("normal", "binaryswap", "directsend", "pipeline"),
+                                            ::testing::Values("off", "rle")),
+                         [](const auto& info) { return std::get<0>(info.param) + "_" + std::get<1>(info.param); });
 
 // The CT head at 256x256 with 4 ranks, every mode.
 class SortLastOracleCt : public ::testing::TestWithParam<std::string> {};

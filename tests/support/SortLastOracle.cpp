@@ -56,7 +56,7 @@ OracleScene WriteVolumeScene(const std::string& dir, const VolumeOracle& o) {
       // transparent background keeps every pixel's alpha in the comparison.
       << "\" earlyTermination=\"1\" background=\"0 0 0 0\"/>\n"
       << "  <SortLast mode=\"" << o.mode << "\" order=\"bsp\" premultiplied=\"" << (o.premultiplied ? "on" : "off")
-      << "\"/>\n"
+      << "\" sparse=\"" << o.sparse << "\" compress=\"" << o.compress << "\"/>\n"
       << kViewports << "</Aura>\n";
   // Along -y, oblique, and close on the diagonal (volume radius 1).
   OracleScene scene{dir, dir + "/aura.cfg",

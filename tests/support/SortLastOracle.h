@@ -38,6 +38,8 @@ struct VolumeOracle {
   unsigned width = 96, height = 80, slices = 48;
   std::string method = "raycast";  // Renderer method
   bool premultiplied = true;       // SortLast premultiplied: off composites straight alpha
+  std::string sparse = "off";      // SortLast sparse
+  std::string compress = "off";    // SortLast compress
 };
 
 // A volume seen from three viewpoints, the last one close to the volume on

@@ -1,5 +1,7 @@
 #include "core/cluster/FramePackets.h"
 
+#include "core/base/Lz4.h"
+
 namespace aura {
 namespace {
 
@@ -95,7 +97,7 @@ std::vector<ReplicaReport> UnpackFrameDone(const net::Message& message) {
   return reports;
 }
 
-net::Message PackDisplayTiles(const DisplayPiece& piece, std::uint64_t frame) {
+net::Message PackDisplayTiles(const DisplayPiece& piece, std::uint64_t frame, Compress compress) {
   ByteWriter w;
   w.Put(piece.rank);
   w.Put(piece.worldSize);
@@ -104,12 +106,17 @@ net::Message PackDisplayTiles(const DisplayPiece& piece, std::uint64_t frame) {
   w.Put(std::uint8_t(piece.format));
   w.Put(std::uint32_t(piece.tiles.size()));
   for (const Tile& tile : piece.tiles) WriteTile(w, tile);
+  if (compress == Compress::Lz4) return net::Message{net::MessageType::DisplayTilesLz4, frame, Lz4Compress(w.Take())};
   return net::Message{net::MessageType::DisplayTiles, frame, w.Take()};
 }
 
-DisplayPiece UnpackDisplayTiles(const net::Message& message) {
-  net::ExpectType(message, net::MessageType::DisplayTiles);
-  ByteReader r(message.payload, kDisplayTiles);
+DisplayPiece UnpackDisplayTiles(const net::Message& message, std::size_t maxBytes) {
+  std::vector<std::byte> decompressed;
+  if (message.type == net::MessageType::DisplayTilesLz4)
+    decompressed = Lz4Decompress(message.payload, maxBytes, kDisplayTiles);
+  else
+    net::ExpectType(message, net::MessageType::DisplayTiles);
+  ByteReader r(message.type == net::MessageType::DisplayTilesLz4 ? decompressed : message.payload, kDisplayTiles);
   DisplayPiece piece;
   piece.rank = r.Get<std::uint32_t>("rank");
   piece.worldSize = r.Get<std::uint32_t>("world size");

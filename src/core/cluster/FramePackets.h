@@ -4,9 +4,11 @@
 // part of the final image to the display server.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
+#include "aura/Config.h"
 #include "aura/Event.h"
 #include "aura/Image.h"
 #include "core/compositing/Tile.h"
@@ -52,10 +54,13 @@ struct DisplayPiece {
 
 // u32 rank, u32 worldSize, u32 width, u32 height, u8 format (0 RGBA8,
 // 1 RGBA32F), u32 tileCount, then the tiles (WriteTile); the frame is in
-// the header.
-net::Message PackDisplayTiles(const DisplayPiece& piece, std::uint64_t frame);
-// DecodeError "DisplayTiles message: <field>: <what>" if malformed.
-DisplayPiece UnpackDisplayTiles(const net::Message& message);
+// the header. With Compress::Lz4 a DisplayTilesLz4 message: that payload as
+// an LZ4 block (core/base/Lz4.h).
+net::Message PackDisplayTiles(const DisplayPiece& piece, std::uint64_t frame, Compress compress = Compress::Off);
+// Either type; an LZ4 payload decompresses to at most `maxBytes` (the
+// display's maxMessageBytes, the bound of an uncompressed one). DecodeError
+// "DisplayTiles message: <field>: <what>" if malformed.
+DisplayPiece UnpackDisplayTiles(const net::Message& message, std::size_t maxBytes = std::size_t(512) << 20);
 
 // The largest final image a piece may announce (as Display width/height).
 inline constexpr std::uint32_t kMaxDisplaySize = 16384;

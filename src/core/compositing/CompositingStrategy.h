@@ -30,6 +30,7 @@ struct CompositeContext {
   const Compositor* compositor = nullptr;  // null: the premultiplied CpuCompositor
   std::span<const float> depth{};        // this rank's window depths, rows as the image's (needsDepth)
   Sparse sparse = Sparse::Off;           // the form of every pixel message between ranks (SortLast sparse)
+  Compress compress = Compress::Off;     // LZ4 on top of it (SortLast compress)
 };
 
 // What one rank sends to the display (possibly nothing).

@@ -3,6 +3,7 @@
 #include <string>
 
 #include "core/base/Bytes.h"
+#include "core/base/Lz4.h"
 #include "core/compositing/CompositingStrategy.h"
 #include "core/compositing/Sparse.h"
 #include "core/net/Message.h"
@@ -22,20 +23,47 @@ std::vector<std::byte> ReceiveRegion(Communicator& comm, int from, std::uint32_t
 }
 
 PixelExchange::PixelExchange(Image& image, const CompositeContext& ctx, const Compositor& compositor)
-    : image_(image), comm_(ctx.comm), compositor_(compositor), sparse_(ctx.sparse) {}
+    : image_(image), comm_(ctx.comm), compositor_(compositor), sparse_(ctx.sparse), compress_(ctx.compress) {}
 
 void PixelExchange::Send(int rank, std::uint32_t tag, const Region& region) {
-  comm_.Send(rank, tag,
-             sparse_ == Sparse::Off ? PackRegion(image_, region, kSendSpare)
-                                    : EncodeRegion(image_, region, sparse_, kSendSpare));
+  const std::size_t spare = compress_ == Compress::Off ? kSendSpare : 0;
+  std::vector<std::byte> bytes = sparse_ == Sparse::Off ? PackRegion(image_, region, spare)
+                                                        : EncodeRegion(image_, region, sparse_, spare);
+  if (compress_ == Compress::Lz4) bytes = Lz4Compress(bytes, kSendSpare);
+  comm_.Send(rank, tag, std::move(bytes));
+}
+
+void PixelExchange::bad(int rank, const std::string& what) const {
+  throw net::NetError("rank " + std::to_string(comm_.Rank()) + ": rank " + std::to_string(rank) + " sent a bad " +
+                      what);
+}
+
+std::vector<std::byte> PixelExchange::receive(int rank, std::uint32_t tag, const Region& region,
+                                              std::size_t maxBytes) {
+  if (compress_ == Compress::Off) return comm_.Receive(rank, tag);
+  const std::vector<std::byte> compressed = comm_.Receive(rank, tag);
+  try {
+    return Lz4Decompress(compressed, maxBytes, "LZ4 message for region " + region.ToString());
+  } catch (const DecodeError& e) {
+    bad(rank, e.what());
+  }
 }
 
 void PixelExchange::Receive(int rank, std::uint32_t tag, const Region& region, Side side) {
+  const std::size_t dense = RegionBytes(region, image_.GetFormat());
   if (sparse_ == Sparse::Off) {
-    compositor_.Over(image_, region, ReceiveRegion(comm_, rank, tag, region, image_.GetFormat()), side);
+    if (compress_ == Compress::Off) {
+      compositor_.Over(image_, region, ReceiveRegion(comm_, rank, tag, region, image_.GetFormat()), side);
+      return;
+    }
+    const std::vector<std::byte> bytes = receive(rank, tag, region, dense);
+    if (bytes.size() != dense)
+      bad(rank, "LZ4 message for region " + region.ToString() + ": " + std::to_string(bytes.size()) +
+                    " bytes, expected " + std::to_string(dense));
+    compositor_.Over(image_, region, bytes, side);
     return;
   }
-  const std::vector<std::byte> bytes = comm_.Receive(rank, tag);
+  const std::vector<std::byte> bytes = receive(rank, tag, region, kSparseHeaderBytes + dense);
   // The strategies receive into nested regions or into each region once, so
   // this scans each pixel at most once per frame.
   if (known_.Empty() || !Contains(known_, region)) {
@@ -47,8 +75,7 @@ void PixelExchange::Receive(int rank, std::uint32_t tag, const Region& region, S
                                                      : PasteEncoded(bytes, region, image_);
     active_ = BoundingUnion(active_, arrived);
   } catch (const DecodeError& e) {
-    throw net::NetError("rank " + std::to_string(comm_.Rank()) + ": rank " + std::to_string(rank) + " sent a bad " +
-                        e.what());
+    bad(rank, e.what());
   }
 }
 

@@ -30,12 +30,14 @@ std::vector<std::byte> ReceiveRegion(Communicator& comm, int from, std::uint32_t
 // (ActiveBounds once per new region, grown by what arrives), so that a piece
 // arriving where the image is still transparent is pasted (PasteEncoded)
 // instead of blended: the same pixels, bit for bit when premultiplied.
+// With ctx.compress Lz4 every message is an LZ4 block of that form
+// (core/base/Lz4.h), decompressed to at most the region's dense size.
 class PixelExchange {
  public:
   PixelExchange(Image& image, const CompositeContext& ctx, const Compositor& compositor);
   void Send(int rank, std::uint32_t tag, const Region& region);
   // Composites `region`'s pixels from `rank` on `side`. NetError naming the
-  // rank if they have the wrong size (Off) or are malformed (Rect, Rle):
+  // rank if they have the wrong size (Off) or are malformed (Rect, Rle, LZ4):
   // "rank 0: rank 2 sent a bad sparse region 8x8+0+0 (RGBA8): mode 7 (...)".
   void Receive(int rank, std::uint32_t tag, const Region& region, Side side);
 
@@ -43,7 +45,12 @@ class PixelExchange {
   Image& image_;
   Communicator& comm_;
   const Compositor& compositor_;
+  // The message's bytes, decompressed (Lz4) to at most `maxBytes`.
+  std::vector<std::byte> receive(int rank, std::uint32_t tag, const Region& region, std::size_t maxBytes);
+  [[noreturn]] void bad(int rank, const std::string& what) const;
+
   Sparse sparse_;
+  Compress compress_;
   Region known_;   // the region whose active pixels `active_` bounds
   Region active_;  // holds every pixel of image_ inside known_ with alpha != 0
 };

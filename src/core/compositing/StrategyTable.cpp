@@ -24,6 +24,11 @@ constexpr std::array kSparseModes{
     SparseInfo{"rle", Sparse::Rle},
 };
 
+constexpr std::array kCompressModes{
+    CompressInfo{"off", Compress::Off},
+    CompressInfo{"lz4", Compress::Lz4},
+};
+
 template <class Entry, std::size_t N>
 const Entry* find(const std::array<Entry, N>& table, std::string_view name) {
   for (const Entry& e : table)
@@ -47,5 +52,8 @@ std::string StrategyNames() { return names(kStrategies); }
 std::span<const SparseInfo> SparseModes() { return kSparseModes; }
 const SparseInfo* FindSparse(std::string_view name) { return find(kSparseModes, name); }
 std::string SparseNames() { return names(kSparseModes); }
+
+std::span<const CompressInfo> CompressModes() { return kCompressModes; }
+const CompressInfo* FindCompress(std::string_view name) { return find(kCompressModes, name); }
 
 }  // namespace aura

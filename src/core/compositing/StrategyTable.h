@@ -43,4 +43,13 @@ std::span<const SparseInfo> SparseModes();
 const SparseInfo* FindSparse(std::string_view name);  // null if unknown
 std::string SparseNames();                             // "off, rect, rle"
 
+// Compression on top of the sparse form (Lz4.h has the format).
+struct CompressInfo {
+  std::string_view name;  // the aura.cfg SortLast compress value
+  Compress compress;
+};
+
+std::span<const CompressInfo> CompressModes();
+const CompressInfo* FindCompress(std::string_view name);  // null if unknown
+
 }  // namespace aura

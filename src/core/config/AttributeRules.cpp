@@ -135,6 +135,15 @@ ValueRule sparse() {
           }};
 }
 
+ValueRule compress() {
+  return {oneOf(namesOf(CompressModes())), [](Config& config, const std::string& value) {
+            const CompressInfo* mode = FindCompress(value);
+            if (mode == nullptr) return false;
+            config.sortLast.compress = mode->compress;
+            return true;
+          }};
+}
+
 struct AttributeRule {
   std::string_view tag;
   std::string_view name;
@@ -187,6 +196,7 @@ const std::vector<AttributeRule>& attributeRules() {
       {"SortLast", "order", choice(&C::sortLast, &C::SortLast::order, {"bsp", "centroid"})},
       {"SortLast", "compose", choice(&C::sortLast, &C::SortLast::compose, {"cpu", "gl"})},
       {"SortLast", "sparse", sparse()},
+      {"SortLast", "compress", compress()},
 
       {"Performance", "enabled", onOff(&C::performance, &C::Performance::enabled)},
       {"Performance", "interval",

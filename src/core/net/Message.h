@@ -56,6 +56,7 @@ enum class MessageType : std::uint16_t {
   FrameDone = 22,        // frame number in the header; replica reports (FramePackets.h), pacing ack
   Pixels = 100,          // compositing data between ranks: bytes, then u32 source rank, u32 tag
   DisplayTiles = 200,    // slave -> display: one per rank and frame, the rank's tiles (docs/displayserver.md)
+  DisplayTilesLz4 = 201, // the same payload as an LZ4 block (SortLast compress="lz4", core/base/Lz4.h)
 };
 
 bool IsKnownType(std::uint16_t type);

@@ -27,6 +27,7 @@ constexpr std::array kMessages{
     MessageInfo{MessageType::FrameDone, "FrameDone"},
     MessageInfo{MessageType::Pixels, "Pixels"},
     MessageInfo{MessageType::DisplayTiles, "DisplayTiles"},
+    MessageInfo{MessageType::DisplayTilesLz4, "DisplayTilesLz4"},
 };
 
 const MessageInfo* find(std::uint16_t type) {

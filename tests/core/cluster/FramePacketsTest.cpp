@@ -42,6 +42,30 @@ TEST(FramePackets, displayTilesRoundTripThroughTheWire) {
   EXPECT_TRUE(q.tiles[1].region.Empty());
 }
 
+// compress="lz4": the same payload as an LZ4 block, smaller for a flat
+// tile, decompressed to at most the display's bound.
+TEST(FramePackets, anLz4DisplayTilesMessageCarriesTheSamePiece) {
+  const DisplayPiece p = piece(1, 2, {test::SolidTile(Region{0, 0, kW, kH}, {0, 0, 0, 0}, 1)});
+  const net::Message plain = PackDisplayTiles(p, 7);
+  const net::Message m = PackDisplayTiles(p, 7, Compress::Lz4);
+  EXPECT_EQ(m.type, net::MessageType::DisplayTilesLz4);
+  EXPECT_EQ(m.frame, 7u);
+  EXPECT_LT(m.payload.size(), plain.payload.size() / 4);
+  const DisplayPiece q = UnpackDisplayTiles(m);
+  ASSERT_EQ(q.tiles.size(), 1u);
+  EXPECT_EQ(q.rank, 1u);
+  EXPECT_EQ(q.tiles[0].layer, 1);
+  EXPECT_EQ(std::memcmp(q.tiles[0].pixels.Data(), p.tiles[0].pixels.Data(), p.tiles[0].pixels.ByteSize()), 0);
+  try {
+    UnpackDisplayTiles(m, plain.payload.size() - 1);
+    FAIL() << "accepted";
+  } catch (const DecodeError& e) {
+    EXPECT_EQ(std::string(e.what()), "DisplayTiles message: LZ4 size " + std::to_string(plain.payload.size()) +
+                                         " above the " + std::to_string(plain.payload.size() - 1) +
+                                         " bytes expected at most");
+  }
+}
+
 TEST(FramePackets, malformedDisplayTilesNameTheField) {
   net::Message m = PackDisplayTiles(piece(0, 1, {test::SolidTile(Region{0, 0, 2, 2}, {1, 1, 1, 1})}), 0);
   m.payload.resize(m.payload.size() - 1);

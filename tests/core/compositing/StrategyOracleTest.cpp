@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "aura/Error.h"
+#include "core/base/Lz4.h"
 #include "core/compositing/CompositingStrategy.h"
 #include "core/compositing/CpuCompositor.h"
 #include "core/compositing/InProcessGroup.h"
@@ -129,7 +130,7 @@ struct StrategyRun {
 
 StrategyRun runStrategy(const StrategyInfo& info, const std::function<Communicator&(int)>& comm, int n,
                 std::vector<Image> images, const std::vector<int>& order, const SwapPlan* plan,
-                Sparse sparse = Sparse::Off) {
+                Sparse sparse = Sparse::Off, Compress compress = Compress::Off) {
   const auto strategy = info.create();
   const unsigned w = images[0].Width(), h = images[0].Height();
   const Image::Format format = images[0].GetFormat();
@@ -137,7 +138,8 @@ StrategyRun runStrategy(const StrategyInfo& info, const std::function<Communicat
   for (int r = 0; r < n; ++r)
     futures.push_back(std::async(std::launch::async, [&, r] {
       return strategy->Composite(std::move(images[std::size_t(r)]),
-                                 CompositeContext{.comm = comm(r), .order = order, .swapPlan = plan, .sparse = sparse});
+                                 CompositeContext{.comm = comm(r), .order = order, .swapPlan = plan, .sparse = sparse,
+                                                  .compress = compress});
     }));
   StrategyRun run;
   for (auto& f : futures) run.results.push_back(f.get());
@@ -182,8 +184,9 @@ std::string describe(const StrategyInfo& info, int n, Image::Format f, unsigned 
   return text;
 }
 
-// Each run is repeated in every sparse setting, which must give the same
-// image bit for bit (docs/compositing/sparse.md).
+// Each run is repeated in every sparse setting, and with LZ4 on the dense
+// and the rle form, which must give the same image bit for bit
+// (docs/compositing/sparse.md).
 TEST(StrategyOracle, everyStrategyMatchesSequentialCompositingInProcess) {
   std::mt19937 rng(21);
   double worst8 = 0.0, worstF = 0.0;
@@ -207,14 +210,17 @@ TEST(StrategyOracle, everyStrategyMatchesSequentialCompositingInProcess) {
               double& worst = format == Image::Format::RGBA8 ? worst8 : worstF;
               worst = std::max(worst, err);
               ++runs;
-              for (const Sparse sparse : {Sparse::Rect, Sparse::Rle}) {
+              for (const auto& [sparse, compress] : {std::pair{Sparse::Rect, Compress::Off},
+                                                     std::pair{Sparse::Rle, Compress::Off},
+                                                     std::pair{Sparse::Off, Compress::Lz4},
+                                                     std::pair{Sparse::Rle, Compress::Lz4}}) {
                 InProcessGroup sparseGroup(n);
                 const StrategyRun sparseRun =
                     runStrategy(info, [&](int r) -> Communicator& { return sparseGroup.At(r); }, n, images, order,
-                                tree ? &plan : nullptr, sparse);
+                                tree ? &plan : nullptr, sparse, compress);
                 EXPECT_EQ(std::memcmp(sparseRun.final.Data(), run.final.Data(), run.final.ByteSize()), 0)
-                    << describe(info, n, format, w, h, order, content) << ": sparse " << int(sparse)
-                    << " differs from off";
+                    << describe(info, n, format, w, h, order, content) << ": sparse " << int(sparse) << " compress "
+                    << int(compress) << " differs from off";
                 ++runs;
               }
             }
@@ -424,6 +430,35 @@ TEST(StrategyOracle, aMalformedSparseRegionIsRejectedNamingTheSender) {
     EXPECT_STREQ(e.what(),
                  "rank 0: rank 1 sent a bad sparse region 7x2+0+0 (RGBA8): mode 9 (expected 0 dense, 1 rect or 2 rle)");
   }
+}
+
+// An LZ4 message that is no LZ4 block, or that declares more bytes than the
+// region's dense form, is rejected before anything is allocated for it.
+TEST(StrategyOracle, aMalformedLz4MessageIsRejectedNamingTheSender) {
+  const std::vector<int> order{0, 1};
+  const auto expectRejected = [&](Sparse sparse, std::vector<std::byte> bytes, const char* text) {
+    InProcessGroup group(2, Ms(2000));
+    group.At(1).Send(0, 1, std::move(bytes));
+    try {
+      CreateStrategy("directsend")
+          ->Composite(Image(Image::Format::RGBA8, 7, 5),
+                      CompositeContext{.comm = group.At(0), .order = order, .sparse = sparse, .compress = Compress::Lz4});
+      FAIL() << "no error";
+    } catch (const net::NetError& e) {
+      EXPECT_STREQ(e.what(), text);
+    }
+  };
+  // 7x2 RGBA8 is 56 bytes dense, 60 with the sparse header.
+  expectRejected(Sparse::Off, {std::byte{57}, std::byte{0}, std::byte{0}, std::byte{0}, std::byte{0}},
+                 "rank 0: rank 1 sent a bad LZ4 message for region 7x2+0+0: LZ4 size 57 above the 56 bytes expected "
+                 "at most");
+  expectRejected(Sparse::Rle, {std::byte{0}, std::byte{0}, std::byte{0}, std::byte{1}},
+                 "rank 0: rank 1 sent a bad LZ4 message for region 7x2+0+0: LZ4 size 16777216 above the 60 bytes "
+                 "expected at most");
+  expectRejected(Sparse::Off, {std::byte{56}, std::byte{0}, std::byte{0}, std::byte{0}, std::byte{0xFF}},
+                 "rank 0: rank 1 sent a bad LZ4 message for region 7x2+0+0: the LZ4 block is malformed, expected 56");
+  expectRejected(Sparse::Off, Lz4Compress(std::vector<std::byte>(20)),
+                 "rank 0: rank 1 sent a bad LZ4 message for region 7x2+0+0: 20 bytes, expected 56");
 }
 
 // Direct send's messages carry only the sender's own pixels, so its bytes

@@ -72,6 +72,7 @@ void expectSameSettings(const Config& a, const Config& b) {
   EXPECT_EQ(a.sortLast.order, b.sortLast.order);
   EXPECT_EQ(a.sortLast.compose, b.sortLast.compose);
   EXPECT_EQ(a.sortLast.sparse, b.sortLast.sparse);
+  EXPECT_EQ(a.sortLast.compress, b.sortLast.compress);
   EXPECT_EQ(a.performance.enabled, b.performance.enabled);
   EXPECT_EQ(a.performance.interval, b.performance.interval);
   EXPECT_EQ(a.performance.output, b.performance.output);
@@ -608,6 +609,10 @@ TEST(Config, addressesAndSparseFormsAreParsedOnce) {
   EXPECT_EQ(ParseConfig("<Aura><Server display=\"\"/></Aura>", "aura.cfg").server.display, std::nullopt);
   EXPECT_EQ(ParseConfig("<Aura><SortLast sparse=\"rect\"/></Aura>", "aura.cfg").sortLast.sparse, Sparse::Rect);
   EXPECT_EQ(Config().sortLast.sparse, Sparse::Off);
+  EXPECT_EQ(Config().sortLast.compress, Compress::Off);
+  EXPECT_EQ(ParseConfig("<Aura><SortLast compress=\"lz4\"/></Aura>", "aura.cfg").sortLast.compress, Compress::Lz4);
+  EXPECT_EQ(parseError("<Aura><SortLast compress=\"zstd\"/></Aura>"),
+            "aura.cfg:1: SortLast.compress: bad value \"zstd\" (expected one of: off, lz4)");
   EXPECT_EQ(parseError("<Aura><SortLast sparse=\"RLE\"/></Aura>"),
             "aura.cfg:1: SortLast.sparse: bad value \"RLE\" (expected one of: off, rect, rle)");
   EXPECT_EQ(parseError("<Aura><Server display=\"node 3:7900\"/></Aura>"),
