@@ -353,6 +353,8 @@ TEST(MessageCodec, typeNamesCoverKnownAndUnknownTypes) {
   EXPECT_EQ(TypeName(MessageType::Pixels), "Pixels");
   EXPECT_FALSE(IsKnownType(21));
   EXPECT_FALSE(IsKnownType(101));
+  EXPECT_TRUE(IsKnownType(201));
+  EXPECT_EQ(TypeName(MessageType::DisplayTilesLz4), "DisplayTilesLz4");
   EXPECT_EQ(RoleName(Role::Display), "display");
 }
 
