@@ -230,7 +230,7 @@ def main():
                     for n in ranks:
                         variants = [(s, c) for s in args.sparse.split() for c in args.compress.split()]
                         for sparse, compress in (variants if args.kind == "composite" else [("-", "-")]):
-                            name = f"{rate}-{scene}-{mode}-n{n}-{sparse}-{compress}"
+                            name = f"{rate}-{scene}-{mode}-n{n}" + ("" if sparse == "-" else f"-{sparse}-{compress}")
                             t = time.monotonic()
                             case = {"n": n, "mode": mode, "size": args.size, "volume": volumes[scene], "sets": extra,
                                     "sparse": sparse, "compress": compress}
