@@ -461,6 +461,22 @@ TEST(StrategyOracle, aMalformedLz4MessageIsRejectedNamingTheSender) {
                  "rank 0: rank 1 sent a bad LZ4 message for region 7x2+0+0: 20 bytes, expected 56");
 }
 
+// LZ4 is on the wire: binary swap's half images of transparent black shrink
+// to a small fraction of their dense bytes.
+TEST(StrategyOracle, lz4MessagesOfTransparentImagesAreSmall) {
+  InProcessGroup group(2);
+  const std::vector<int> order{0, 1};
+  std::vector<Image> images(2, Image(Image::Format::RGBA8, 64, 48));
+  const StrategyRun run = runStrategy(*FindStrategy("binaryswap"), [&](int r) -> Communicator& { return group.At(r); },
+                                      2, images, order, nullptr, Sparse::Off, Compress::Lz4);
+  const std::size_t half = 64 * 24 * 4;  // each rank's dense message
+  for (int r = 0; r < 2; ++r) {
+    EXPECT_EQ(group.At(r).MessagesSent(), 1u) << r;
+    EXPECT_LT(group.At(r).BytesSent(), half / 50) << r;
+  }
+  EXPECT_EQ(std::memcmp(run.final.Data(), Image(Image::Format::RGBA8, 64, 48).Data(), half * 2), 0);
+}
+
 // Direct send's messages carry only the sender's own pixels, so its bytes
 // follow from the format alone. Rank r's image is one opaque rectangle
 // blob(r), narrower than the image, of A = |blob(r)| pixels; the message to
