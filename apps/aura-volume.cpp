@@ -1,10 +1,12 @@
 // aura-volume: the master application. Loads a volume and a transfer
 // function and/or builds opaque boxes (--boxes, a mesh scene for stencil
 // mode), and renders a camera orbit, locally (Server mode="local") or
-// through the cluster (mode="remote").
+// through the cluster (mode="remote"). Input steers it through the library's
+// reactors (docs/interactive.md): the orbit stops at the first input.
 #include <CLI/CLI.hpp>
 
 #include <cmath>
+#include <cstdio>
 #include <memory>
 #include <optional>
 
@@ -13,6 +15,7 @@
 #include "aura/Config.h"
 #include "aura/Environment.h"
 #include "aura/Geometry.h"
+#include "aura/Reactor.h"
 #include "aura/Texture.h"
 #include "aura/TransferFunction.h"
 #include "aura/Volume.h"
@@ -48,12 +51,19 @@ class VolumeApp : public aura::Application {
                    "(i mod count)-th, instead of the orbit")
         ->expected(3)
         ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+    cli.add_flag("--print-camera", printCamera_,
+                 "print \"camera: frame N eye X Y Z\" whenever input has moved the camera (for scripts and tests)");
   }
 
   void Build(aura::Scene& scene) override {
     addBoxes(scene);
     scene.GetCamera()->SetPerspective(0.6f, 0.1f, 20.0f);
     placeCamera();
+    aura::TrackballReactor::Options trackball;
+    trackball.minDistance = 1.2f;
+    trackball.maxDistance = 20.0f;
+    trackball.viewportHeight = float(GetEnvironment().GetConfig().display.height);
+    AddReactor(std::make_shared<aura::TrackballReactor>(trackball));
     if (volumePath_.empty()) return;
     if (!rawSize_.empty()) {
       options_.raw = true;
@@ -67,44 +77,33 @@ class VolumeApp : public aura::Application {
     volume->AddShape(std::make_shared<aura::VolumeCube>(aura::VolumeBox(*texture, 2.0f)));
     volume->SetAppearance(std::make_shared<aura::Appearance>());
     volume->GetAppearance()->AddTexture(texture);
-    volume->GetAppearance()->SetTransferFunction(
-        std::make_shared<aura::TransferFunction>(aura::TransferFunctionFromSpec(tf_)));
+    auto tf = std::make_shared<aura::TransferFunction>(aura::TransferFunctionFromSpec(tf_));
+    volume->GetAppearance()->SetTransferFunction(tf);
     scene.AddGraph(volume);
+    aura::KeyReactor::Options keys;
+    for (const std::string& name : aura::TransferFunctionPresetNames())
+      keys.presets.push_back(aura::TransferFunctionPreset(name));
+    keys.screenshot = [this] { RequestScreenshot(); };
+    AddReactor(std::make_shared<aura::KeyReactor>(tf, std::move(keys)));
   }
 
-  void Step(double dt) override {
-    // Headless: a full orbit over the frames. Window: a slow turn unless the user drags.
+  void Step(double /*dt*/) override {
+    // Headless: a full orbit over the frames, until input steers the camera.
     const unsigned frames = FrameCount();
-    if (frames > 0)
-      azimuth_ = 2.0f * kPi * float(frame_) / float(frames);
-    else if (!dragging_)
-      azimuth_ += float(dt) * 0.3f;
+    if (frames > 0) azimuth_ = 2.0f * kPi * float(frame_) / float(frames);
     ++frame_;
-    placeCamera();
+    if (!steered_) return placeCamera();
+    const glm::vec3 eye = GetScene().GetCamera()->Eye();
+    if (printCamera_ && eye != printedEye_) {
+      std::printf("camera: frame %u eye %.6f %.6f %.6f\n", frame_ - 1, double(eye.x), double(eye.y), double(eye.z));
+      std::fflush(stdout);
+      printedEye_ = eye;
+    }
   }
 
   void React(const aura::InputEvent& e) override {
     using Kind = aura::InputEvent::Kind;
-    if (e.kind == Kind::MouseButton) {
-      dragging_ = e.action == 1;
-      lastX_ = e.x;
-      lastY_ = e.y;
-    } else if (e.kind == Kind::MouseMove && dragging_) {
-      azimuth_ -= float(e.x - lastX_) * 0.01f;
-      elevation_ = std::clamp(elevation_ + float(e.y - lastY_) * 0.5f, -89.0f, 89.0f);
-      lastX_ = e.x;
-      lastY_ = e.y;
-    } else if (e.kind == Kind::Scroll) {
-      distance_ = std::clamp(distance_ * std::pow(0.9f, float(e.y)), 1.2f, 20.0f);
-    } else if (e.kind == Kind::Key && e.action != 0) {
-      // GLFW key codes: arrows 262..265, '=' 61, '-' 45.
-      if (e.key == 263) azimuth_ += 0.1f;
-      if (e.key == 262) azimuth_ -= 0.1f;
-      if (e.key == 265) elevation_ = std::min(elevation_ + 5.0f, 89.0f);
-      if (e.key == 264) elevation_ = std::max(elevation_ - 5.0f, -89.0f);
-      if (e.key == 61) distance_ = std::max(distance_ * 0.9f, 1.2f);
-      if (e.key == 45) distance_ = std::min(distance_ / 0.9f, 20.0f);
-    }
+    if (e.kind != Kind::Resize && e.kind != Kind::Close) steered_ = true;
   }
 
  private:
@@ -172,8 +171,9 @@ class VolumeApp : public aura::Application {
   float elevation_ = 15.0f;
   float distance_ = 3.6f;
   unsigned frame_ = 0;
-  bool dragging_ = false;
-  double lastX_ = 0, lastY_ = 0;
+  bool steered_ = false;  // input came: the reactors own the camera
+  bool printCamera_ = false;
+  glm::vec3 printedEye_{0.0f};
 };
 
 }  // namespace

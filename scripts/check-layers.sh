@@ -16,7 +16,7 @@ declare -A public=(
   [aura/Error.h]=base [aura/Endpoint.h]=base [aura/Math.h]=base [aura/Fwd.h]=base [aura/Event.h]=base [aura/Image.h]=base
   [aura/Node.h]=scene [aura/Graph.h]=scene [aura/Scene.h]=scene [aura/Transform.h]=scene
   [aura/Camera.h]=scene [aura/Light.h]=scene [aura/Geometry.h]=scene [aura/Shape.h]=scene
-  [aura/Appearance.h]=scene [aura/Texture.h]=scene [aura/TransferFunction.h]=scene
+  [aura/Appearance.h]=scene [aura/Texture.h]=scene [aura/TransferFunction.h]=scene [aura/Reactor.h]=scene
   [aura/Volume.h]=io [aura/Config.h]=config [aura/sdk/RenderTarget.h]=gl
   [aura/Environment.h]=runtime [aura/Viewport.h]=runtime [aura/Application.h]=runtime
   [aura/sdk/Frame.h]=runtime [aura/sdk/Processor.h]=runtime [aura/sdk/Plugin.h]=runtime

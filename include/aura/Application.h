@@ -2,8 +2,11 @@
 #pragma once
 
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "aura/Event.h"
+#include "aura/Reactor.h"
 #include "aura/Scene.h"
 
 namespace CLI {
@@ -35,6 +38,15 @@ class Application {
   virtual void Step(double dt) { (void)dt; }
   virtual void React(const InputEvent& event) { (void)event; }
 
+  // Reactors see every event, in the order added, before React(); what they
+  // change in the scene goes out with the frame's delta.
+  void AddReactor(std::shared_ptr<Reactor> reactor);
+  // After this frame's chain has run, its image (if this process has one:
+  // Server mode="local") is written next to Display output as
+  // screenshot_NNNN.png, NNNN the frame number; in the cluster the display
+  // server holds the image, and a line says so.
+  void RequestScreenshot() { screenshot_ = true; }
+
   Scene& GetScene() { return scene_; }
   Environment& GetEnvironment() { return *environment_; }
   unsigned FrameCount() const { return frames_; }  // 0 = until the window closes
@@ -44,6 +56,8 @@ class Application {
   Scene scene_;
   std::unique_ptr<Environment> environment_;
   unsigned frames_ = 0;
+  std::vector<std::shared_ptr<Reactor>> reactors_;
+  bool screenshot_ = false;
 };
 
 int RunApplication(Application& app, int argc, char** argv);

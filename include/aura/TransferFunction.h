@@ -25,6 +25,7 @@ class TransferFunction {
   explicit TransferFunction(std::vector<Point> points, bool normalized = false);
 
   void AddPoint(float value, const Color& color);  // keeps points sorted by value
+  void SetPoints(std::vector<Point> points);       // sorts them by value
   const std::vector<Point>& Points() const { return points_; }
   bool Normalized() const { return normalized_; }
   void SetNormalized(bool n) { normalized_ = n; }

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
@@ -30,6 +31,33 @@ double median(std::vector<double> v) {
 
 Application::Application() = default;
 Application::~Application() = default;
+
+void Application::AddReactor(std::shared_ptr<Reactor> reactor) {
+  AURA_ASSERT(reactor != nullptr, "aura::Application::AddReactor(): null reactor");
+  reactors_.push_back(std::move(reactor));
+}
+
+namespace {
+
+void writeScreenshot(const Frame& frame, const std::string& program) {
+  if (!frame.image) {
+    std::cerr << program << ": screenshot: this process has no image (the display server shows the frames)\n";
+    return;
+  }
+  char name[64];
+  std::snprintf(name, sizeof name, "screenshot_%04llu.png", static_cast<unsigned long long>(frame.number));
+  const std::filesystem::path folder =
+      std::filesystem::path(frame.environment.GetConfig().display.output).parent_path();
+  const std::string path = (folder / name).string();
+  try {
+    frame.image->WritePng(path);
+    std::cerr << program << ": screenshot: " << path << "\n";
+  } catch (const FileError& e) {  // a failed screenshot does not end the session
+    std::cerr << program << ": screenshot: " << e.what() << "\n";
+  }
+}
+
+}  // namespace
 
 int RunApplication(Application& app, int argc, char** argv) {
   const std::string program = std::filesystem::path(argc > 0 ? argv[0] : "aura").filename().string();
@@ -90,7 +118,7 @@ int RunApplication(Application& app, int argc, char** argv) {
     std::vector<double> frameMs;
     auto last = Clock::now();
     PerformanceMonitor& performance = env.Performance();
-    for (std::uint64_t n = 0; frames == 0 ? !env.ShouldClose() : n < frames; ++n) {
+    for (std::uint64_t n = 0; !env.ShouldClose() && (frames == 0 || n < frames); ++n) {
       performance.BeginFrame();
       const auto start = Clock::now();
       Frame frame{app.scene_, env, env.Target()};
@@ -100,10 +128,17 @@ int RunApplication(Application& app, int argc, char** argv) {
       last = start;
       {
         const PerfScope scope(&performance, "application");
-        for (const auto& e : frame.events) app.React(e);
+        for (const auto& e : frame.events) {
+          for (const auto& reactor : app.reactors_) reactor->React(e, app.scene_);
+          app.React(e);
+        }
         app.Step(frame.dt);
       }
       env.GetViewport().Run(frame);
+      if (app.screenshot_) {
+        app.screenshot_ = false;
+        writeScreenshot(frame, program);
+      }
       frameMs.push_back(std::chrono::duration<double, std::milli>(Clock::now() - start).count());
       performance.EndFrame(n);
       progress.Frame(n + 1, frames);

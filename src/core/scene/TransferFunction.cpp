@@ -20,6 +20,12 @@ void TransferFunction::AddPoint(float value, const Color& color) {
   ++revision_;
 }
 
+void TransferFunction::SetPoints(std::vector<Point> points) {
+  std::stable_sort(points.begin(), points.end(), [](const Point& a, const Point& b) { return a.value < b.value; });
+  points_ = std::move(points);
+  ++revision_;
+}
+
 void TransferFunction::SetOpacityUnit(float d) {
   AURA_ASSERT(d >= 0.0f && d < INFINITY, "aura::TransferFunction::SetOpacityUnit(): need a finite distance >= 0");
   opacityUnit_ = d;
