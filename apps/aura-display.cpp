@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 
 #include <iostream>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,7 @@ int main(int argc, char** argv) {
   std::string outDir;
   unsigned port = 0;
   unsigned expect = 0;
+  std::optional<unsigned> http;
   std::vector<std::string> overrides;
   cli.add_option("--config", configPath, "aura.cfg to read (default: " + aura::DefaultConfigSearch() + ")");
   cli.add_option("--set", overrides, "override a config value: Tag.attribute=value (repeatable)");
@@ -26,6 +28,8 @@ int main(int argc, char** argv) {
   cli.add_option("--out", outDir, "write the frames to DIR/frame_%04d.png instead of Display output");
   cli.add_option("--expect", expect, "world size every rank must announce (default: any)")
       ->check(CLI::Range(1, 4096));
+  cli.add_option("--http", http, "serve the browser viewer on PORT of Server.bind (0: any free port)")
+      ->check(CLI::Range(0, 65535));
   try {
     cli.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -42,9 +46,11 @@ int main(int argc, char** argv) {
       options.output = escaped + "/frame_%04d.png";
     }
     options.expect = expect;
+    if (http) options.http = std::uint16_t(*http);
     aura::DisplayServer display(config, options);
     display.StopOnSignals();
     // A launcher waits for this line to learn the port.
+    if (http) std::cout << "aura-display: viewer on " << display.ViewerUrl() << std::endl;
     std::cout << "aura-display: listening on " << display.Address() << std::endl;
     display.Run();
   } catch (const std::exception& e) {

@@ -19,7 +19,13 @@ packages=(
   # although nothing links MPI: with mpicc but no mpi.h, bench/'s
   # find_package(MPI) fails the configure.
   iproute2 openssh-server openssh-client openmpi-bin libopenmpi-dev
+  # The interactive display (docs/interactive.md): JPEG frames for the browser
+  # viewer; its test drives chromium (puppeteer-core from npm, tests/browser),
+  # the window's test runs under Xvfb with xdotool and imagemagick's import.
+  libturbojpeg0-dev chromium nodejs xvfb xdotool imagemagick
 )
+# Debian's npm, unless the installed nodejs brings its own (it then conflicts).
+command -v npm >/dev/null || packages+=(npm)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
@@ -80,3 +86,12 @@ ln -sf /usr/share/mricron/templates/ch2.nii.gz "$data/mri-head.nii.gz"
 ln -sf /usr/share/mricron/templates/ch2better.nii.gz "$data/mri-head-hires.nii.gz"
 # Small MRI brain: 128 x 128 x 84 uint8 after a 62-byte header (raw).
 ln -sf /usr/share/doc/libvolpack1-dev/examples/brainsmall.den "$data/brainsmall.den"
+
+# The browser test's puppeteer-core, as tests/browser/package-lock.json pins
+# it (its install downloads no browser: the test drives Debian's chromium).
+browser="$root/tests/browser"
+if [ ! -f "$browser/node_modules/.package-lock.json" ] ||
+   [ "$browser/package-lock.json" -nt "$browser/node_modules/.package-lock.json" ]; then
+  echo "setup: installing tests/browser's node modules"
+  (cd "$browser" && npm ci --no-audit --no-fund --ignore-scripts --loglevel=error >/dev/null)
+fi

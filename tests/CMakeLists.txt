@@ -11,7 +11,7 @@ function(aura_add_test file)
   add_executable(${name} ${file} support/TestSupport.cpp)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE aura aura_warnings GTest::gtest_main
-                        PkgConfig::OSMESA PkgConfig::EGL PkgConfig::TINYXML2 ZLIB::ZLIB PNG::PNG Boost::headers Threads::Threads)
+                        PkgConfig::OSMESA PkgConfig::EGL PkgConfig::TINYXML2 PkgConfig::TURBOJPEG ZLIB::ZLIB PNG::PNG Boost::headers Threads::Threads)
   target_compile_definitions(${name} PRIVATE
     AURA_TEST_DATA_DIR="${AURA_TEST_DATA_DIR}"
     AURA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -120,6 +120,8 @@ aura_add_test(core/compositing/BinarySwapTest.cpp)
 aura_add_test(core/compositing/GlCompositorTest.cpp)
 aura_add_test(displayserver/FrameAssemblyTest.cpp)
 aura_add_test(displayserver/StencilCompositorTest.cpp)
+aura_add_test(displayserver/BrowserViewerTest.cpp)
+aura_add_test(displayserver/JpegFrameTest.cpp)
 aura_add_test(displayserver/DisplayServerTest.cpp)
 add_dependencies(DisplayServerTest aura-display)
 aura_add_test(apps/AuraVolumeTest.cpp)
@@ -132,3 +134,11 @@ add_dependencies(CommandLineTest aura-volume aura-ars aura-slave aura-display au
 add_test(NAME InstallTest COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install-test.sh
          ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/install-test)
 set_tests_properties(InstallTest PROPERTIES TIMEOUT 300)
+
+# The browser viewer in Debian's headless chromium, driven by puppeteer-core
+# (tests/browser: scripts/setup.sh installs its pinned node modules).
+find_program(AURA_NODE node REQUIRED)
+add_test(NAME BrowserViewer
+         COMMAND ${AURA_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/browser/viewer.test.mjs ${PROJECT_BINARY_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/browser-viewer)
+set_tests_properties(BrowserViewer PROPERTIES TIMEOUT 120)

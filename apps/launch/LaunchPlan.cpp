@@ -51,6 +51,7 @@ std::vector<ProcessSpec> BuildPlan(const LaunchOptions& o, const ArsEndpoint& ar
   if (o.slaves < 1) throw LaunchError("-n must be at least 1 (got " + std::to_string(o.slaves) + ")");
   if (o.master.empty()) throw LaunchError("no master command after --");
   if (!o.outDir.empty() && !o.display) throw LaunchError("--out needs --display (the display server writes the frames)");
+  if (o.http && !o.display) throw LaunchError("--http needs --display (the display server serves the viewer)");
   const auto n = unsigned(o.slaves);
   const std::string localArs = "Server.ars=" + ars.host + ":" + ars.port;
   const std::string remoteArs = "Server.ars=" + o.arsHost + ":" + ars.port;
@@ -82,6 +83,7 @@ std::vector<ProcessSpec> BuildPlan(const LaunchOptions& o, const ArsEndpoint& ar
                   ""};
     if (!o.hosts.empty()) d.argv.insert(d.argv.end(), {"--set", "Server.bind=0.0.0.0"});
     if (!o.outDir.empty()) d.argv.insert(d.argv.end(), {"--out", o.outDir});
+    if (o.http) d.argv.insert(d.argv.end(), {"--http", std::to_string(*o.http)});
     plan.push_back(d);
   }
 

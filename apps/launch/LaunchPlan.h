@@ -31,6 +31,7 @@ struct LaunchOptions {
   std::vector<std::string> master;        // the master command: program, then arguments
   std::string dumpDir;                    // --dump: slaves write their frames here ("": not)
   std::string outDir;                     // --out: the display writes the final frames here ("": its config's)
+  std::optional<unsigned> http;           // --http: the display's browser viewer port
   std::string token;                      // AURA_TOKEN of every process
   std::string lpNumThreads;               // the user's LP_NUM_THREADS; "": pick per slave
   unsigned cores = 1;                     // cores of this machine

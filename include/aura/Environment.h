@@ -38,8 +38,12 @@ class Environment {
   ClusterSession* Cluster() const { return cluster_; }  // null outside aura-slave
   PerformanceMonitor& Performance() { return *performance_; }  // disabled unless <Performance enabled="on">
 
-  std::vector<InputEvent> PollEvents();  // window input; empty when headless
-  bool ShouldClose() const;              // the window was closed
+  // This process's window input, then what QueueInput() added since.
+  std::vector<InputEvent> PollEvents();
+  bool ShouldClose() const;  // the window was closed, or a queued Close event asked to end
+  // Input from elsewhere (the display server's window or browser viewer,
+  // through the Transmit processor) for the next PollEvents().
+  void QueueInput(const std::vector<InputEvent>& events);
 
  private:
   Config config_;
@@ -49,6 +53,8 @@ class Environment {
   std::unique_ptr<ProcessorRegistry> registry_;
   std::unique_ptr<RenderContext> context_;
   std::unique_ptr<Viewport> viewport_;
+  std::vector<InputEvent> queued_;
+  bool closeQueued_ = false;
 };
 
 }  // namespace aura

@@ -1,4 +1,8 @@
 target_sources(aura PRIVATE
+  BrowserViewer.cpp
   DisplayServer.cpp
   FrameAssembly.cpp
-  StencilCompositor.cpp)
+  JpegFrame.cpp
+  StencilCompositor.cpp
+  ViewerInput.cpp
+  ViewerPage.cpp)

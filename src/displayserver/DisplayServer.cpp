@@ -21,6 +21,7 @@
 #include "core/compositing/CompositingStrategy.h"
 #include "core/compositing/GlCompositor.h"
 #include "core/net/Server.h"
+#include "displayserver/BrowserViewer.h"
 #include "displayserver/FrameAssembly.h"
 #include "displayserver/StencilCompositor.h"
 
@@ -35,6 +36,8 @@ constexpr std::size_t kMaxQueuedAcks = 1024;
 // Frames in flight at once: the master keeps at most framesInFlight, and a
 // few more cover ranks that are a frame ahead of the others.
 constexpr std::size_t kMinFramesInFlight = 8;
+// Frames whose input times, or present times, are kept for the latency.
+constexpr std::size_t kMaxInputFrames = 64;
 
 net::ServerOptions serverOptions(const Config& config, std::uint16_t port, PerformanceMonitor& performance) {
   net::ServerOptions o;
@@ -95,6 +98,7 @@ const Config& checked(const Config& config) {
 struct DisplayServer::Impl {
   Impl(const Config& config, DisplayServerOptions options)
       : pattern(options.output.empty() ? checked(config).display.output : options.output),
+        writePngs(!options.http || !options.output.empty()),
         gl(checked(config)),
         assembly(assemblyOptions(config, options.expect, gl)),
         tick(std::clamp(Ms(config.server.timeoutMs / 10), Ms(10), Ms(200))),
@@ -104,7 +108,21 @@ struct DisplayServer::Impl {
                    [this](const net::SessionPtr& s) { onOpened(s); },
                    [this](const net::SessionPtr& s, net::Message m) { onMessage(s, std::move(m)); },
                    [this](const net::SessionPtr& s, const std::string& reason) { onClosed(s, reason); },
-               }) {}
+               }) {
+    if (!options.http) return;
+    BrowserViewerOptions o;
+    o.address = config.server.bind;
+    o.port = *options.http;
+    o.token = config.server.token;
+    o.timeout = Ms(config.server.timeoutMs);
+    viewer = std::make_unique<BrowserViewer>(
+        o, [this](std::vector<InputEvent> events) { SendInputLater(std::move(events)); },
+        [this](const std::string& line) { server.Log(line); });
+  }
+
+  void SendInputLater(std::vector<InputEvent> events) {
+    server.Post([this, events = std::move(events)]() mutable { sendInput(std::move(events)); });
+  }
 
   // Everything below runs on the server thread.
   void onOpened(const net::SessionPtr& session) {
@@ -118,10 +136,11 @@ struct DisplayServer::Impl {
   }
 
   void onMessage(const net::SessionPtr& session, net::Message m) {
-    if (m.type != net::MessageType::DisplayTiles || session->PeerHello().role != net::Role::Slave)
-      return reject(session, "unexpected " + net::TypeName(m.type) + " message from a " +
-                                 net::RoleName(session->PeerHello().role) +
-                                 " (the display takes DisplayTiles from slaves)");
+    const net::Role role = session->PeerHello().role;
+    if (m.type == net::MessageType::FrameInput && role == net::Role::Master) return onFrameInput(session, m);
+    if (m.type != net::MessageType::DisplayTiles || role != net::Role::Slave)
+      return reject(session, "unexpected " + net::TypeName(m.type) + " message from a " + net::RoleName(role) +
+                                 " (the display takes DisplayTiles from slaves, FrameInput from the master)");
     // The display's frame runs from the first piece to a present, then from
     // one present to the next.
     if (!performance.InFrame()) performance.BeginFrame();
@@ -154,6 +173,37 @@ struct DisplayServer::Impl {
     }
     performance.EndFrame(m.frame);
     performance.BeginFrame();
+  }
+
+  // The master names the display's events that a frame applies: their
+  // latency ends when that frame is presented (or ended, if it already was).
+  void onFrameInput(const net::SessionPtr& session, const net::Message& m) {
+    try {
+      std::vector<double> times = UnpackFrameInput(m);
+      if (const auto shown = presentedAt.find(m.frame); shown != presentedAt.end()) {
+        recordLatency(times, shown->second);
+        return;
+      }
+      if (m.frame < nextFrame) return;  // presented so long ago it was forgotten: no honest figure
+      inputOf[m.frame] = std::move(times);
+      if (inputOf.size() > kMaxInputFrames) inputOf.erase(inputOf.begin());
+    } catch (const DecodeError& e) {
+      reject(session, e.what());
+    }
+  }
+
+  void recordLatency(const std::vector<double>& times, double shownAt) {
+    for (const double t : times) performance.AddInputLatency(1000.0 * (shownAt - t));
+  }
+
+  // Input taken at this display (window, browser viewer), for the master.
+  void sendInput(std::vector<InputEvent> events) {
+    if (!master || !master->IsOpen() || events.empty()) return;
+    for (std::size_t i = 0; i < events.size(); i += kMaxDisplayInputEvents) {
+      const auto first = events.begin() + std::ptrdiff_t(i);
+      const auto last = events.begin() + std::ptrdiff_t(std::min(events.size(), i + kMaxDisplayInputEvents));
+      master->Send(PackDisplayInput(std::vector<InputEvent>(first, last)));
+    }
   }
 
   void onClosed(const net::SessionPtr& session, const std::string& reason) {
@@ -191,6 +241,18 @@ struct DisplayServer::Impl {
   }
 
   void present(std::uint64_t frame, const Image& image) {
+    if (viewer) {
+      try {
+        viewer->Publish(frame, image);
+      } catch (const std::exception& e) {
+        server.Log("frame " + std::to_string(frame) + ": viewer: " + e.what());
+      }
+    }
+    if (writePngs) writePng(frame, image);
+    acknowledge(frame);
+  }
+
+  void writePng(std::uint64_t frame, const Image& image) {
     try {
       const std::filesystem::path path = FramePath(pattern, frame);
       if (path.has_parent_path()) {
@@ -204,8 +266,18 @@ struct DisplayServer::Impl {
       // Still acknowledged: a full disk must not stall the whole session.
       server.Log("frame " + std::to_string(frame) + ": " + e.what());
     }
+  }
+
+  void acknowledge(std::uint64_t frame) {
     ++presented;
     nextFrame = std::max(nextFrame, frame + 1);
+    const double shownAt = InputClock();
+    if (const auto input = inputOf.find(frame); input != inputOf.end()) {
+      recordLatency(input->second, shownAt);
+      inputOf.erase(input);
+    }
+    presentedAt[frame] = shownAt;
+    if (presentedAt.size() > kMaxInputFrames) presentedAt.erase(presentedAt.begin());
     if (master && master->IsOpen()) {
       master->Send(PackFrameDone({}, frame));
     } else {
@@ -239,6 +311,7 @@ struct DisplayServer::Impl {
   }
 
   std::string pattern;
+  bool writePngs;
   GlCompositing gl;  // before the assembly, which composites with it
   FrameAssembly assembly;
   Ms tick;
@@ -249,6 +322,8 @@ struct DisplayServer::Impl {
   std::uint32_t worldSize = 0;                           // as the last piece said
   std::uint64_t nextFrame = 0;                           // after the newest presented frame
   std::deque<std::uint64_t> pendingAcks;
+  std::map<std::uint64_t, std::vector<double>> inputOf;  // frame -> times of the display's events it applies
+  std::map<std::uint64_t, double> presentedAt;           // the newest frames' present times (InputClock)
   std::atomic<std::uint64_t> presented{0}, dropped{0};
   PerformanceMonitor performance;  // <Performance>: aura-perf-display.csv
 
@@ -256,7 +331,8 @@ struct DisplayServer::Impl {
   std::condition_variable tickerWake;
   bool tickerStop = false;
 
-  net::Server server;  // last: destroyed first, so no handler outlives the state above
+  net::Server server;  // destroyed after the viewer, which posts to it
+  std::unique_ptr<BrowserViewer> viewer;  // last: destroyed first, so no input outlives the state above
 };
 
 DisplayServer::DisplayServer(const Config& config, DisplayServerOptions options)
@@ -292,9 +368,22 @@ void DisplayServer::Run() {
     }
   } ticker{impl_.get()};
   impl_->server.Run();
+  const PerformanceMonitor::Latency latency = impl_->performance.InputLatency();
+  if (latency.count > 0) {
+    char line[160];
+    std::snprintf(line, sizeof line, "input-to-display latency over %zu events: median %.1f ms, p95 %.1f ms",
+                  latency.count, latency.medianMs, latency.p95Ms);
+    impl_->server.Log(line);
+  }
 }
 
 void DisplayServer::Stop() { impl_->server.Stop(); }
+
+void DisplayServer::SendInput(std::vector<InputEvent> events) { impl_->SendInputLater(std::move(events)); }
+
+std::string DisplayServer::ViewerUrl() const { return impl_->viewer ? impl_->viewer->Url() : ""; }
+
+PerformanceMonitor::Latency DisplayServer::InputLatency() const { return impl_->performance.InputLatency(); }
 
 std::uint64_t DisplayServer::FramesPresented() const { return impl_->presented.load(); }
 std::uint64_t DisplayServer::FramesDropped() const { return impl_->dropped.load(); }

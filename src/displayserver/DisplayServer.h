@@ -7,7 +7,12 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
+#include <vector>
+
+#include "aura/Event.h"
+#include "core/perf/PerformanceMonitor.h"
 
 namespace aura {
 
@@ -17,6 +22,10 @@ struct DisplayServerOptions {
   std::uint16_t port = 0;      // 0: an ephemeral port
   std::string output;          // frame file pattern; "" for Display output
   std::uint32_t expect = 0;    // world size every piece must announce; 0: any
+  // The browser viewer's port (BrowserViewer.h) on Server.bind; 0 an
+  // ephemeral one; none: no viewer. With a viewer, frames are written as
+  // PNGs only where `output` asks.
+  std::optional<std::uint16_t> http;
 };
 
 // Listens on Server.bind; slaves (the ranks) and one master may connect with
@@ -35,6 +44,7 @@ class DisplayServer {
 
   std::uint16_t Port() const;
   std::string Address() const;  // "127.0.0.1:PORT"
+  std::string ViewerUrl() const;  // "http://127.0.0.1:PORT/"; "" without a viewer
   // SIGINT and SIGTERM log "aura-display: stopping (SIGTERM)" and end Run().
   // Call before Run(), on the thread that runs it.
   void StopOnSignals();
@@ -42,6 +52,15 @@ class DisplayServer {
   // leaving (Bye or close) once no frame is in flight any more.
   void Run();
   void Stop();  // thread-safe
+
+  // Sends input taken at the display to the master (DisplayInput), for its
+  // reactors; each event's time is its InputClock(). Nothing while no master
+  // is connected. Thread-safe.
+  void SendInput(std::vector<InputEvent> events);
+  // Input-to-display latency of the events sent with SendInput, as the
+  // master's FrameInput names the frames that apply them (<Performance
+  // enabled="on">; otherwise no samples).
+  PerformanceMonitor::Latency InputLatency() const;
 
   std::uint64_t FramesPresented() const;  // since construction
   std::uint64_t FramesDropped() const;

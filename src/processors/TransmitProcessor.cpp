@@ -1,6 +1,7 @@
 #include "processors/TransmitProcessor.h"
 
 #include <algorithm>
+#include <optional>
 #include <iostream>
 #include <set>
 
@@ -30,6 +31,7 @@ void TransmitProcessor::doConfigure(ProcessorParams& params, Environment& enviro
   framesInFlight_ = config.server.framesInFlight;
   const ArsAccessPoint ap = ArsClient::QueryAccessPoint(config);
   worldSize_ = ap.worldSize;
+  environment_ = &environment;
   connection_ = ConnectAs(config, ap.endpoint, net::Role::Master, "master");
   // With a display server, a frame is done when the display has shown it.
   if (config.server.display) display_ = ConnectAs(config, *config.server.display, net::Role::Master, "master");
@@ -50,12 +52,28 @@ void TransmitProcessor::doProcess(Frame& frame) {
   update.scene = encoder_.Encode(frame.scene, &stats);
   const net::Message message = PackFrameUpdate(update, frame.number);
   const auto start = Clock::now();
+  // The display's events queued before this frame's PollEvents are in its
+  // events: the display learns so before any rank can deliver the frame.
+  if (display_ && !inputTimes_.empty()) {
+    display_->Send(PackFrameInput(inputTimes_, frame.number));
+    inputTimes_.clear();
+  }
   connection_->Send(message);
   if (updateBytes_.empty()) {
     initialSendMs_ = msSince(start);
     initialTextureBytes_ = stats.textureBytes;
   }
   updateBytes_.push_back(message.payload.size());
+  // Input that has come meanwhile, for the next frame, even while frames in
+  // flight leave no ack to wait for.
+  while (display_ && pendingDisplay_.empty()) {
+    std::optional<net::Message> m = display_->Poll(std::chrono::milliseconds(0));
+    if (!m) break;
+    if (m->type == net::MessageType::DisplayInput)
+      takeDisplayInput(*m);
+    else
+      pendingDisplay_.push_back(std::move(*m));
+  }
   inFlight_.push_back({frame.number, verify_ ? SceneHash(frame.scene) : 0, start});
   const PerfScope scope(performance_, "wait_ack");
   while (inFlight_.size() >= framesInFlight_) awaitAck();
@@ -81,13 +99,41 @@ void TransmitProcessor::awaitAck() {
     throw net::NetError("frame " + std::to_string(expected.frame) + ": " + std::to_string(ranks.size()) + " of " +
                         std::to_string(worldSize_) + " slaves reported");
   if (display_) {
-    const net::Message shown = display_->Receive();
+    const net::Message shown = receiveFromDisplay();
     if (shown.type != net::MessageType::FrameDone || shown.frame != expected.frame)
       throw net::NetError(display_->Describe() + ": expected FrameDone of frame " + std::to_string(expected.frame) +
                           ", got " + net::TypeName(shown.type) + " of frame " + std::to_string(shown.frame));
   }
   ++acked_;
   inFlight_.pop_front();
+}
+
+net::Message TransmitProcessor::receiveFromDisplay() {
+  if (!pendingDisplay_.empty()) {
+    net::Message m = std::move(pendingDisplay_.front());
+    pendingDisplay_.pop_front();
+    return m;
+  }
+  for (;;) {
+    net::Message m = display_->Receive();
+    if (m.type != net::MessageType::DisplayInput) return m;
+    takeDisplayInput(m);
+  }
+}
+
+void TransmitProcessor::takeDisplayInput(const net::Message& m) {
+  std::vector<InputEvent> events;
+  try {
+    events = UnpackDisplayInput(m);
+  } catch (const DecodeError& e) {
+    throw net::NetError(display_->Describe() + ": " + e.what());
+  }
+  // Input beyond what one frame can carry back is dropped: a display that
+  // floods the master must not grow its queue without bound.
+  const std::size_t room = kMaxFrameInputTimes - std::min<std::size_t>(inputTimes_.size(), kMaxFrameInputTimes);
+  if (events.size() > room) events.resize(room);
+  for (const InputEvent& e : events) inputTimes_.push_back(e.time);
+  environment_->QueueInput(events);
 }
 
 void TransmitProcessor::doFinish() {

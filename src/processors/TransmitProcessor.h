@@ -10,6 +10,7 @@
 
 #include "aura/sdk/Processor.h"
 #include "core/cluster/SceneCodec.h"
+#include "core/net/Message.h"
 
 namespace aura {
 
@@ -23,7 +24,10 @@ class Connection;
 // most Server framesInFlight frames are unacknowledged: beyond that it
 // waits (Server timeoutMs) for the FrameDone that comes back up the
 // forwarding tree once every slave is done (and, with Server display, for
-// the display's FrameDone once it has shown the frame). With verify="on" every slave
+// the display's FrameDone once it has shown the frame). Input the display
+// sends (DisplayInput) goes into the next frame's events, through the
+// Environment, to the reactors; the display then learns which frame applies
+// it (FrameInput) to measure the latency. With verify="on" every slave
 // reports its replica's hash and a replica that differs from the master is
 // an error. Its performance scopes: "transmit" (encode and send, from the
 // viewport) and, nested, "wait_ack". docs/processors/transmit.md.
@@ -37,6 +41,8 @@ class TransmitProcessor : public Processor {
   void doProcess(Frame& frame) override;
   void doFinish() override;
   void awaitAck();
+  net::Message receiveFromDisplay();  // the next FrameDone; input on the way is queued
+  void takeDisplayInput(const net::Message& m);
 
   struct InFlight {
     std::uint64_t frame;
@@ -52,6 +58,9 @@ class TransmitProcessor : public Processor {
   unsigned framesInFlight_ = 2;
   unsigned worldSize_ = 0;
   std::deque<InFlight> inFlight_;
+  Environment* environment_ = nullptr;
+  std::vector<double> inputTimes_;  // of the display's events queued for the next frame
+  std::deque<net::Message> pendingDisplay_;  // display messages read while polling for input
   // For the summary: bytes of each update, and frame 0's timings.
   std::vector<std::size_t> updateBytes_;
   std::size_t initialTextureBytes_ = 0;

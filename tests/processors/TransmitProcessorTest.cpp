@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <iostream>
+#include <thread>
 
 #include "aura/Camera.h"
 #include "aura/Environment.h"
@@ -12,6 +13,9 @@
 #include "aura/sdk/Frame.h"
 #include "core/cluster/FramePackets.h"
 #include "core/cluster/SceneCodec.h"
+#include "core/net/Connection.h"
+#include "displayserver/DisplayServer.h"
+#include "support/CompositingSupport.h"
 #include "support/LoopbackCluster.h"
 #include "support/SceneSupport.h"
 #include "support/TestSupport.h"
@@ -30,8 +34,9 @@ struct Transmitting {
   ClusterSession& slave;
   Scene scene;
 
-  explicit Transmitting(const Params& params = {}, unsigned framesInFlight = 2, unsigned timeoutMs = 3000)
-      : env(masterConfig(cluster.GetConfig(), params, framesInFlight, timeoutMs), "remote"),
+  explicit Transmitting(const Params& params = {}, unsigned framesInFlight = 2, unsigned timeoutMs = 3000,
+                        std::optional<Endpoint> display = {})
+      : env(withDisplay(masterConfig(cluster.GetConfig(), params, framesInFlight, timeoutMs), display), "remote"),
         slave(cluster.Session(0)) {
     scene.AddGraph(test::VolumeGeometry("volume", 16, 16, 16, Box(-1, -1, -1, 1, 1, 1)));
     scene.GetCamera()->LookAt({0, 0, 5}, {0, 0, 0}, {0, 1, 0});
@@ -42,6 +47,11 @@ struct Transmitting {
     config.server.framesInFlight = framesInFlight;
     config.server.timeoutMs = timeoutMs;  // the master's waits only
     config.viewports = {ViewportConfig{"remote", {ProcessorConfig{"transmit", params, "test.cfg", 2}}, 0}};
+    return config;
+  }
+
+  static Config withDisplay(Config config, std::optional<Endpoint> display) {
+    config.server.display = display;
     return config;
   }
 
@@ -159,6 +169,80 @@ TEST(TransmitProcessor, badVerifyValueIsAConfigError) {
   EXPECT_EQ(test::ErrorOf<ConfigError>([&] { Environment env(config, "remote"); }),
             "test.cfg:2: transmit.verify: bad value \"yes\" (expected one of: on, off)");
   cluster.ConnectMaster();  // lets the slave's join end
+}
+
+// An in-process display server on the loopback cluster's token, its frames
+// and performance log in a temporary folder, served on its own thread.
+struct RunningDisplay {
+  Config config;
+  DisplayServer server;
+  std::thread thread{[this] { server.Run(); }};
+
+  explicit RunningDisplay(const Config& cluster) : config(displayConfig(cluster)), server(config, {}) {}
+  ~RunningDisplay() {
+    server.Stop();
+    thread.join();
+  }
+  static Config displayConfig(Config config) {
+    const std::string dir = test::TempDir("transmit-display");
+    config.display.output = dir + "/frame_%04d.png";
+    config.performance.enabled = true;
+    config.performance.output = dir + "/perf-%s.csv";
+    return config;
+  }
+  Endpoint Address() const { return Endpoint{"127.0.0.1", server.Port()}; }
+  // A rank's whole 8x4 frame, as the one slave of the session.
+  void deliver(net::Connection& rank, std::uint64_t frame) {
+    const Region all{0, 0, 8, 4};
+    rank.Send(PackDisplayTiles(
+        DisplayPiece{0, 1, 8, 4, Image::Format::RGBA8, {Tile{all, test::Solid(8, 4, {200, 100, 50, 255}), Tile::kFinalLayer}}},
+        frame));
+  }
+};
+
+TEST(TransmitProcessor, displayInputReachesTheNextFrameAndItsLatencyIsMeasured) {
+  RunningDisplay display(test::LoopbackConfig());
+  Transmitting master(Params{}, 1, 3000, display.Address());
+  const Config& config = master.cluster.GetConfig();
+  auto rank = net::Connection::Connect(
+      "127.0.0.1", display.server.Port(), net::Hello{net::kProtocolVersion, net::Role::Slave, config.server.token, "rank 0"},
+      std::chrono::milliseconds(2000), 1u << 20);
+
+  master.slave.FinishFrame(0);
+  display.deliver(*rank, 0);
+  master.transmit(0);  // its display ack says the display has the master
+
+  InputEvent drag;
+  drag.kind = InputEvent::Kind::MouseMove;
+  drag.x = 12;
+  drag.y = 34;
+  drag.time = InputClock() - 0.25;  // taken a quarter second ago
+  display.server.SendInput({drag});
+  master.slave.FinishFrame(1);
+  display.deliver(*rank, 1);  // after the input: the display sends it first
+  master.transmit(1);
+
+  const std::vector<InputEvent> queued = master.env.PollEvents();
+  ASSERT_EQ(queued.size(), 1u);
+  EXPECT_EQ(queued[0].kind, InputEvent::Kind::MouseMove);
+  EXPECT_EQ(queued[0].x, 12.0);
+  EXPECT_EQ(queued[0].y, 34.0);
+  EXPECT_EQ(queued[0].time, drag.time);
+  master.slave.FinishFrame(2);
+  display.deliver(*rank, 2);
+  master.transmit(2, queued);
+  master.finish();
+
+  // Frame 2 applied the drag: its latency runs from the drag to frame 2's present.
+  master.slave.ReceiveFromUpstream();
+  master.slave.ReceiveFromUpstream();
+  const FrameUpdate third = UnpackFrameUpdate(master.slave.ReceiveFromUpstream());
+  ASSERT_EQ(third.events.size(), 1u);
+  EXPECT_EQ(third.events[0].time, drag.time);
+  const PerformanceMonitor::Latency latency = display.server.InputLatency();
+  EXPECT_EQ(latency.count, 1u);
+  EXPECT_GE(latency.medianMs, 250.0);
+  EXPECT_LT(latency.medianMs, 250.0 + 30000.0);
 }
 
 }  // namespace

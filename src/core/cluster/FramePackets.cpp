@@ -20,6 +20,40 @@ FrameSize readSize(ByteReader& r) {
   return size;
 }
 
+void writeEvents(ByteWriter& w, const std::vector<InputEvent>& events) {
+  w.Put(std::uint32_t(events.size()));
+  for (const InputEvent& e : events) {
+    w.Put(e.kind);
+    w.Put(std::int32_t(e.key));
+    w.Put(std::int32_t(e.action));
+    w.Put(std::int32_t(e.mods));
+    w.Put(e.x);
+    w.Put(e.y);
+    w.Put(e.time);
+  }
+}
+
+std::vector<InputEvent> readEvents(ByteReader& r, std::uint32_t min, std::uint32_t max) {
+  const auto n = r.Get<std::uint32_t>("event count");
+  if (n < min || n > max)
+    r.Fail("event count " + std::to_string(n) + " outside " + std::to_string(min) + ".." + std::to_string(max));
+  // Each event takes 37 bytes: a count beyond what the payload holds fails
+  // before anything is allocated for it.
+  if (r.Remaining() < std::size_t(n) * 37) r.Fail("event count " + std::to_string(n) + " exceeds the payload");
+  std::vector<InputEvent> events(n);
+  for (InputEvent& e : events) {
+    e.kind = r.Get<InputEvent::Kind>("event kind");
+    if (std::uint8_t(e.kind) > std::uint8_t(InputEvent::Kind::Close)) r.Fail("event kind: unknown");
+    e.key = r.Get<std::int32_t>("event key");
+    e.action = r.Get<std::int32_t>("event action");
+    e.mods = r.Get<std::int32_t>("event mods");
+    e.x = r.Get<double>("event x");
+    e.y = r.Get<double>("event y");
+    e.time = r.Get<double>("event time");
+  }
+  return events;
+}
+
 }  // namespace
 
 net::Message PackFrameUpdate(const FrameUpdate& update, std::uint64_t frame) {
@@ -27,15 +61,7 @@ net::Message PackFrameUpdate(const FrameUpdate& update, std::uint64_t frame) {
   w.Put<std::uint8_t>(update.verify ? 1 : 0);
   w.Put(update.size.width);
   w.Put(update.size.height);
-  w.Put(std::uint32_t(update.events.size()));
-  for (const InputEvent& e : update.events) {
-    w.Put(e.kind);
-    w.Put(std::int32_t(e.key));
-    w.Put(std::int32_t(e.action));
-    w.Put(std::int32_t(e.mods));
-    w.Put(e.x);
-    w.Put(e.y);
-  }
+  writeEvents(w, update.events);
   w.PutBytes(update.scene);
   return net::Message{net::MessageType::SceneUpdate, frame, w.Take()};
 }
@@ -48,18 +74,7 @@ FrameUpdate UnpackFrameUpdate(const net::Message& message) {
   if (flags > 1) r.Fail("flags: unknown bits " + std::to_string(flags));
   u.verify = flags == 1;
   u.size = readSize(r);
-  const auto n = r.Get<std::uint32_t>("event count");
-  if (n > kMaxEvents) r.Fail("event count " + std::to_string(n) + " exceeds " + std::to_string(kMaxEvents));
-  u.events.resize(n);
-  for (InputEvent& e : u.events) {
-    e.kind = r.Get<InputEvent::Kind>("event kind");
-    if (std::uint8_t(e.kind) > std::uint8_t(InputEvent::Kind::Close)) r.Fail("event kind: unknown");
-    e.key = r.Get<std::int32_t>("event key");
-    e.action = r.Get<std::int32_t>("event action");
-    e.mods = r.Get<std::int32_t>("event mods");
-    e.x = r.Get<double>("event x");
-    e.y = r.Get<double>("event y");
-  }
+  u.events = readEvents(r, 0, kMaxEvents);
   const auto scene = r.GetBytes(r.Remaining(), "scene");
   u.scene.assign(scene.begin(), scene.end());
   return u;
@@ -137,6 +152,39 @@ DisplayPiece UnpackDisplayTiles(const net::Message& message) {
   }
   r.ExpectEnd();
   return piece;
+}
+
+net::Message PackDisplayInput(const std::vector<InputEvent>& events) {
+  ByteWriter w;
+  writeEvents(w, events);
+  return net::Message{net::MessageType::DisplayInput, 0, w.Take()};
+}
+
+std::vector<InputEvent> UnpackDisplayInput(const net::Message& message) {
+  net::ExpectType(message, net::MessageType::DisplayInput);
+  ByteReader r(message.payload, "DisplayInput message");
+  std::vector<InputEvent> events = readEvents(r, 1, kMaxDisplayInputEvents);
+  r.ExpectEnd();
+  return events;
+}
+
+net::Message PackFrameInput(const std::vector<double>& times, std::uint64_t frame) {
+  ByteWriter w;
+  w.Put(std::uint32_t(times.size()));
+  for (double t : times) w.Put(t);
+  return net::Message{net::MessageType::FrameInput, frame, w.Take()};
+}
+
+std::vector<double> UnpackFrameInput(const net::Message& message) {
+  net::ExpectType(message, net::MessageType::FrameInput);
+  ByteReader r(message.payload, "FrameInput message");
+  const auto n = r.Get<std::uint32_t>("time count");
+  if (n > kMaxFrameInputTimes)
+    r.Fail("time count " + std::to_string(n) + " exceeds " + std::to_string(kMaxFrameInputTimes));
+  std::vector<double> times(n);
+  for (double& t : times) t = r.Get<double>("time");
+  r.ExpectEnd();
+  return times;
 }
 
 }  // namespace aura

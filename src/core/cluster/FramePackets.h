@@ -1,5 +1,6 @@
 // The per-frame messages (docs/protocol.md): SceneUpdate carries the scene
-// delta and the master's input events of a frame; FrameDone flows back up
+// delta and the master's input events of a frame; DisplayInput and
+// FrameInput carry input from the display and its latency bookkeeping; FrameDone flows back up
 // the forwarding tree once a frame is done; DisplayTiles carries a rank's
 // part of the final image to the display server.
 #pragma once
@@ -56,6 +57,20 @@ struct DisplayPiece {
 net::Message PackDisplayTiles(const DisplayPiece& piece, std::uint64_t frame);
 // DecodeError "DisplayTiles message: <field>: <what>" if malformed.
 DisplayPiece UnpackDisplayTiles(const net::Message& message);
+
+// Input taken at the display (its window or browser viewer), for the
+// master's reactors: 1..kMaxDisplayInputEvents events, each with its time on
+// the display's InputClock().
+inline constexpr std::uint32_t kMaxDisplayInputEvents = 1024;
+net::Message PackDisplayInput(const std::vector<InputEvent>& events);
+std::vector<InputEvent> UnpackDisplayInput(const net::Message& message);  // DecodeError
+
+// The master tells the display which of its events a frame is the first to
+// apply (their times), before the frame's SceneUpdate: the display measures
+// input-to-display latency on its own clock when it presents that frame.
+inline constexpr std::uint32_t kMaxFrameInputTimes = 4096;
+net::Message PackFrameInput(const std::vector<double>& times, std::uint64_t frame);
+std::vector<double> UnpackFrameInput(const net::Message& message);  // DecodeError
 
 // The largest final image a piece may announce (as Display width/height).
 inline constexpr std::uint32_t kMaxDisplaySize = 16384;

@@ -155,6 +155,7 @@ class GlfwContext final : public RenderContext {
     e.key = key;
     e.action = action;
     e.mods = mods;
+    e.time = InputClock();
     self(window).events_.push_back(e);
   }
   static void onMouseButton(GLFWwindow* window, int button, int action, int mods) {
@@ -164,6 +165,7 @@ class GlfwContext final : public RenderContext {
     e.action = action;
     e.mods = mods;
     glfwGetCursorPos(window, &e.x, &e.y);
+    e.time = InputClock();
     self(window).events_.push_back(e);
   }
   static void onCursor(GLFWwindow* window, double x, double y) {
@@ -171,6 +173,7 @@ class GlfwContext final : public RenderContext {
     e.kind = InputEvent::Kind::MouseMove;
     e.x = x;
     e.y = y;
+    e.time = InputClock();
     self(window).events_.push_back(e);
   }
   static void onScroll(GLFWwindow* window, double x, double y) {
@@ -178,11 +181,13 @@ class GlfwContext final : public RenderContext {
     e.kind = InputEvent::Kind::Scroll;
     e.x = x;
     e.y = y;
+    e.time = InputClock();
     self(window).events_.push_back(e);
   }
   static void onClose(GLFWwindow* window) {
     InputEvent e;
     e.kind = InputEvent::Kind::Close;
+    e.time = InputClock();
     self(window).events_.push_back(e);
   }
   static void onResize(GLFWwindow* window, int width, int height) {
@@ -190,6 +195,7 @@ class GlfwContext final : public RenderContext {
     e.kind = InputEvent::Kind::Resize;
     e.x = width;
     e.y = height;
+    e.time = InputClock();
     self(window).events_.push_back(e);
   }
 

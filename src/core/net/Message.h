@@ -29,7 +29,7 @@ class NetError : public std::runtime_error {
 };
 
 inline constexpr std::uint32_t kMagic = 0x41525541;  // the bytes "AURA"
-inline constexpr std::uint16_t kProtocolVersion = 2;
+inline constexpr std::uint16_t kProtocolVersion = 3;
 inline constexpr std::size_t kHeaderSize = 24;
 // The limit of every message before the hello completes (Hello, Welcome,
 // Refuse), so an unauthenticated peer cannot make us allocate maxMessageBytes.
@@ -56,6 +56,8 @@ enum class MessageType : std::uint16_t {
   FrameDone = 22,        // frame number in the header; replica reports (FramePackets.h), pacing ack
   Pixels = 100,          // compositing data between ranks: bytes, then u32 source rank, u32 tag
   DisplayTiles = 200,    // slave -> display: one per rank and frame, the rank's tiles (docs/displayserver.md)
+  DisplayInput = 201,    // display -> master: input events taken at the display (docs/interactive.md)
+  FrameInput = 202,      // master -> display: the times of the display's events the frame in the header applies
 };
 
 bool IsKnownType(std::uint16_t type);

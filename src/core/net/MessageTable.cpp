@@ -27,6 +27,8 @@ constexpr std::array kMessages{
     MessageInfo{MessageType::FrameDone, "FrameDone"},
     MessageInfo{MessageType::Pixels, "Pixels"},
     MessageInfo{MessageType::DisplayTiles, "DisplayTiles"},
+    MessageInfo{MessageType::DisplayInput, "DisplayInput"},
+    MessageInfo{MessageType::FrameInput, "FrameInput"},
 };
 
 const MessageInfo* find(std::uint16_t type) {

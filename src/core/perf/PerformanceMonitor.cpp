@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -107,6 +108,37 @@ bool PerformanceMonitor::InFrame() const {
   if (!enabled_) return false;
   std::lock_guard lock(mutex_);
   return inFrame_;
+}
+
+void PerformanceMonitor::AddInputLatency(double ms) {
+  if (!enabled_) return;
+  std::lock_guard lock(mutex_);
+  if (latencies_.size() < kMaxLatencies) {
+    latencies_.push_back(ms);
+  } else {
+    latencies_[nextLatency_] = ms;
+    nextLatency_ = (nextLatency_ + 1) % kMaxLatencies;
+  }
+}
+
+PerformanceMonitor::Latency PerformanceMonitor::InputLatency() const {
+  std::vector<double> v;
+  {
+    std::lock_guard lock(mutex_);
+    v = latencies_;
+  }
+  Latency l;
+  l.count = v.size();
+  if (v.empty()) return l;
+  // Nearest rank: the smallest sample with at least p of them at or below it.
+  auto rank = [&](double p) {
+    const std::size_t k = std::size_t(std::ceil(p * double(v.size())));
+    std::nth_element(v.begin(), v.begin() + std::ptrdiff_t(k - 1), v.end());
+    return v[k - 1];
+  };
+  l.medianMs = rank(0.5);
+  l.p95Ms = rank(0.95);
+  return l;
 }
 
 void PerformanceMonitor::Flush() {

@@ -72,6 +72,17 @@ class PerformanceMonitor {
     if (enabled_) bytesReceived_.fetch_add(n, std::memory_order_relaxed);
   }
 
+  // Input-to-display latency: from an input event's time to the present of
+  // the first frame that applies it (the display measures it, on its own
+  // clock). The newest kMaxLatencies samples are kept; thread-safe.
+  struct Latency {
+    std::size_t count = 0;  // samples kept
+    double medianMs = 0, p95Ms = 0;
+  };
+  static constexpr std::size_t kMaxLatencies = 1u << 16;
+  void AddInputLatency(double ms);
+  Latency InputLatency() const;
+
   // Writes the row of the frames since the last row, if any, and flushes the
   // file. A write error is reported once on stderr and stops the log.
   void Flush();
@@ -117,6 +128,8 @@ class PerformanceMonitor {
   std::uint64_t rowBytesSent_ = 0, rowBytesReceived_ = 0;
 
   std::atomic<std::uint64_t> bytesSent_{0}, bytesReceived_{0};
+  std::vector<double> latencies_;  // under mutex_: a ring of kMaxLatencies
+  std::size_t nextLatency_ = 0;
 };
 
 // Times the enclosing block as `phase` (a name that outlives the scope; it

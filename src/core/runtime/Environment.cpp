@@ -81,8 +81,18 @@ Environment::~Environment() {
 
 RenderTarget& Environment::Target() { return context_->Target(); }
 
-std::vector<InputEvent> Environment::PollEvents() { return context_->PollEvents(); }
+std::vector<InputEvent> Environment::PollEvents() {
+  std::vector<InputEvent> events = context_->PollEvents();
+  events.insert(events.end(), queued_.begin(), queued_.end());
+  queued_.clear();
+  return events;
+}
 
-bool Environment::ShouldClose() const { return context_->ShouldClose(); }
+bool Environment::ShouldClose() const { return closeQueued_ || context_->ShouldClose(); }
+
+void Environment::QueueInput(const std::vector<InputEvent>& events) {
+  for (const InputEvent& e : events) closeQueued_ = closeQueued_ || e.kind == InputEvent::Kind::Close;
+  queued_.insert(queued_.end(), events.begin(), events.end());
+}
 
 }  // namespace aura

@@ -129,6 +129,22 @@ TEST(LaunchPlan, theExpectedArsEndpointIsTheBindAddressAndThePortOrAPlaceholder)
   EXPECT_EQ(remote.port, "7700");
 }
 
+TEST(LaunchPlan, httpGoesToTheDisplayAndNeedsIt) {
+  LaunchOptions o = fourLocalSlaves();
+  o.http = 8080;
+  try {
+    BuildPlan(o, kArs);
+    FAIL() << "no error";
+  } catch (const LaunchError& e) {
+    EXPECT_STREQ(e.what(), "--http needs --display (the display server serves the viewer)");
+  }
+  o.display = true;
+  const auto plan = BuildPlan(o, kArs, {"127.0.0.1", "7801"});
+  EXPECT_EQ(plan[1].label, "display");
+  const std::vector<std::string> tail(plan[1].argv.end() - 2, plan[1].argv.end());
+  EXPECT_EQ(tail, (std::vector<std::string>{"--http", "8080"}));
+}
+
 TEST(LaunchPlan, badSlaveCountAndMissingMasterAreErrors) {
   LaunchOptions o = fourLocalSlaves();
   o.slaves = 0;

@@ -10,6 +10,7 @@
 
 #include "core/base/Bytes.h"
 #include "support/CompositingSupport.h"
+#include "support/TestSupport.h"
 
 namespace aura {
 namespace {
@@ -117,6 +118,75 @@ TEST(FramePackets, malformedDepthPlanesNameTheField) {
   net::Message flags = good;
   flags.payload[21 + 20] = std::byte{0x42};
   EXPECT_EQ(rejected(flags), "DisplayTiles message: tile 0: format: unknown value 66");
+}
+
+}  // namespace
+}  // namespace aura
+
+namespace aura {
+namespace {
+
+InputEvent drag(double x, double y, double time) {
+  InputEvent e;
+  e.kind = InputEvent::Kind::MouseMove;
+  e.x = x;
+  e.y = y;
+  e.time = time;
+  return e;
+}
+
+TEST(FramePackets, displayInputCarriesEveryFieldAndTheTime) {
+  InputEvent press;
+  press.kind = InputEvent::Kind::MouseButton;
+  press.key = 1;
+  press.action = 1;
+  press.mods = 4;
+  press.x = 10.5;
+  press.time = 1234.25;
+  const net::Message m = PackDisplayInput({press, drag(-3, 7, 1234.5)});
+  EXPECT_EQ(m.type, net::MessageType::DisplayInput);
+  EXPECT_EQ(m.payload.size(), 4u + 2 * 37);
+  const std::vector<InputEvent> events = UnpackDisplayInput(m);
+  ASSERT_EQ(events.size(), 2u);
+  EXPECT_EQ(events[0].kind, InputEvent::Kind::MouseButton);
+  EXPECT_EQ(events[0].key, 1);
+  EXPECT_EQ(events[0].action, 1);
+  EXPECT_EQ(events[0].mods, 4);
+  EXPECT_EQ(events[0].x, 10.5);
+  EXPECT_EQ(events[0].time, 1234.25);
+  EXPECT_EQ(events[1].y, 7.0);
+  EXPECT_EQ(events[1].time, 1234.5);
+}
+
+TEST(FramePackets, displayInputOutsideItsLimitsIsRejected) {
+  EXPECT_EQ(test::ErrorOf<DecodeError>([] { UnpackDisplayInput(PackDisplayInput({})); }),
+            "DisplayInput message: event count 0 outside 1..1024");
+  const std::vector<InputEvent> many(kMaxDisplayInputEvents + 1, drag(0, 0, 0));
+  EXPECT_EQ(test::ErrorOf<DecodeError>([&] { UnpackDisplayInput(PackDisplayInput(many)); }),
+            "DisplayInput message: event count 1025 outside 1..1024");
+  // A count the payload cannot hold fails before anything is allocated for it.
+  net::Message lying = PackDisplayInput({drag(0, 0, 0)});
+  lying.payload[0] = std::byte{200};
+  EXPECT_EQ(test::ErrorOf<DecodeError>([&] { UnpackDisplayInput(lying); }),
+            "DisplayInput message: event count 200 exceeds the payload");
+  net::Message badKind = PackDisplayInput({drag(0, 0, 0)});
+  badKind.payload[4] = std::byte{9};
+  EXPECT_EQ(test::ErrorOf<DecodeError>([&] { UnpackDisplayInput(badKind); }),
+            "DisplayInput message: event kind: unknown");
+}
+
+TEST(FramePackets, frameInputNamesTheFrameAndTheTimes) {
+  const net::Message m = PackFrameInput({1.5, 2.25}, 17);
+  EXPECT_EQ(m.type, net::MessageType::FrameInput);
+  EXPECT_EQ(m.frame, 17u);
+  EXPECT_EQ(UnpackFrameInput(m), (std::vector<double>{1.5, 2.25}));
+  const std::vector<double> many(kMaxFrameInputTimes + 1, 0.0);
+  EXPECT_EQ(test::ErrorOf<DecodeError>([&] { UnpackFrameInput(PackFrameInput(many, 0)); }),
+            "FrameInput message: time count 4097 exceeds 4096");
+  net::Message trailing = PackFrameInput({1.0}, 0);
+  trailing.payload.push_back(std::byte{0});
+  EXPECT_EQ(test::ErrorOf<DecodeError>([&] { UnpackFrameInput(trailing); }),
+            "FrameInput message: 1 unexpected bytes at the end");
 }
 
 }  // namespace

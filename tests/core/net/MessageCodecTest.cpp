@@ -169,8 +169,8 @@ struct BadHeader {
 TEST(MessageCodec, malformedHeadersAreRejectedWithTheReason) {
   const BadHeader cases[] = {
       {"magic", 0, "GET ", MalformedReason::BadMagic, "bad magic 0x20544547 (expected 0x41525541, \"AURA\")", ""},
-      {"version", 4, std::string("\x03\x00", 2), MalformedReason::BadVersion,
-       "unsupported protocol version 3 (this side speaks 2)", ""},
+      {"version", 4, std::string("\x04\x00", 2), MalformedReason::BadVersion,
+       "unsupported protocol version 4 (this side speaks 3)", ""},
       {"type", 6, std::string("\x39\x00", 2), MalformedReason::UnknownType, "unknown message type 57", ""},
       {"zero type", 6, std::string("\x00\x00", 2), MalformedReason::UnknownType, "unknown message type 0", ""},
       {"size", 8, std::string("\xD0\x07\x00\x00", 4), MalformedReason::Oversized,

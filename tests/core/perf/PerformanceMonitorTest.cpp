@@ -449,3 +449,33 @@ TEST(PerformanceMonitor, auraVolumeWritesOneRowPerFrame) {
 
 }  // namespace
 }  // namespace aura
+
+namespace aura {
+namespace {
+
+TEST(PerformanceMonitor, inputLatencyGivesTheNearestRankMedianAndP95) {
+  PerformanceMonitor monitor(enabled(logPath("Latency")), "display");
+  EXPECT_EQ(monitor.InputLatency().count, 0u);
+  for (int ms = 20; ms >= 1; --ms) monitor.AddInputLatency(ms);  // 1..20 ms, in any order
+  const PerformanceMonitor::Latency l = monitor.InputLatency();
+  EXPECT_EQ(l.count, 20u);
+  EXPECT_EQ(l.medianMs, 10.0);  // the 10th of 20
+  EXPECT_EQ(l.p95Ms, 19.0);     // the 19th of 20
+}
+
+TEST(PerformanceMonitor, inputLatencyKeepsOnlyTheNewestSamples) {
+  PerformanceMonitor monitor(enabled(logPath("LatencyRing")), "display");
+  for (std::size_t i = 0; i < PerformanceMonitor::kMaxLatencies; ++i) monitor.AddInputLatency(1000.0);
+  for (std::size_t i = 0; i < PerformanceMonitor::kMaxLatencies; ++i) monitor.AddInputLatency(1.0);
+  EXPECT_EQ(monitor.InputLatency().count, PerformanceMonitor::kMaxLatencies);
+  EXPECT_EQ(monitor.InputLatency().p95Ms, 1.0);
+}
+
+TEST(PerformanceMonitor, disabledMonitorKeepsNoLatency) {
+  PerformanceMonitor monitor;
+  monitor.AddInputLatency(5.0);
+  EXPECT_EQ(monitor.InputLatency().count, 0u);
+}
+
+}  // namespace
+}  // namespace aura
