@@ -6,7 +6,8 @@
 // The display's input-to-display latency line must appear when it stops.
 // Usage: node viewer.test.mjs BUILD_DIR WORK_DIR. bench/interactive-latency.sh
 // runs it larger: AURA_VIEWER_SIZE (96), AURA_VIEWER_SLAVES (2),
-// AURA_VIEWER_MODE (binaryswap), AURA_VIEWER_DRAGS (1, then more drags
+// AURA_VIEWER_MODE (binaryswap), AURA_VIEWER_IN_FLIGHT (Server framesInFlight,
+// 2), AURA_VIEWER_DRAGS (1, then more drags
 // follow the checked one), AURA_VIEWER_VOLUME (the small generated volume).
 import { spawn } from "node:child_process";
 import { mkdirSync, writeFileSync } from "node:fs";
@@ -18,6 +19,7 @@ const size = process.env.AURA_VIEWER_SIZE || "96";
 const slaves = process.env.AURA_VIEWER_SLAVES || "2";
 const mode = process.env.AURA_VIEWER_MODE || "binaryswap";
 const drags = Number(process.env.AURA_VIEWER_DRAGS || "1");
+const inFlight = process.env.AURA_VIEWER_IN_FLIGHT || "2";
 const token = "browser-test-" + Math.random().toString(36).slice(2);
 const deadline = (ms, what) =>
   new Promise((_, reject) => setTimeout(() => reject(new Error("timed out after " + ms + " ms: " + what)), ms).unref());
@@ -33,7 +35,7 @@ writeFileSync(join(workDir, "vol.mhd"),
   "ObjectType = Image\nNDims = 3\nDimSize = 24 20 16\nElementType = MET_UCHAR\nElementSpacing = 1 1 1.5\nElementDataFile = vol.raw\n");
 writeFileSync(join(workDir, "aura.cfg"), `<Aura>
   <Display width="${size}" height="${size}"/>
-  <Server timeoutMs="5000" framesInFlight="2"/>
+  <Server timeoutMs="10000" framesInFlight="${inFlight}"/>
   <Renderer slices="32"/>
   <SortLast mode="${mode}"/>
   <Performance enabled="on" output="${join(workDir, "perf-%s.csv")}"/>

@@ -35,7 +35,7 @@ class DisplayThread {
  public:
   DisplayThread(const Config& config, const std::string& name, unsigned ranks)
       : dir_(test::TempDir("send-buffer-" + name)),
-        server_(config, DisplayServerOptions{0, dir_ + "/frame_%04d.png", ranks}),
+        server_(config, DisplayServerOptions{0, dir_ + "/frame_%04d.png", ranks, std::nullopt}),
         thread_([this] { server_.Run(); }) {}
   ~DisplayThread() {
     server_.Stop();

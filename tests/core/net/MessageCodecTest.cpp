@@ -81,7 +81,7 @@ void expectSame(const std::vector<Message>& a, const std::vector<Message>& b) {
 
 TEST(MessageCodec, headerIsTwentyFourLittleEndianBytes) {
   const auto b = Encode(Message{MessageType::SceneUpdate, 0x0102030405060708ull, bytesOf("xyz")});
-  const std::vector<std::byte> expected = bytesOf(std::string("AURA") + std::string("\x02\x00\x14\x00\x03\x00\x00\x00", 8) +
+  const std::vector<std::byte> expected = bytesOf(std::string("AURA") + std::string("\x03\x00\x14\x00\x03\x00\x00\x00", 8) +
                                                   std::string("\x08\x07\x06\x05\x04\x03\x02\x01", 8) +
                                                   std::string("\x00\x00\x00\x00", 4) + "xyz");
   EXPECT_EQ(b, expected);
@@ -328,8 +328,8 @@ TEST(MessageCodec, helloCheckNamesTheReason) {
             "wrong session token");
   EXPECT_EQ(CheckHello(Pack(Hello{kProtocolVersion, Role::Display, "t", "d"}), "t", two, peer),
             "role display is not accepted here (accepted: master, slave)");
-  EXPECT_EQ(CheckHello(Pack(Hello{3, Role::Master, "t", "m"}), "t", two, peer),
-            "unsupported protocol version 3 (this side speaks 2)");
+  EXPECT_EQ(CheckHello(Pack(Hello{4, Role::Master, "t", "m"}), "t", two, peer),
+            "unsupported protocol version 4 (this side speaks 3)");
   EXPECT_EQ(CheckHello(Pack(Register{"h", 1, -1}), "t", two, peer), "expected Hello, got Register");
   EXPECT_EQ(CheckHello(Message{MessageType::Hello, 0, bytesOf("x")}, "t", two, peer),
             "malformed Hello message: version: truncated (need 2 bytes, 1 left)");
