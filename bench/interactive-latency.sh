@@ -28,7 +28,7 @@ for mode in ${MODES:-binaryswap directsend pipeline}; do
     frame=$(awk -F, 'NR==1 { for (i = 1; i <= NF; ++i) if ($i == "frame_ms") c = i; next } c { print $c }' \
               "$run/perf-display.csv" | sort -g | awk '{ v[NR] = $1 } END { if (NR) print v[int((NR + 1) / 2)] }')
     printf '| %s | %s | %s | %s | %.1f | %.1f | %.1f | %.2f |\n' "$mode" "$n" "$f" "$events" "$median" "$p95" \
-      "${frame:-0}" "$(awk -v m="$median" -v f="${frame:-0}" 'BEGIN { print f > 0 ? m / f : 0 }')"
+      "${frame:-0}" "$(awk -v m="$median" -v f="${frame:-0}" 'BEGIN { print (f > 0 ? m / f : 0) }')"
    done
   done
 done
