@@ -28,6 +28,8 @@ constexpr std::array kMessages{
     MessageInfo{MessageType::Pixels, "Pixels"},
     MessageInfo{MessageType::DisplayTiles, "DisplayTiles"},
     MessageInfo{MessageType::DisplayTilesLz4, "DisplayTilesLz4"},
+    MessageInfo{MessageType::DisplayInput, "DisplayInput"},
+    MessageInfo{MessageType::FrameInput, "FrameInput"},
 };
 
 const MessageInfo* find(std::uint16_t type) {
