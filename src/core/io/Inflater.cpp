@@ -51,6 +51,13 @@ std::size_t Inflater::read(std::span<std::byte> out) {
   return outPos;
 }
 
+void Inflater::restart() {
+  inflateReset(&zs_);
+  inPos_ = 0;
+  outTotal_ = 0;
+  end_ = false;
+}
+
 std::size_t Inflater::skip(std::size_t n) {
   std::vector<std::byte> scratch(std::min<std::size_t>(n, 1 << 16));
   std::size_t skipped = 0;

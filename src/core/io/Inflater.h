@@ -26,6 +26,8 @@ class Inflater {
   std::size_t read(std::span<std::byte> out);
   // Reads and drops up to n bytes; returns how many there were.
   std::size_t skip(std::size_t n);
+  // Back to the start of the stream, as if just constructed.
+  void restart();
   std::size_t inputBytes() const { return in_.size(); }
   std::size_t outputBytes() const { return outTotal_; }  // read or skipped so far
 

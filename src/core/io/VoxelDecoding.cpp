@@ -247,21 +247,28 @@ std::shared_ptr<Texture> decodeVoxelStream(const VoxelLayout& layout, Inflater& 
   const std::size_t expected = voxelDataBytes(layout, dataFile, "data");
   if (stream.outputBytes() < headerBytes) stream.skip(headerBytes - stream.outputBytes());
   if (stream.outputBytes() < headerBytes) checkDataSize(layout, 0, dataFile, headerBytes, true);
-  // Deflate compresses at most 1032:1, so a header claiming more than that
-  // is wrong before any texture memory is claimed for it: count what the
-  // stream holds instead (less than the claim, as the ratio says).
-  constexpr std::size_t kMaxDeflateRatio = 1032;
-  if (expected / kMaxDeflateRatio > stream.inputBytes() + 1)
+  // A claim far beyond what real scans compress to (deflate's limit is
+  // 1032:1) is counted through a small buffer before any texture memory is
+  // claimed for it, so a 1 MB stream claiming 1 GiB costs no 1 GiB; a stream
+  // that matches is then inflated again into the texture.
+  constexpr std::size_t kTrustedRatio = 64;
+  const auto checkNoMore = [&] {
+    // Inflation stops one byte past the claim: a stream that goes on (a
+    // deflate bomb behind a small header) is not inflated to count it.
+    if (stream.skip(1) > 0)
+      throwFieldError(dataFile, "data", dataSizeText(layout, dataFile, headerBytes, true),
+                      "more than " + std::to_string(expected));
+  };
+  if (expected / kTrustedRatio > stream.inputBytes()) {
     checkDataSize(layout, stream.skip(expected), dataFile, headerBytes, true);
+    checkNoMore();
+    stream.restart();
+    stream.skip(headerBytes);
+  }
   auto texture = makeTexture(layout);
   const std::size_t got = stream.read(texture->MutableData());
   checkDataSize(layout, got, dataFile, headerBytes, true);
-  // Inflation stops one byte past the claim: a stream that goes on (a
-  // deflate bomb behind a small header) is not inflated to count it.
-  if (stream.skip(1) > 0) {
-    throwFieldError(dataFile, "data", dataSizeText(layout, dataFile, headerBytes, true),
-                    "more than " + std::to_string(expected));
-  }
+  checkNoMore();
   convertVoxels(layout, options, *texture);
   return texture;
 }

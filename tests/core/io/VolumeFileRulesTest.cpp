@@ -4,11 +4,14 @@
 #include <gtest/gtest.h>
 
 #include <fcntl.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <filesystem>
 #include <future>
+#include <numeric>
+#include <random>
 
 #include "aura/Volume.h"
 #include "support/TestSupport.h"
@@ -116,6 +119,43 @@ TEST_F(VolumeFileRules, inflationStopsAtTheSizeTheHeaderClaims) {
       "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 1024 1024 1\nencoding: gzip\n\n" + stream);
   EXPECT_EQ(fileError([&] { LoadTexture(header); }),
             header + ": data: expected 1048576 bytes (1024 x 1024 x 1 x 1) once decompressed, got more than 1048576");
+}
+
+long peakRssKiB() {
+  rusage usage{};
+  ::getrusage(RUSAGE_SELF, &usage);
+  return usage.ru_maxrss;
+}
+
+// 1 MiB of incompressible bytes behind a header that claims 1 GiB: the
+// stream is counted before the texture is allocated, so the error costs no
+// 1 GiB (before, the texture was allocated and zeroed first; each test runs
+// in a process of its own, so the peak RSS is this test's).
+TEST_F(VolumeFileRules, aSmallStreamClaimingAGibibyteFailsBeforeAllocatingIt) {
+  std::string random(std::size_t(1) << 20, '\0');
+  std::mt19937 rng(7);
+  for (char& c : random) c = char(rng());
+  const std::string header = writeFile(
+      dir_, "x.nrrd", "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 1024 1024 1024\nencoding: gzip\n\n" + gzipBytes(random));
+  const long before = peakRssKiB();
+  EXPECT_EQ(fileError([&] { LoadTexture(header); }),
+            header + ": data: expected 1073741824 bytes (1024 x 1024 x 1024 x 1) once decompressed, got 1048576");
+  EXPECT_LT(peakRssKiB() - before, 256 * 1024) << "KiB of peak RSS for the error";
+}
+
+// A stream that compresses far beyond real scans but holds what it claims is
+// counted, then inflated again into the texture.
+TEST_F(VolumeFileRules, aHighlyCompressedStreamThatHoldsItsClaimIsRead) {
+  std::string runs(std::size_t(4) << 20, '\0');
+  for (std::size_t i = 0; i < runs.size(); ++i) runs[i] = char((i >> 12) % 251);
+  const std::string stream = gzipBytes(runs);
+  ASSERT_LT(stream.size() * 64, runs.size());  // the counting path
+  const std::string header = writeFile(
+      dir_, "x.nrrd", "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 256 256 64\nencoding: gzip\n\n" + stream);
+  const auto tex = LoadTexture(header);
+  ASSERT_EQ(tex->Data().size(), runs.size());
+  EXPECT_EQ(texelSum(*tex), std::accumulate(runs.begin(), runs.end(), std::uint64_t(0),
+                                            [](std::uint64_t a, char c) { return a + std::uint8_t(c); }));
 }
 
 }  // namespace
