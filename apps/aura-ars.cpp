@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "aura/Config.h"
+#include "core/cluster/FramePackets.h"
 #include "core/runtime/CommandLine.h"
 #include "core/cluster/ArsService.h"
 
@@ -20,7 +21,7 @@ int main(int argc, char** argv) {
   int port = -1;
   std::vector<std::string> overrides;
   cli.add_option("--config", configPath, "aura.cfg to read (default: " + aura::DefaultConfigSearch() + ")");
-  cli.add_option("--expect", expect, "number of slaves in the session")->required()->check(CLI::Range(1, 4096));
+  cli.add_option("--expect", expect, "number of slaves in the session")->required()->check(CLI::Range(1u, unsigned(aura::kMaxWorldSize)));
   cli.add_option("--port", port, "port to listen on (default: the port of Server.ars; 0: any free port)")
       ->check(CLI::Range(0, 65535));
   cli.add_option("--set", overrides, "override a config value: Tag.attribute=value (repeatable)");

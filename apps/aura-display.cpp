@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "aura/Config.h"
+#include "core/cluster/FramePackets.h"
 #include "core/runtime/CommandLine.h"
 #include "core/base/Allocator.h"
 #include "displayserver/DisplayServer.h"
@@ -25,7 +26,7 @@ int main(int argc, char** argv) {
   cli.add_option("--port", port, "port to listen on (default 0: any free port)")->check(CLI::Range(0, 65535));
   cli.add_option("--out", outDir, "write the frames to DIR/frame_%04d.png instead of Display output");
   cli.add_option("--expect", expect, "world size every rank must announce (default: any)")
-      ->check(CLI::Range(1, 4096));
+      ->check(CLI::Range(1u, unsigned(aura::kMaxWorldSize)));
   try {
     cli.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

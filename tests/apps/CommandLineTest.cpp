@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <string>
 
+#include "core/cluster/FramePackets.h"
 #include "support/TestSupport.h"
 
 namespace aura {
@@ -32,6 +33,18 @@ TEST(CommandLine, anUnknownOptionIsAUsageErrorInEveryProgram) {
     EXPECT_EQ(r.output.rfind(std::string(program) + ": error: ", 0), 0u) << r.output;
     EXPECT_NE(r.output.find("--no-such-option"), std::string::npos) << r.output;
     EXPECT_NE(r.output.find("(see " + std::string(program) + " --help)"), std::string::npos) << r.output;
+  }
+}
+
+// --expect is bounded by the same kMaxWorldSize that the display checks a
+// piece's world size against, not by a number of its own.
+TEST(CommandLine, expectAboveTheMaxWorldSizeIsAUsageError) {
+  const std::string limit = std::to_string(kMaxWorldSize);
+  for (const char* program : {"aura-ars", "aura-display"}) {
+    const Result r = run(program, "--expect " + std::to_string(kMaxWorldSize + 1) + " --port 0");
+    EXPECT_EQ(r.status, 2) << program << ": " << r.output;
+    EXPECT_EQ(r.output, std::string(program) + ": error: --expect: Value " + std::to_string(kMaxWorldSize + 1) +
+                            " not in range 1 to " + limit + " (see " + program + " --help)\n");
   }
 }
 
