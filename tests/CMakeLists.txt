@@ -80,6 +80,7 @@ target_compile_definitions(PluginTest PRIVATE
 add_dependencies(PluginTest aura_tint aura_tint_wrong_api)
 aura_add_test(core/net/MessageCodecTest.cpp)
 aura_add_test(core/net/ConnectionTest.cpp)
+aura_add_test(core/net/ServerTest.cpp)
 aura_add_test(core/net/ListenerTest.cpp)
 aura_add_test(core/cluster/AdvertiseTest.cpp)
 aura_add_test(core/cluster/ArsTest.cpp)

@@ -50,6 +50,8 @@ struct Config {
     unsigned framesInFlight = 2;
     unsigned timeoutMs = 5000;            // every blocking network wait
     unsigned maxMessageBytes = 512u << 20;
+    unsigned idleTimeoutMs = 30000;       // the display drops a slave that sends nothing this long; 0: never
+    unsigned maxConnections = 1024;       // per service (ARS, display), hellos included
     std::string forward = "tree";         // chain | tree
     std::optional<Endpoint> display;      // aura-display; none: no display (sort-last needs one)
   } server;

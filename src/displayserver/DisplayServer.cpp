@@ -44,6 +44,10 @@ net::ServerOptions serverOptions(const Config& config, std::uint16_t port, Perfo
   o.accepts = {net::Role::Slave, net::Role::Master};
   o.timeout = Ms(config.server.timeoutMs);
   o.maxPayload = config.server.maxMessageBytes;
+  o.maxSessions = config.server.maxConnections;
+  // Slaves send a piece every frame; the master only listens for FrameDone.
+  o.idleTimeout = Ms(config.server.idleTimeoutMs);
+  o.idleExempt = {net::Role::Master};
   o.logPrefix = "aura-display: ";
   if (performance.Enabled()) o.monitor = &performance;
   return o;

@@ -35,11 +35,13 @@ Rgba colour(unsigned rank, std::uint64_t frame) {
 // A running aura-display on an ephemeral port, killed when the test ends.
 class Display {
  public:
-  explicit Display(const std::string& name) : dir_(test::TempDir("display-" + name)) {
+  // serverAttributes: more <Server> attributes, e.g. " idleTimeoutMs=\"600\"".
+  explicit Display(const std::string& name, const std::string& serverAttributes = "")
+      : dir_(test::TempDir("display-" + name)) {
     const std::string configPath = dir_ + "/aura.cfg";
     std::ofstream(configPath) << "<Aura>\n  <Display width=\"" << kW << "\" height=\"" << kH
                               << "\"/>\n  <Server token=\"display-test\" timeoutMs=\"" << kTimeoutMs
-                              << "\"/>\n</Aura>\n";
+                              << "\"" << serverAttributes << "/>\n</Aura>\n";
     config_ = LoadConfig(configPath);
     process_ = std::make_unique<test::Process>(
         std::vector<std::string>{std::string(AURA_BINARY_DIR) + "/apps/aura-display", "--config", configPath, "--out",
@@ -224,6 +226,28 @@ TEST(DisplayServer, acknowledgementsWaitForALateMasterThatEndsTheSession) {
   EXPECT_EQ(receiveFrameDone(*master), 1u);
   master->Close();  // Bye: nothing is in flight, so the display ends
   EXPECT_EQ(display.Process().Wait(3), 0) << display.Log();
+}
+
+// Slaves that go silent after a frame are dropped after Server.idleTimeoutMs,
+// each named by its rank; the master, which only listens, stays.
+TEST(DisplayServer, aSilentSlaveIsDroppedAfterTheIdleTimeoutAndNamed) {
+  Display display("idle", " idleTimeoutMs=\"600\"");
+  auto master = display.Connect(net::Role::Master, "master");
+  auto ranks = connectRanks(display, 2);
+  sendStrips(ranks, 0);
+  EXPECT_EQ(receiveFrameDone(*master), 0u);
+  for (const char* slave : {"(slave 0)", "(slave 1)"})
+    EXPECT_TRUE(display.Process().WaitForLog(std::string(slave) + ": idle for 600 ms; closing the session\n", 3))
+        << display.Log();
+  for (const char* rank : {"rank 0", "rank 1"})
+    EXPECT_TRUE(display.Process().WaitForLog(
+        std::string("aura-display: frame 1: ") + rank + " (127.0.0.1:", 1))
+        << display.Log();
+  EXPECT_NE(display.Log().find(" (slave 1)) disconnected without a goodbye (idle for 600 ms); missing ranks 0, 1\n"),
+            std::string::npos)
+      << display.Log();
+  EXPECT_TRUE(master->IsOpen());
+  EXPECT_EQ(display.Log().find("(master): idle"), std::string::npos) << display.Log();
 }
 
 }  // namespace

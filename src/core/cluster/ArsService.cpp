@@ -29,6 +29,7 @@ net::ServerOptions serverOptions(const Config& config, std::optional<std::uint16
   // an authenticated peer that says nothing more is dropped.
   o.firstMessageTimeout = o.timeout;
   o.maxPayload = std::min<std::size_t>(config.server.maxMessageBytes, kArsMaxPayload);
+  o.maxSessions = config.server.maxConnections;
   o.logPrefix = "aura-ars: ";
   return o;
 }

@@ -165,6 +165,8 @@ const std::vector<AttributeRule>& attributeRules() {
       {"Server", "timeoutMs", integer(&C::server, &C::Server::timeoutMs, 1, 3600000)},
       {"Server", "maxMessageBytes",
        integer(&C::server, &C::Server::maxMessageBytes, 1024, 1u << 31)},
+      {"Server", "idleTimeoutMs", integer(&C::server, &C::Server::idleTimeoutMs, 0, 3600000)},
+      {"Server", "maxConnections", integer(&C::server, &C::Server::maxConnections, 1, 65536)},
       {"Server", "forward", choice(&C::server, &C::Server::forward, {"chain", "tree"})},
       {"Server", "display", endpoint(&C::server, &C::Server::display)},
 

@@ -26,10 +26,14 @@ void Server::Impl::startAccept() {
         });
         return;
       }
-      const std::uint64_t id = self->nextId++;
-      auto session = std::make_shared<SessionImpl>(*self, std::move(socket), id);
-      self->sessions.emplace(id, session);
-      session->start();
+      if (self->options.maxSessions > 0 && self->sessions.size() >= self->options.maxSessions) {
+        self->refuseOverCap(std::move(socket));
+      } else {
+        const std::uint64_t id = self->nextId++;
+        auto session = std::make_shared<SessionImpl>(*self, std::move(socket), id);
+        self->sessions.emplace(id, session);
+        session->start();
+      }
     } catch (const std::exception& e) {
       self->log(std::string("accept failed: ") + e.what());
     } catch (...) {
@@ -37,6 +41,30 @@ void Server::Impl::startAccept() {
     }
     if (!self->stopping) self->startAccept();
   });
+}
+
+void Server::Impl::refuseOverCap(tcp::socket socket) {
+  boost::system::error_code ec;
+  const auto remote = socket.remote_endpoint(ec);
+  const std::string peer = ec ? std::string("unknown peer") : remote.address().to_string() + ":" + std::to_string(remote.port());
+  const std::string reason = std::to_string(sessions.size()) + " connections open, the limit (Server.maxConnections)";
+  // One small write into an empty send buffer does not block; best effort.
+  const Message refuse = PackText(MessageType::Refuse, reason);
+  const auto header = EncodeHeader(refuse);
+  socket.non_blocking(true, ec);
+  const std::array<asio::const_buffer, 2> bufs{asio::buffer(header), asio::buffer(refuse.payload)};
+  socket.write_some(bufs, ec);
+  socket.shutdown(tcp::socket::shutdown_both, ec);
+  socket.close(ec);
+  // A flood must not flood the log: one line a second, with the count since.
+  const auto now = std::chrono::steady_clock::now();
+  ++capRefusalsUnlogged;
+  if (now - lastCapLog < std::chrono::seconds(1)) return;
+  const std::uint64_t others = capRefusalsUnlogged - 1;
+  log("refused " + peer + ": " + reason +
+      (others ? " (and " + std::to_string(others) + " more since the last such line)" : ""));
+  lastCapLog = now;
+  capRefusalsUnlogged = 0;
 }
 
 void Server::Impl::stopNow(bool callHandlers) {

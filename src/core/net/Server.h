@@ -50,12 +50,19 @@ struct ServerOptions {
   std::vector<Role> accepts;           // roles allowed to connect
   // The whole hello, any gap inside a message and any stalled write.
   std::chrono::milliseconds timeout{5000};
-  std::chrono::milliseconds idleTimeout{0};  // between messages after the hello; 0: unlimited
+  // Between messages after the hello (from the hello on); 0: unlimited.
+  // Peers of the idleExempt roles may stay silent (the display's master
+  // only listens).
+  std::chrono::milliseconds idleTimeout{0};
+  std::vector<Role> idleExempt;
   // For services whose peers speak first (the ARS): the first message after
   // the hello must start within this; 0: no such limit.
   std::chrono::milliseconds firstMessageTimeout{0};
   std::size_t maxPayload = 512u << 20;       // Server.maxMessageBytes
   std::size_t maxQueuedBytes = 1u << 30;     // per session, headers included
+  // Open sessions, hellos included (Server.maxConnections); a peer beyond it
+  // gets a Refuse and is closed at once. 0: unlimited.
+  std::size_t maxSessions = 0;
   std::string logPrefix;                     // e.g. "aura-ars: "
   PerformanceMonitor* monitor = nullptr;     // counts every session's bytes; null: none
 };

@@ -1,5 +1,6 @@
 #include "core/net/ServerSession.h"
 
+#include <algorithm>
 #include <cstdio>
 
 #include "core/perf/PerformanceMonitor.h"
@@ -189,12 +190,17 @@ void SessionImpl::onRead(const boost::system::error_code& ec, std::size_t n) {
     else if (!heardSinceHello_ && server_.options.firstMessageTimeout.count() > 0)
       armRead(server_.options.firstMessageTimeout,
               "no message within " + ms(server_.options.firstMessageTimeout) + " after the Hello");
-    else if (server_.options.idleTimeout.count() > 0)
+    else if (server_.options.idleTimeout.count() > 0 && !idleExempt())
       armRead(server_.options.idleTimeout, "idle for " + ms(server_.options.idleTimeout));
     else
       disarm(readTimer_, readGeneration_);
   }
   doRead();
+}
+
+bool SessionImpl::idleExempt() const {
+  const std::vector<Role>& roles = server_.options.idleExempt;
+  return std::find(roles.begin(), roles.end(), peerHello_.role) != roles.end();
 }
 
 std::string SessionImpl::inProgressText() const {

@@ -39,6 +39,9 @@ struct Server::Impl {
   std::vector<std::byte> readBuffer = std::vector<std::byte>(64 * 1024);
   bool stopping = false;
   std::string address;
+  // Refusals for the session cap are logged once a second at most.
+  std::chrono::steady_clock::time_point lastCapLog{};
+  std::uint64_t capRefusalsUnlogged = 0;
 
   void log(const std::string& line) const {
     const std::string text = options.logPrefix + line + "\n";
@@ -46,6 +49,7 @@ struct Server::Impl {
     std::fflush(stderr);
   }
   void startAccept();
+  void refuseOverCap(boost::asio::ip::tcp::socket socket);
   void stopNow(bool callHandlers);
 };
 
@@ -93,6 +97,7 @@ class SessionImpl : public Session, public std::enable_shared_from_this<SessionI
   void doRead();
   void onRead(const boost::system::error_code& ec, std::size_t n);
   std::string inProgressText() const;
+  bool idleExempt() const;  // of a role that ServerOptions::idleExempt lets stay silent
   void malformed();
   void hello(const Message& first);
   void deliver(Message m);

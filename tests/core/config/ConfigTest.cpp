@@ -56,6 +56,8 @@ void expectSameSettings(const Config& a, const Config& b) {
   EXPECT_EQ(a.server.framesInFlight, b.server.framesInFlight);
   EXPECT_EQ(a.server.timeoutMs, b.server.timeoutMs);
   EXPECT_EQ(a.server.maxMessageBytes, b.server.maxMessageBytes);
+  EXPECT_EQ(a.server.idleTimeoutMs, b.server.idleTimeoutMs);
+  EXPECT_EQ(a.server.maxConnections, b.server.maxConnections);
   EXPECT_EQ(a.server.forward, b.server.forward);
   EXPECT_EQ(a.renderer.context, b.renderer.context);
   EXPECT_EQ(a.renderer.framebuffer, b.renderer.framebuffer);
@@ -103,6 +105,8 @@ TEST(ConfigTest, defaultConfigFileHasTheDocumentedValues) {
   EXPECT_EQ(config.server.framesInFlight, 2u);
   EXPECT_EQ(config.server.timeoutMs, 5000u);
   EXPECT_EQ(config.server.maxMessageBytes, 536870912u);
+  EXPECT_EQ(config.server.idleTimeoutMs, 30000u);
+  EXPECT_EQ(config.server.maxConnections, 1024u);
   EXPECT_EQ(config.server.forward, "tree");
   EXPECT_EQ(config.renderer.context, "osmesa");
   EXPECT_EQ(config.renderer.framebuffer, "rgba8");
@@ -168,7 +172,7 @@ TEST(ConfigTest, everyAttributeIsReadFromTheFile) {
       "  <Server mode=\"remote\" ars=\"render01:7800\" bind=\"0.0.0.0\" advertise=\"10.1.2.3\"\n"
       "          token=\"s3cret\"\n"
       "          framesInFlight=\"64\" timeoutMs=\"3600000\" maxMessageBytes=\"2147483648\"\n"
-      "          forward=\"chain\"/>\n"
+      "          idleTimeoutMs=\"0\" maxConnections=\"65536\" forward=\"chain\"/>\n"
       "  <Renderer context=\"egl\" framebuffer=\"rgba16f\" slices=\"8192\" method=\"slicing\"\n"
       "            sampling=\"2.5\" shading=\"off\" preIntegration=\"off\" earlyTermination=\"1\"\n"
       "            emptySpaceSkipping=\"off\"\n"
@@ -190,6 +194,8 @@ TEST(ConfigTest, everyAttributeIsReadFromTheFile) {
   EXPECT_EQ(config.server.framesInFlight, 64u);
   EXPECT_EQ(config.server.timeoutMs, 3600000u);
   EXPECT_EQ(config.server.maxMessageBytes, 2147483648u);
+  EXPECT_EQ(config.server.idleTimeoutMs, 0u);
+  EXPECT_EQ(config.server.maxConnections, 65536u);
   EXPECT_EQ(config.server.forward, "chain");
   EXPECT_EQ(config.renderer.context, "egl");
   EXPECT_EQ(config.renderer.framebuffer, "rgba16f");
@@ -230,7 +236,7 @@ TEST(ConfigTest, badInputGivesExactMessage) {
       {"unknown attribute of a tag written over lines", "<Aura>\n<Server\n  mode=\"local\"\n"
        "  port=\"1\"/>\n</Aura>",
        "aura.cfg:2: Server.port: unknown attribute (expected one of: mode, ars, bind, advertise, token, "
-       "framesInFlight, timeoutMs, maxMessageBytes, forward, display)"},
+       "framesInFlight, timeoutMs, maxMessageBytes, idleTimeoutMs, maxConnections, forward, display)"},
       {"attribute of the root", "<Aura version=\"1\"/>",
        "aura.cfg:1: Aura.version: unknown attribute (Aura has no attributes)"},
       {"bad integer", "<Aura>\n<Display width=\"12px\"/>\n</Aura>",

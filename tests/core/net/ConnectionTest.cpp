@@ -1,6 +1,5 @@
-// Connection and Listener over real loopback sockets, and the Server's
-// per-session error handling (the Server has no test file of its own; the
-// ARS tests drive it through aura-ars).
+// Connection and Listener over real loopback sockets (the Server's
+// per-session handling: ServerTest.cpp).
 #include <gtest/gtest.h>
 
 #include <future>
@@ -11,30 +10,14 @@
 #include <boost/asio.hpp>
 
 #include "core/net/Connection.h"
+#include "support/NetSupport.h"
 #include "support/TestSupport.h"
 #include "core/net/Server.h"
 
 namespace aura::net {
 namespace {
 
-namespace asio = boost::asio;
-using tcp = asio::ip::tcp;
-using Ms = std::chrono::milliseconds;
-using Clock = std::chrono::steady_clock;
-
-constexpr Ms kTimeout{200};
-constexpr std::size_t kMax = 1 << 20;
-
-const Hello kSlave{kProtocolVersion, Role::Slave, "t0ken", "slave 0"};
-const Hello kMaster{kProtocolVersion, Role::Master, "t0ken", "master"};
-
-std::string local(std::uint16_t port) { return "127.0.0.1:" + std::to_string(port); }
-
-std::vector<std::byte> payload(std::size_t n) {
-  std::vector<std::byte> b(n);
-  for (std::size_t i = 0; i < n; ++i) b[i] = std::byte(i * 7 + 1);
-  return b;
-}
+using namespace ::aura::net::test;
 
 using ::aura::test::NetErrorOf;
 using ::aura::test::Since;
@@ -49,46 +32,6 @@ struct Pair {
     auto accepted = std::async(std::launch::async, [&] { return listener.Accept(Ms(5000)); });
     client = Connection::Connect("127.0.0.1", listener.Port(), clientHello, Ms(5000), clientMax);
     server = accepted.get();
-  }
-};
-
-// A peer that speaks raw bytes, for the cases a Connection never produces.
-struct RawPeer {
-  asio::io_context io;
-  tcp::socket socket{io};
-
-  explicit RawPeer(std::uint16_t port) { socket.connect(tcp::endpoint(asio::ip::make_address("127.0.0.1"), port)); }
-  void write(const std::vector<std::byte>& b) { asio::write(socket, asio::buffer(b)); }
-  Message read() {
-    std::array<std::byte, kHeaderSize> h;
-    asio::read(socket, asio::buffer(h));
-    Decoder d(kMax);
-    d.Feed(h);
-    std::uint32_t n;
-    std::memcpy(&n, h.data() + 8, 4);
-    std::vector<std::byte> p(n);
-    asio::read(socket, asio::buffer(p));
-    d.Feed(p);
-    Message m;
-    EXPECT_EQ(d.Next(m), DecodeStatus::Complete);
-    return m;
-  }
-  // Reads until the peer closes; false if it did not close within `limit`.
-  bool closedWithin(Ms limit) {
-    socket.non_blocking(true);
-    const auto start = Clock::now();
-    std::array<char, 4096> sink;
-    while (Since(start) < limit) {
-      boost::system::error_code ec;
-      socket.read_some(asio::buffer(sink), ec);
-      if (ec == asio::error::eof || ec == asio::error::connection_reset) return true;
-      if (ec == asio::error::would_block) std::this_thread::sleep_for(Ms(5));
-    }
-    return false;
-  }
-  void hello(const Hello& h) {
-    write(Encode(Pack(h)));
-    EXPECT_EQ(read().type, MessageType::Welcome);
   }
 };
 
@@ -291,197 +234,6 @@ TEST(Connection, listenerOnATakenPortSaysSo) {
             "listen on " + local(first.Port()) + ": Address already in use");
   EXPECT_EQ(NetErrorOf([&] { Listener("localhost", 0, kSlave, {Role::Master}, kTimeout, kMax); }),
             "listen on localhost:0: not an IP address");
-}
-
-// An echo server on its own thread, with stderr captured for its log lines.
-struct EchoServer {
-  std::vector<std::string> closed;
-  std::mutex mutex;
-  Server server;
-  std::thread thread;
-
-  explicit EchoServer(ServerOptions o)
-      : server(std::move(o), ServerHandlers{
-                                 nullptr,
-                                 [](const SessionPtr& s, Message m) {
-                                   if (m.type == MessageType::Register) throw std::runtime_error("no registrations here");
-                                   s->Send(std::move(m));
-                                 },
-                                 [this](const SessionPtr& s, const std::string& why) {
-                                   std::lock_guard lock(mutex);
-                                   closed.push_back(s->PeerHello().name + ": " + why);
-                                 },
-                             }) {
-    thread = std::thread([this] { server.Run(); });
-  }
-  ~EchoServer() {
-    server.Stop();
-    thread.join();
-  }
-};
-
-ServerOptions echoOptions() {
-  ServerOptions o;
-  o.self = kSlave;
-  o.accepts = {Role::Master};
-  o.timeout = kTimeout;
-  o.maxPayload = 4096;
-  o.logPrefix = "echo: ";
-  return o;
-}
-
-TEST(ConnectionServer, dropsAPeerThatSendsNothingAfterTheTimeout) {
-  testing::internal::CaptureStderr();
-  std::string log;
-  {
-    EchoServer echo(echoOptions());
-    RawPeer silent(echo.server.Port());
-    const auto start = Clock::now();
-    EXPECT_TRUE(silent.closedWithin(Ms(3000)));
-    EXPECT_GE(Since(start), Ms(190));
-  }
-  log = testing::internal::GetCapturedStderr();
-  EXPECT_NE(log.find("echo: 127.0.0.1:"), std::string::npos) << log;
-  EXPECT_NE(log.find(": no Hello within 200 ms; closing the session\n"), std::string::npos) << log;
-}
-
-TEST(ConnectionServer, dropsHalfAHeaderAfterTheTimeout) {
-  testing::internal::CaptureStderr();
-  {
-    EchoServer echo(echoOptions());
-    RawPeer raw(echo.server.Port());
-    raw.hello(kMaster);
-    auto half = Encode(Message{MessageType::SceneUpdate, 1, payload(10)});
-    half.resize(10);
-    raw.write(half);
-    const auto start = Clock::now();
-    EXPECT_TRUE(raw.closedWithin(Ms(3000)));
-    EXPECT_GE(Since(start), Ms(190));
-  }
-  const std::string log = testing::internal::GetCapturedStderr();
-  EXPECT_NE(log.find(" (master): timed out after 200 ms in the middle of a SceneUpdate message "
-                     "(10 of 24 header bytes received); closing the session\n"),
-            std::string::npos)
-      << log;
-}
-
-TEST(ConnectionServer, anIdleTimeoutClosesQuietSessions) {
-  ServerOptions o = echoOptions();
-  o.idleTimeout = Ms(150);
-  testing::internal::CaptureStderr();
-  {
-    EchoServer echo(o);
-    auto c = Connection::Connect("127.0.0.1", echo.server.Port(), kMaster, Ms(5000), kMax);
-    c->Send(Message{MessageType::FrameDone, 1, {}});
-    EXPECT_EQ(c->Receive().frame, 1u);
-    const auto start = Clock::now();
-    EXPECT_EQ(NetErrorOf([&] { c->Receive(); }), c->Describe() + ": connection closed by the peer");
-    EXPECT_GE(Since(start), Ms(140));
-  }
-  const std::string log = testing::internal::GetCapturedStderr();
-  EXPECT_NE(log.find(" (master): idle for 150 ms; closing the session\n"), std::string::npos) << log;
-}
-
-TEST(ConnectionServer, aFirstMessageTimeoutDropsAPeerSilentAfterItsHello) {
-  ServerOptions o = echoOptions();
-  o.firstMessageTimeout = Ms(150);
-  testing::internal::CaptureStderr();
-  {
-    EchoServer echo(o);
-    auto c = Connection::Connect("127.0.0.1", echo.server.Port(), kMaster, Ms(5000), kMax);
-    EXPECT_EQ(NetErrorOf([&] { c->Receive(); }), c->Describe() + ": connection closed by the peer");
-  }
-  const std::string log = testing::internal::GetCapturedStderr();
-  EXPECT_NE(log.find(" (master): no message within 150 ms after the Hello; closing the session\n"),
-            std::string::npos)
-      << log;
-}
-
-TEST(ConnectionServer, aMalformedSessionClosesAloneAndIdleSessionsStay) {
-  testing::internal::CaptureStderr();
-  {
-    EchoServer echo(echoOptions());
-    auto good = Connection::Connect("127.0.0.1", echo.server.Port(), kMaster, Ms(5000), kMax);
-    Hello badHello = kMaster;
-    badHello.name = "bad";
-    auto bad = Connection::Connect("127.0.0.1", echo.server.Port(), badHello, Ms(5000), kMax);
-    bad->Send(Message{MessageType::SceneUpdate, 1, payload(5000)});
-    EXPECT_EQ(NetErrorOf([&] { bad->Receive(); }),
-              bad->Describe() +
-                  " reported an error: malformed SceneUpdate message: payload of 5000 bytes exceeds the limit of 4096 bytes");
-    // The good session idled longer than the timeout and still works.
-    std::this_thread::sleep_for(kTimeout + Ms(100));
-    good->Send(Message{MessageType::SceneUpdate, 2, payload(4096)});
-    EXPECT_EQ(good->Receive().payload, payload(4096));
-  }
-  const std::string log = testing::internal::GetCapturedStderr();
-  EXPECT_NE(log.find(" (bad): malformed SceneUpdate message: payload of 5000 bytes exceeds the limit of 4096 bytes; "
-                     "closing the session\n"),
-            std::string::npos)
-      << log;
-  EXPECT_EQ(log.find("(master)"), std::string::npos) << log;
-}
-
-TEST(ConnectionServer, refusesAWrongTokenBeforeReadingAnythingElse) {
-  testing::internal::CaptureStderr();
-  {
-    EchoServer echo(echoOptions());
-    RawPeer raw(echo.server.Port());
-    Hello wrong = kMaster;
-    wrong.token = "guess";
-    // The Hello and a message behind it in one write: only the Hello is read.
-    auto bytes = Encode(Pack(wrong));
-    const auto echoMe = Encode(Message{MessageType::SceneUpdate, 1, payload(10)});
-    bytes.insert(bytes.end(), echoMe.begin(), echoMe.end());
-    raw.write(bytes);
-    const Message answer = raw.read();
-    EXPECT_EQ(answer.type, MessageType::Refuse);
-    EXPECT_EQ(UnpackText(answer), "wrong session token");
-    EXPECT_TRUE(raw.closedWithin(Ms(3000)));
-  }
-  const std::string log = testing::internal::GetCapturedStderr();
-  EXPECT_NE(log.find("echo: refused 127.0.0.1:"), std::string::npos) << log;
-  EXPECT_NE(log.find(" (master): wrong session token\n"), std::string::npos) << log;
-}
-
-TEST(ConnectionServer, aThrowingHandlerClosesOnlyItsSession) {
-  testing::internal::CaptureStderr();
-  std::vector<std::string> closed;
-  {
-    EchoServer echo(echoOptions());
-    auto c = Connection::Connect("127.0.0.1", echo.server.Port(), kMaster, Ms(5000), kMax);
-    c->Send(Message{MessageType::Register, 1, {}});
-    EXPECT_TRUE(NetErrorOf([&] { c->Receive(); }).find("connection closed by the peer") != std::string::npos);
-    auto d = Connection::Connect("127.0.0.1", echo.server.Port(), kMaster, Ms(5000), kMax);
-    d->Send(Message{MessageType::FrameDone, 3, {}});
-    EXPECT_EQ(d->Receive().frame, 3u);
-    d->Close();
-    std::this_thread::sleep_for(Ms(100));
-    std::lock_guard lock(echo.mutex);
-    closed = echo.closed;
-  }
-  const std::string log = testing::internal::GetCapturedStderr();
-  EXPECT_NE(log.find(" (master): Register handler failed: no registrations here; closing the session\n"),
-            std::string::npos)
-      << log;
-  EXPECT_EQ(closed, (std::vector<std::string>{"master: Register handler failed: no registrations here", "master: bye"}));
-}
-
-TEST(ConnectionServer, aSendBeyondTheQueueLimitIsRefused) {
-  ServerOptions o = echoOptions();
-  o.maxQueuedBytes = 1000;
-  testing::internal::CaptureStderr();
-  {
-    EchoServer echo(o);
-    auto c = Connection::Connect("127.0.0.1", echo.server.Port(), kMaster, Ms(5000), kMax);
-    c->Send(Message{MessageType::SceneUpdate, 1, payload(2000)});
-    EXPECT_TRUE(NetErrorOf([&] { c->Receive(); }).find("connection closed by the peer") != std::string::npos);
-  }
-  const std::string log = testing::internal::GetCapturedStderr();
-  EXPECT_NE(log.find(" (master): send queue over its limit (2024 bytes with a SceneUpdate message, limit 1000); "
-                     "closing the session\n"),
-            std::string::npos)
-      << log;
 }
 
 }  // namespace
