@@ -23,7 +23,7 @@ target_link_libraries(aura
   # (docs/architecture.md).
   PUBLIC glm::glm CLI11::CLI11
   PRIVATE aura_warnings PkgConfig::OSMESA PkgConfig::EGL PkgConfig::GLFW PkgConfig::TINYXML2
-          PNG::PNG ZLIB::ZLIB Boost::headers Threads::Threads ${CMAKE_DL_LIBS})
+          PNG::PNG ZLIB::ZLIB OpenSSL::Crypto Boost::headers Threads::Threads ${CMAKE_DL_LIBS})
 
 # Aura::sdk, for processor plugins: libaura, and only the plugin's entry
 # point (AURA_PLUGIN marks it) visible from the module.

@@ -182,7 +182,7 @@ TEST(DisplayServer, wrongTokenIsRefusedWhileTheSessionGoesOn) {
     display.Connect(net::Role::Slave, "intruder", "not-the-token");
     FAIL() << "a wrong token was accepted";
   } catch (const net::NetError& e) {
-    EXPECT_NE(std::string(e.what()).find("refused us: wrong session token"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(": the peer did not prove the session token"), std::string::npos) << e.what();
   }
   auto ranks = connectRanks(display, 1);
   sendStrips(ranks, 0);

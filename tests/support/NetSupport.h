@@ -13,6 +13,7 @@
 #include <boost/asio.hpp>
 #include <gtest/gtest.h>
 
+#include "core/net/Handshake.h"
 #include "core/net/Message.h"
 #include "core/net/Server.h"
 #include "support/TestSupport.h"
@@ -74,8 +75,11 @@ struct RawPeer {
     }
     return false;
   }
+  // The whole hello: Hello, the accepting side's Challenge, our Proof, its Welcome.
   void hello(const Hello& h) {
-    write(Encode(Pack(h)));
+    HelloConnector connector(h);
+    write(Encode(connector.HelloMessage()));
+    write(Encode(connector.Answer(read())));
     EXPECT_EQ(read().type, MessageType::Welcome);
   }
 };

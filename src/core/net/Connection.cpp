@@ -1,6 +1,7 @@
 #include "core/net/Connection.h"
 
 #include "core/net/ConnectionImpl.h"
+#include "core/net/Handshake.h"
 
 namespace aura::net {
 
@@ -45,23 +46,43 @@ std::unique_ptr<Connection> Connection::Connect(const std::string& host, std::ui
 
   // The hello shares the connect deadline.
   impl->timeout = std::max(Ms(1), remaining(deadline));
+  HelloConnector hello(self);
+  // The accepting side's next handshake message; a Refuse throws "<peer> refused us: <reason>".
+  const auto answer = [&](const char* waitingFor) {
+    auto m = impl->receiveHandshake(deadline, MessageType::Error);
+    if (!m) {
+      impl->closeSocket();
+      throw NetError(prefix + "timed out after " + ms(timeout) + " waiting for the " + waitingFor);
+    }
+    return impl->checked(std::move(*m));
+  };
   try {
-    impl->send(Pack(self));
+    impl->send(hello.HelloMessage());
   } catch (const NetError& e) {
     throw NetError(prefix + "sending the Hello: " + e.what());
   }
-  auto first = impl->receiveHandshake(deadline, MessageType::Error);
-  if (!first) {
-    impl->closeSocket();
-    throw NetError(prefix + "timed out after " + ms(timeout) + " waiting for the Welcome");
-  }
-  impl->checked(*first);  // a Refuse throws "<peer> refused us: <reason>"
+  Message proof;
   try {
-    const Welcome w = Unpack<Welcome>(*first);
-    impl->peerHello = Hello{w.version, w.role, "", w.name};
+    proof = hello.Answer(answer("Challenge"));
+  } catch (const NetError& e) {
+    if (!impl->open) throw;
+    // A side without the token gets no proof from us, only the refusal.
+    impl->sendNow(PackText(MessageType::Refuse, "wrong session token"));
+    impl->closeSocket();
+    throw NetError(prefix + e.what());
+  }
+  impl->peerHello = hello.Peer();
+  try {
+    impl->send(proof);
+  } catch (const NetError& e) {
+    throw NetError(prefix + "sending the Proof: " + e.what());
+  }
+  const Message welcome = answer("Welcome");
+  try {
+    Unpack<Welcome>(welcome);
   } catch (const DecodeError& e) {
     impl->closeSocket();
-    throw NetError(prefix + "bad answer to the Hello: " + e.what());
+    throw NetError(prefix + "bad answer to the Proof: " + e.what());
   }
   impl->timeout = timeout;
   impl->decoder.SetMaxPayload(maxPayload);

@@ -5,6 +5,7 @@
 
 #include "core/net/Connection.h"
 #include "core/net/ConnectionImpl.h"
+#include "core/net/Handshake.h"
 
 namespace aura::net {
 namespace {
@@ -19,6 +20,7 @@ struct Listener::Impl {
   struct Waiting {
     std::unique_ptr<Connection::Impl> conn;
     Clock::time_point deadline;  // of its hello
+    HelloAcceptor hello;
   };
 
   asio::io_context io;
@@ -43,24 +45,40 @@ struct Listener::Impl {
         waiting.front().conn->closeSocket();
         waiting.erase(waiting.begin());
       }
-      waiting.push_back({std::move(conn), Clock::now() + timeout});
+      waiting.push_back({std::move(conn), Clock::now() + timeout, HelloAcceptor(self, accepts)});
     }
   }
 
-  // The hello of waiting[i] if it is complete, after reading what arrived;
-  // throws the refusal (and forgets it) if it is malformed, closed or late.
-  std::optional<Message> progress(std::size_t i) {
+  // True once waiting[i] has proven the token (its Welcome sent), after
+  // reading what arrived and answering it; throws the refusal (and forgets
+  // it) if it is malformed, refused, closed or late.
+  bool progress(std::size_t i) {
     Connection::Impl& conn = *waiting[i].conn;
     try {
-      // Nothing but the Hello is read before the token and the role are checked.
-      if (auto m = conn.next(MessageType::Refuse)) return m;
-      if (conn.readOnce(Ms(0)))
-        if (auto m = conn.next(MessageType::Refuse)) return m;
+      bool readYet = false;
+      for (;;) {
+        // Nothing but the hello is read before the token and the role are checked.
+        std::optional<Message> m = conn.next(MessageType::Refuse);
+        if (!m && !readYet) {
+          readYet = true;
+          if (conn.readOnce(Ms(0))) continue;
+        }
+        if (!m) break;
+        HelloAcceptor::Step step = waiting[i].hello.Next(*m);
+        conn.peerHello = waiting[i].hello.Peer();
+        if (step.refusal) {
+          conn.sendNow(PackText(MessageType::Refuse, *step.refusal));
+          conn.closeSocket();
+          throw NetError(conn.describe() + ": " + *step.refusal);
+        }
+        conn.send(*step.reply);
+        if (step.done) return true;
+      }
     } catch (const NetError& e) {
       waiting.erase(waiting.begin() + std::ptrdiff_t(i));
       throw NetError(std::string("refused ") + e.what());
     }
-    if (Clock::now() < waiting[i].deadline) return std::nullopt;
+    if (Clock::now() < waiting[i].deadline) return false;
     const std::string peer = conn.peer;
     conn.closeSocket();
     waiting.erase(waiting.begin() + std::ptrdiff_t(i));
@@ -108,22 +126,12 @@ std::unique_ptr<Connection> Listener::Accept(std::chrono::milliseconds timeout) 
   for (;;) {
     const bool acceptFailed = !impl_->acceptQueued();
     for (std::size_t i = 0; i < impl_->waiting.size();) {
-      std::optional<Message> first = impl_->progress(i);
-      if (!first) {
+      if (!impl_->progress(i)) {
         ++i;
         continue;
       }
       std::unique_ptr<Connection::Impl> conn = std::move(impl_->waiting[i].conn);
       impl_->waiting.erase(impl_->waiting.begin() + std::ptrdiff_t(i));
-      Hello peer;
-      if (const auto reason = CheckHello(*first, impl_->self.token, impl_->accepts, peer)) {
-        conn->sendNow(PackText(MessageType::Refuse, *reason));
-        conn->closeSocket();
-        conn->peerHello = peer;
-        throw NetError("refused " + conn->describe() + ": " + *reason);
-      }
-      conn->peerHello = std::move(peer);
-      conn->send(Pack(Welcome{kProtocolVersion, impl_->self.role, impl_->self.name}));
       conn->decoder.SetMaxPayload(impl_->maxPayload);
       return std::unique_ptr<Connection>(new Connection(std::move(conn)));
     }

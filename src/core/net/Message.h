@@ -2,8 +2,8 @@
 // the Hello every connection opens with, and an incremental decoder.
 // docs/protocol.md is the reference for every byte written here. The code:
 // MessageTable.cpp (every type and its name), Framing.cpp (header and
-// Decoder), Hello.cpp (Hello, Welcome, CheckHello), MessageBodies.cpp (the
-// other payloads).
+// Decoder), Hello.cpp (Hello, Challenge, Proof, Welcome and both sides of
+// the hello, Handshake.h), MessageBodies.cpp (the other payloads).
 #pragma once
 
 #include <array>
@@ -29,12 +29,11 @@ class NetError : public std::runtime_error {
 };
 
 inline constexpr std::uint32_t kMagic = 0x41525541;  // the bytes "AURA"
-inline constexpr std::uint16_t kProtocolVersion = 2;
+inline constexpr std::uint16_t kProtocolVersion = 3;  // 3: the token is proven, not sent
 inline constexpr std::size_t kHeaderSize = 24;
 // The limit of every message before the hello completes (Hello, Welcome,
 // Refuse), so an unauthenticated peer cannot make us allocate maxMessageBytes.
 inline constexpr std::size_t kMaxHandshakeBytes = 16 * 1024;
-inline constexpr std::size_t kMaxTokenLength = 4096;
 inline constexpr std::size_t kMaxNameLength = 1024;
 inline constexpr std::size_t kMaxTextLength = 8192;  // Refuse and Error text
 inline constexpr std::size_t kMaxHostLength = 255;
@@ -47,6 +46,8 @@ enum class MessageType : std::uint16_t {
   Refuse = 3,            // Text: the hello or a request was refused; the sender closes
   Error = 4,             // Text: a fatal error; the sender closes
   Bye = 5,               // empty: orderly close
+  Challenge = 6,         // Challenge: the accepting side's nonce and proof of the token
+  Proof = 7,             // Proof: the connecting side's proof of the token
   Register = 10,         // Register: slave -> ARS
   Registered = 11,       // Registered: ARS -> slave, at once
   SessionTable = 12,     // SessionTable: ARS -> every slave, once all registered
@@ -78,14 +79,38 @@ std::vector<std::byte> Encode(const Message& message);
 
 // Typed payloads. Each has its MessageType as kType, Write() and Read(); use
 // them through Pack() and Unpack().
+using Nonce = std::array<std::byte, 32>;
+using Digest = std::array<std::byte, 32>;  // HMAC-SHA256
+
+// Of another version only the version and role are read (the rest may
+// differ), so that the refusal can say which version the peer speaks.
 struct Hello {
   static constexpr MessageType kType = MessageType::Hello;
   std::uint16_t version = kProtocolVersion;
   Role role = Role::Master;
-  std::string token;
-  std::string name;  // free-form, e.g. "slave 2"; used in log lines
+  std::string token;  // the key this side proves with (Handshake.h); never written
+  std::string name;   // free-form, e.g. "slave 2"; used in log lines
+  Nonce nonce{};
   void Write(ByteWriter& w) const;
   static Hello Read(ByteReader& r);
+};
+
+struct Challenge {
+  static constexpr MessageType kType = MessageType::Challenge;
+  std::uint16_t version = kProtocolVersion;
+  Role role = Role::Master;  // the accepting side's
+  std::string name;
+  Nonce nonce{};
+  Digest proof{};
+  void Write(ByteWriter& w) const;
+  static Challenge Read(ByteReader& r);
+};
+
+struct Proof {
+  static constexpr MessageType kType = MessageType::Proof;
+  Digest proof{};
+  void Write(ByteWriter& w) const;
+  static Proof Read(ByteReader& r);
 };
 
 struct Welcome {
@@ -158,15 +183,6 @@ T Unpack(const Message& message) {
   return body;
 }
 std::string UnpackText(const Message& message);  // Refuse or Error
-
-// Compares in time that depends only on the lengths, not on the contents.
-bool TokensEqual(const std::string& expected, const std::string& given);
-// Checks the first message of a connection against the accepting side's
-// token and roles. Returns the refusal reason, or nothing. Sets `peer`
-// whenever the Hello could be read, so a refusal can name the peer, and
-// clears its token.
-std::optional<std::string> CheckHello(const Message& first, const std::string& token,
-                                      std::span<const Role> accepted, Hello& peer);
 
 enum class DecodeStatus { Complete, NeedMore, Malformed };
 enum class MalformedReason { None, BadMagic, BadVersion, UnknownType, Oversized, BadReserved };

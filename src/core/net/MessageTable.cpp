@@ -18,6 +18,8 @@ constexpr std::array kMessages{
     MessageInfo{MessageType::Refuse, "Refuse"},
     MessageInfo{MessageType::Error, "Error"},
     MessageInfo{MessageType::Bye, "Bye"},
+    MessageInfo{MessageType::Challenge, "Challenge"},
+    MessageInfo{MessageType::Proof, "Proof"},
     MessageInfo{MessageType::Register, "Register"},
     MessageInfo{MessageType::Registered, "Registered"},
     MessageInfo{MessageType::SessionTable, "SessionTable"},

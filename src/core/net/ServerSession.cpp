@@ -27,7 +27,8 @@ SessionImpl::SessionImpl(Server::Impl& server, tcp::socket socket, std::uint64_t
       readTimer_(server.io),
       writeTimer_(server.io),
       decoder_(kMaxHandshakeBytes),
-      id_(id) {}
+      id_(id),
+      helloCheck_(server.options.self, server.options.accepts) {}
 
 void SessionImpl::start() {
   boost::system::error_code ec;
@@ -219,20 +220,19 @@ void SessionImpl::malformed() {
   closeAfterFlush(what);
 }
 
-void SessionImpl::hello(const Message& first) {
-  Hello peer;
-  const auto reason = CheckHello(first, server_.options.self.token, server_.options.accepts, peer);
-  peerHello_ = std::move(peer);
-  if (reason) {
-    server_.log("refused " + Describe() + ": " + *reason);
-    enqueue(PackText(MessageType::Refuse, *reason), false);
-    return closeAfterFlush(*reason);
+void SessionImpl::hello(const Message& m) {
+  HelloAcceptor::Step step = helloCheck_.Next(m);
+  peerHello_ = helloCheck_.Peer();
+  if (step.refusal) {
+    server_.log("refused " + Describe() + ": " + *step.refusal);
+    enqueue(PackText(MessageType::Refuse, *step.refusal), false);
+    return closeAfterFlush(*step.refusal);
   }
+  enqueue(std::move(*step.reply), false);  // the Challenge, or the Welcome
+  if (!step.done) return;
   opened_ = true;
   disarm(readTimer_, readGeneration_);
   decoder_.SetMaxPayload(server_.options.maxPayload);
-  const Hello& self = server_.options.self;
-  enqueue(Pack(Welcome{kProtocolVersion, self.role, self.name}), false);
   if (server_.handlers.opened) callHandler("opened handler", [&] { server_.handlers.opened(shared_from_this()); });
 }
 

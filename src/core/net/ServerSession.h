@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "core/net/Handshake.h"
 #include "core/net/Server.h"
 
 namespace aura::net {
@@ -132,6 +133,7 @@ class SessionImpl : public Session, public std::enable_shared_from_this<SessionI
   std::uint64_t id_;
   std::string peer_;
   Hello peerHello_;
+  HelloAcceptor helloCheck_;
 };
 
 }  // namespace aura::net

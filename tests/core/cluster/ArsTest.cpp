@@ -20,6 +20,7 @@
 
 #include "aura/Config.h"
 #include "core/cluster/ArsClient.h"
+#include "core/net/Handshake.h"
 #include "support/TestSupport.h"
 
 extern char** environ;
@@ -179,9 +180,11 @@ class Ars : public testing::Test {
     s->socket.open(boost::asio::ip::tcp::v4());
     s->socket.bind({boost::asio::ip::make_address(source), 0});
     s->socket.connect({boost::asio::ip::make_address("127.0.0.1"), port_});
-    for (const net::Message& m : {net::Pack(net::Hello{net::kProtocolVersion, net::Role::Slave, "", "slave"}),
-                                  net::Pack(net::Register{host, port, -1})})
-      boost::asio::write(s->socket, boost::asio::buffer(net::Encode(m)));
+    net::HelloConnector hello({net::kProtocolVersion, net::Role::Slave, config.server.token, "slave"});
+    const auto write = [&](const net::Message& m) { boost::asio::write(s->socket, boost::asio::buffer(net::Encode(m))); };
+    write(hello.HelloMessage());
+    write(hello.Answer(s->next()));
+    write(net::Pack(net::Register{host, port, -1}));
     EXPECT_EQ(s->next().type, net::MessageType::Welcome);
     EXPECT_EQ(s->next().type, net::MessageType::Registered);
     return s;
@@ -317,7 +320,8 @@ TEST_F(Ars, aWrongTokenAndGarbageAreRefusedWhileTheSessionKeepsWorking) {
   Config intruder = config;
   intruder.server.token = "guess";
   EXPECT_EQ(NetErrorOf([&] { ArsClient::QueryAccessPoint(intruder); }),
-            "127.0.0.1:" + std::to_string(port_) + " refused us: wrong session token");
+            "connect to 127.0.0.1:" + std::to_string(port_) +
+                ": the peer did not prove the session token (a wrong token, or not an Aura service of this session)");
   {
     boost::asio::io_context io;
     boost::asio::ip::tcp::socket garbage(io);
@@ -365,7 +369,7 @@ TEST_F(Ars, silentAndHalfSentClientsAreDroppedAfterTheTimeout) {
   boost::asio::ip::tcp::socket silent(io), half(io);
   silent.connect({boost::asio::ip::make_address("127.0.0.1"), port_});
   half.connect({boost::asio::ip::make_address("127.0.0.1"), port_});
-  boost::asio::write(half, boost::asio::buffer(std::string("AURA\x02\x00", 6)));
+  boost::asio::write(half, boost::asio::buffer(std::string("AURA\x03\x00", 6)));
   const auto start = Clock::now();
   std::array<char, 64> buf;
   boost::system::error_code ec;

@@ -62,7 +62,7 @@ TEST(Connection, wrongTokenIsRefusedWithTheReason) {
   Hello wrong = kMaster;
   wrong.token = "guess";
   EXPECT_EQ(NetErrorOf([&] { Connection::Connect("127.0.0.1", listener.Port(), wrong, Ms(5000), kMax); }),
-            local(listener.Port()) + " refused us: wrong session token");
+            "connect to " + local(listener.Port()) + ": " + "the peer did not prove the session token (a wrong token, or not an Aura service of this session)");
   const std::string serverSide = accepted.get();
   EXPECT_EQ(serverSide.rfind("refused 127.0.0.1:", 0), 0u) << serverSide;
   EXPECT_TRUE(serverSide.ends_with(" (master): wrong session token")) << serverSide;
@@ -161,7 +161,7 @@ TEST(Connection, sendTimesOutWhenThePeerStopsReading) {
   EXPECT_TRUE(error.starts_with(prefix)) << error;
   EXPECT_TRUE(error.ends_with(" of 33554456 bytes sent)")) << error;
   EXPECT_FALSE(p.client->IsOpen());
-  EXPECT_GT(p.client->BytesSent(), Encode(Pack(kMaster)).size());
+  EXPECT_GT(p.client->BytesSent(), Encode(Pack(kMaster)).size() + Encode(Pack(Proof{})).size());
 }
 
 TEST(Connection, peerClosingBetweenMessagesReportsClosed) {
@@ -183,8 +183,10 @@ TEST(Connection, oversizedMessageClosesTheConnectionWithTheReason) {
 
 TEST(Connection, byteCountersEqualWhatThePeerReceived) {
   Pair p;
-  const std::uint64_t hello = Encode(Pack(kMaster)).size();
-  const std::uint64_t welcome = Encode(Pack(Welcome{kProtocolVersion, Role::Slave, "slave 0"})).size();
+  // The client sends Hello and Proof; the listener Challenge and Welcome.
+  const std::uint64_t hello = Encode(Pack(kMaster)).size() + Encode(Pack(Proof{})).size();
+  const std::uint64_t welcome = Encode(Pack(Challenge{kProtocolVersion, Role::Slave, "slave 0"})).size() +
+                                Encode(Pack(Welcome{kProtocolVersion, Role::Slave, "slave 0"})).size();
   EXPECT_EQ(p.client->BytesSent(), hello);
   EXPECT_EQ(p.client->BytesReceived(), welcome);
   for (std::size_t n : {0u, 1u, 5000u, 700000u}) {
@@ -209,17 +211,54 @@ TEST(Connection, connectToAClosedPortNamesThePeer) {
             "connect to " + local(port) + ": Connection refused");
 }
 
-TEST(Connection, connectTimesOutWhenNoWelcomeComes) {
+TEST(Connection, connectTimesOutWhenNoChallengeComes) {
   // The kernel completes the TCP handshake for a listening socket that
-  // never accepts, so only the Welcome is missing.
+  // never accepts, so only the answer to the Hello is missing.
   asio::io_context io;
   tcp::acceptor mute(io, tcp::endpoint(asio::ip::make_address("127.0.0.1"), 0));
   const std::uint16_t port = mute.local_endpoint().port();
   const auto start = Clock::now();
   EXPECT_EQ(NetErrorOf([&] { Connection::Connect("127.0.0.1", port, kMaster, kTimeout, kMax); }),
-            "connect to " + local(port) + ": timed out after 200 ms waiting for the Welcome");
+            "connect to " + local(port) + ": timed out after 200 ms waiting for the Challenge");
   EXPECT_GE(Since(start), Ms(190));
   EXPECT_LT(Since(start), Ms(1500));
+}
+
+// A fake service (a fake ARS or display) that does not hold the token: the
+// token is in none of the bytes it receives, its made-up proof is refused,
+// and it never gets a Proof it could use.
+TEST(Connection, aFakeServiceLearnsNothingOfTheTokenAndIsRefused) {
+  asio::io_context io;
+  tcp::acceptor fake(io, tcp::endpoint(asio::ip::make_address("127.0.0.1"), 0));
+  const std::uint16_t port = fake.local_endpoint().port();
+  auto client = std::async(std::launch::async, [&] {
+    return NetErrorOf([&] { Connection::Connect("127.0.0.1", port, kMaster, Ms(5000), kMax); });
+  });
+  tcp::socket socket(io);
+  fake.accept(socket);
+  std::vector<std::byte> received;
+  Decoder decoder(kMax);
+  const auto next = [&] {
+    Message m;
+    std::array<std::byte, 512> buf;
+    while (decoder.Next(m) == DecodeStatus::NeedMore) {
+      const std::size_t n = socket.read_some(asio::buffer(buf));
+      received.insert(received.end(), buf.begin(), buf.begin() + std::ptrdiff_t(n));
+      decoder.Feed(std::span(buf.data(), n));
+    }
+    return m;
+  };
+  const Hello hello = Unpack<Hello>(next());
+  EXPECT_EQ(hello.name, "master");
+  asio::write(socket, asio::buffer(Encode(Pack(Challenge{kProtocolVersion, Role::Ars, "aura-ars", NewNonce(), {}}))));
+  const Message answer = next();
+  EXPECT_EQ(answer.type, MessageType::Refuse);
+  EXPECT_EQ(UnpackText(answer), "wrong session token");
+  EXPECT_EQ(client.get(), "connect to " + local(port) + ": " +
+                              "the peer did not prove the session token (a wrong token, or not an Aura service of "
+                              "this session)");
+  const std::string bytes(reinterpret_cast<const char*>(received.data()), received.size());
+  EXPECT_EQ(bytes.find(kMaster.token), std::string::npos);
 }
 
 TEST(Connection, acceptTimesOutWithoutAPeer) {

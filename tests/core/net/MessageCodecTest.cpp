@@ -4,12 +4,15 @@
 #include <cstdlib>
 #include <random>
 
+#include "core/net/Handshake.h"
 #include "core/net/Message.h"
 #include "support/TestSupport.h"
 
 namespace aura::net {
 
 namespace {
+
+using ::aura::test::NetErrorOf;
 
 std::vector<std::byte> bytesOf(const std::string& s) {
   std::vector<std::byte> b(s.size());
@@ -24,10 +27,17 @@ std::vector<std::byte> pattern(std::size_t n, unsigned seed) {
   return b;
 }
 
+Nonce nonceOf(unsigned seed) {
+  Nonce n;
+  const auto b = pattern(n.size(), seed);
+  std::copy(b.begin(), b.end(), n.begin());
+  return n;
+}
+
 // One message of every type, with typed payloads where the type has one.
 std::vector<Message> oneOfEach() {
   return {
-      Pack(Hello{kProtocolVersion, Role::Slave, "secret", "slave 2"}),
+      Pack(Hello{kProtocolVersion, Role::Slave, "secret", "slave 2", nonceOf(1)}),
       Pack(Welcome{kProtocolVersion, Role::Ars, "aura-ars"}),
       PackText(MessageType::Refuse, "wrong session token"),
       PackText(MessageType::Error, "out of memory"),
@@ -40,6 +50,8 @@ std::vector<Message> oneOfEach() {
       Message{MessageType::SceneUpdate, 7, pattern(100000, 1)},
       Message{MessageType::Pixels, 8, pattern(13, 2)},
       Message{MessageType::FrameDone, 0xFFFFFFFFFFFFull, {}},
+      Pack(Challenge{kProtocolVersion, Role::Display, "aura-display", nonceOf(2), nonceOf(3)}),
+      Pack(Proof{nonceOf(4)}),
   };
 }
 
@@ -81,7 +93,7 @@ void expectSame(const std::vector<Message>& a, const std::vector<Message>& b) {
 
 TEST(MessageCodec, headerIsTwentyFourLittleEndianBytes) {
   const auto b = Encode(Message{MessageType::SceneUpdate, 0x0102030405060708ull, bytesOf("xyz")});
-  const std::vector<std::byte> expected = bytesOf(std::string("AURA") + std::string("\x02\x00\x14\x00\x03\x00\x00\x00", 8) +
+  const std::vector<std::byte> expected = bytesOf(std::string("AURA") + std::string("\x03\x00\x14\x00\x03\x00\x00\x00", 8) +
                                                   std::string("\x08\x07\x06\x05\x04\x03\x02\x01", 8) +
                                                   std::string("\x00\x00\x00\x00", 4) + "xyz");
   EXPECT_EQ(b, expected);
@@ -96,13 +108,14 @@ TEST(MessageCodec, everyMessageTypeRoundTrips) {
   Message m;
   while (d.Next(m) == DecodeStatus::Complete) out.push_back(m);
   expectSame(out, messages);
-  ASSERT_EQ(out.size(), 13u);
+  ASSERT_EQ(out.size(), 15u);
 
   const Hello h = Unpack<Hello>(out[0]);
   EXPECT_EQ(h.version, kProtocolVersion);
   EXPECT_EQ(h.role, Role::Slave);
-  EXPECT_EQ(h.token, "secret");
+  EXPECT_EQ(h.token, "");  // the token is never written
   EXPECT_EQ(h.name, "slave 2");
+  EXPECT_EQ(h.nonce, nonceOf(1));
   const Welcome w = Unpack<Welcome>(out[1]);
   EXPECT_EQ(w.role, Role::Ars);
   EXPECT_EQ(w.name, "aura-ars");
@@ -123,6 +136,12 @@ TEST(MessageCodec, everyMessageTypeRoundTrips) {
   EXPECT_EQ(ap.endpoint, (Endpoint{"127.0.0.1", 7800}));
   EXPECT_EQ(ap.worldSize, 4u);
   EXPECT_EQ(out[12].frame, 0xFFFFFFFFFFFFull);
+  const Challenge c = Unpack<Challenge>(out[13]);
+  EXPECT_EQ(c.role, Role::Display);
+  EXPECT_EQ(c.name, "aura-display");
+  EXPECT_EQ(c.nonce, nonceOf(2));
+  EXPECT_EQ(c.proof, nonceOf(3));
+  EXPECT_EQ(Unpack<Proof>(out[14]).proof, nonceOf(4));
 }
 
 TEST(MessageCodec, byteAtATimeAndRandomChunksDecodeTheSame) {
@@ -169,8 +188,8 @@ struct BadHeader {
 TEST(MessageCodec, malformedHeadersAreRejectedWithTheReason) {
   const BadHeader cases[] = {
       {"magic", 0, "GET ", MalformedReason::BadMagic, "bad magic 0x20544547 (expected 0x41525541, \"AURA\")", ""},
-      {"version", 4, std::string("\x03\x00", 2), MalformedReason::BadVersion,
-       "unsupported protocol version 3 (this side speaks 2)", ""},
+      {"version", 4, std::string("\x02\x00", 2), MalformedReason::BadVersion,
+       "unsupported protocol version 2 (this side speaks 3)", ""},
       {"type", 6, std::string("\x39\x00", 2), MalformedReason::UnknownType, "unknown message type 57", ""},
       {"zero type", 6, std::string("\x00\x00", 2), MalformedReason::UnknownType, "unknown message type 0", ""},
       {"size", 8, std::string("\xD0\x07\x00\x00", 4), MalformedReason::Oversized,
@@ -315,34 +334,76 @@ TEST(MessageCodec, badPayloadsNameTheMessageAndField) {
             "SessionTable message: world size: 2130706433 does not match the payload");
 }
 
+// The accepting side's checks, each with its exact refusal.
 TEST(MessageCodec, helloCheckNamesTheReason) {
-  const Role masterOnly[] = {Role::Master};
-  const Role two[] = {Role::Master, Role::Slave};
-  Hello peer;
-  EXPECT_EQ(CheckHello(Pack(Hello{kProtocolVersion, Role::Master, "t", "m"}), "t", masterOnly, peer), std::nullopt);
-  EXPECT_EQ(peer.name, "m");
-  EXPECT_EQ(peer.token, "");
-  EXPECT_EQ(CheckHello(Pack(Hello{kProtocolVersion, Role::Master, "u", "m"}), "t", masterOnly, peer),
-            "wrong session token");
-  EXPECT_EQ(CheckHello(Pack(Hello{kProtocolVersion, Role::Master, "", "m"}), "t", masterOnly, peer),
-            "wrong session token");
-  EXPECT_EQ(CheckHello(Pack(Hello{kProtocolVersion, Role::Display, "t", "d"}), "t", two, peer),
+  const Hello self{kProtocolVersion, Role::Slave, "t", "s"};
+  const auto refusal = [&](const std::vector<Role>& accepts, const Message& m) {
+    HelloAcceptor acceptor(self, accepts);
+    const HelloAcceptor::Step step = acceptor.Next(m);
+    return step.refusal.value_or("(accepted)");
+  };
+  const std::vector<Role> masterOnly{Role::Master}, two{Role::Master, Role::Slave};
+  EXPECT_EQ(refusal(two, Pack(Hello{kProtocolVersion, Role::Display, "t", "d"})),
             "role display is not accepted here (accepted: master, slave)");
-  EXPECT_EQ(CheckHello(Pack(Hello{3, Role::Master, "t", "m"}), "t", two, peer),
-            "unsupported protocol version 3 (this side speaks 2)");
-  EXPECT_EQ(CheckHello(Pack(Register{"h", 1, -1}), "t", two, peer), "expected Hello, got Register");
-  EXPECT_EQ(CheckHello(Message{MessageType::Hello, 0, bytesOf("x")}, "t", two, peer),
+  // Another version's Hello is not read past its role.
+  Message v2 = Pack(Hello{2, Role::Master, "", "m"});
+  v2.payload.resize(7);
+  EXPECT_EQ(refusal(two, v2), "unsupported protocol version 2 (this side speaks 3)");
+  EXPECT_EQ(refusal(two, Pack(Register{"h", 1, -1})), "expected Hello, got Register");
+  EXPECT_EQ(refusal(two, Message{MessageType::Hello, 0, bytesOf("x")}),
             "malformed Hello message: version: truncated (need 2 bytes, 1 left)");
+  EXPECT_EQ(refusal(masterOnly, Pack(Proof{})), "expected Hello, got Proof");
+  EXPECT_EQ(refusal(masterOnly, Pack(Hello{kProtocolVersion, Role::Master, "t", "m"})), "(accepted)");
 }
 
-TEST(MessageCodec, tokensCompareByContentAndLength) {
-  EXPECT_TRUE(TokensEqual("", ""));
-  EXPECT_TRUE(TokensEqual("abc", "abc"));
-  EXPECT_FALSE(TokensEqual("abc", "abd"));
-  EXPECT_FALSE(TokensEqual("abc", "ab"));
-  EXPECT_FALSE(TokensEqual("abc", "abcd"));
-  EXPECT_FALSE(TokensEqual("", "a"));
-  EXPECT_FALSE(TokensEqual(std::string("a\0", 2), "a"));
+// Both sides prove the token; the token itself is in no message.
+TEST(MessageCodec, theHelloProvesTheTokenBothWaysWithoutSendingIt) {
+  const Hello acceptorSelf{kProtocolVersion, Role::Slave, "s3cret-token", "slave 0"};
+  for (const std::string& token : {std::string("s3cret-token"), std::string("wrong"), std::string()}) {
+    HelloAcceptor acceptor(acceptorSelf, {Role::Master});
+    HelloConnector connector(Hello{kProtocolVersion, Role::Master, token, "master"});
+    std::vector<Message> wire{connector.HelloMessage()};
+    const HelloAcceptor::Step challenge = acceptor.Next(wire.back());
+    ASSERT_TRUE(challenge.reply && !challenge.done && !challenge.refusal) << token;
+    EXPECT_EQ(acceptor.Peer().name, "master");
+    wire.push_back(*challenge.reply);
+    if (token != acceptorSelf.token) {
+      // A side without the token gets no proof from the connector: it refuses.
+      EXPECT_EQ(NetErrorOf([&] { connector.Answer(*challenge.reply); }),
+                "the peer did not prove the session token (a wrong token, or not an Aura service of this session)")
+          << token;
+      // And a proof made with the wrong token is refused by the acceptor.
+      HelloConnector liar(Hello{kProtocolVersion, Role::Master, token, "master"});
+      HelloAcceptor strict(acceptorSelf, {Role::Master});
+      const HelloAcceptor::Step c = strict.Next(liar.HelloMessage());
+      Challenge forged = Unpack<Challenge>(*c.reply);
+      forged.proof = ProveToken(token, Side::Accepting, Role::Master, Role::Slave, Unpack<Hello>(liar.HelloMessage()).nonce,
+                                forged.nonce);
+      const HelloAcceptor::Step last = strict.Next(liar.Answer(Pack(forged)));
+      EXPECT_EQ(last.refusal.value_or("(accepted)"), "wrong session token") << token;
+      continue;
+    }
+    wire.push_back(connector.Answer(*challenge.reply));
+    const HelloAcceptor::Step welcome = acceptor.Next(wire.back());
+    ASSERT_TRUE(welcome.done && welcome.reply);
+    EXPECT_EQ(welcome.reply->type, MessageType::Welcome);
+    EXPECT_EQ(connector.Peer().name, "slave 0");
+    for (const Message& m : wire) {
+      const std::string bytes(reinterpret_cast<const char*>(m.payload.data()), m.payload.size());
+      EXPECT_EQ(bytes.find(token), std::string::npos) << TypeName(m.type);
+    }
+  }
+}
+
+TEST(MessageCodec, proofsDependOnTheTokenTheDirectionAndBothNonces) {
+  const Nonce c = nonceOf(5), a = nonceOf(6);
+  const Digest base = ProveToken("t", Side::Connecting, Role::Master, Role::Slave, c, a);
+  EXPECT_TRUE(DigestsEqual(base, ProveToken("t", Side::Connecting, Role::Master, Role::Slave, c, a)));
+  EXPECT_FALSE(DigestsEqual(base, ProveToken("u", Side::Connecting, Role::Master, Role::Slave, c, a)));
+  EXPECT_FALSE(DigestsEqual(base, ProveToken("t", Side::Accepting, Role::Master, Role::Slave, c, a)));
+  EXPECT_FALSE(DigestsEqual(base, ProveToken("t", Side::Connecting, Role::Display, Role::Slave, c, a)));
+  EXPECT_FALSE(DigestsEqual(base, ProveToken("t", Side::Connecting, Role::Master, Role::Slave, a, c)));
+  EXPECT_FALSE(DigestsEqual(NewNonce(), NewNonce()));
 }
 
 TEST(MessageCodec, typeNamesCoverKnownAndUnknownTypes) {

@@ -110,9 +110,12 @@ TEST(ConnectionServer, refusesAWrongTokenBeforeReadingAnythingElse) {
     EchoServer echo(echoOptions());
     RawPeer raw(echo.server.Port());
     Hello wrong = kMaster;
-    wrong.token = "guess";
-    // The Hello and a message behind it in one write: only the Hello is read.
-    auto bytes = Encode(Pack(wrong));
+    wrong.nonce = NewNonce();
+    raw.write(Encode(Pack(wrong)));
+    // A Proof made with a guessed token, and a message behind it in one
+    // write: nothing past the Proof is read.
+    const Challenge c = Unpack<Challenge>(raw.read());
+    auto bytes = Encode(Pack(Proof{ProveToken("guess", Side::Connecting, Role::Master, c.role, wrong.nonce, c.nonce)}));
     const auto echoMe = Encode(Message{MessageType::SceneUpdate, 1, payload(10)});
     bytes.insert(bytes.end(), echoMe.begin(), echoMe.end());
     raw.write(bytes);
