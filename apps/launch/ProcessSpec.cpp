@@ -4,6 +4,8 @@
 #include <cctype>
 #include <cstring>
 
+#include "launch/LaunchError.h"
+
 namespace aura {
 
 std::string ShellQuote(const std::string& word) {
@@ -25,10 +27,35 @@ std::vector<std::string> ExecArgv(const ProcessSpec& spec) {
   // ssh joins its arguments with spaces for the remote shell, so each remote
   // word is quoted for that shell; ssh does not pass the environment on.
   std::vector<std::string> argv{"ssh", "-o", "BatchMode=yes", spec.host};
-  if (!spec.env.empty()) argv.emplace_back("env");
-  for (const auto& [key, value] : spec.env) argv.push_back(key + "=" + ShellQuote(value));
+  bool plain = false;  // an env entry that goes on the command line
+  for (const auto& [key, value] : spec.env) {
+    if (!IsSecretEnv(key)) {
+      plain = true;
+      continue;
+    }
+    for (const char* word : {"IFS=", "read", "-r"}) argv.emplace_back(word);
+    argv.insert(argv.end(), {key, "&&", "export", key, "&&"});
+  }
+  if (argv.size() > 4) argv.emplace_back("exec");
+  if (plain) argv.emplace_back("env");
+  for (const auto& [key, value] : spec.env)
+    if (!IsSecretEnv(key)) argv.push_back(key + "=" + ShellQuote(value));
   for (const auto& word : spec.argv) argv.push_back(ShellQuote(word));
   return argv;
+}
+
+bool IsSecretEnv(const std::string& key) { return key == "AURA_TOKEN"; }
+
+std::string StdinText(const ProcessSpec& spec) {
+  if (spec.host.empty()) return "";
+  std::string text;
+  for (const auto& [key, value] : spec.env) {
+    if (!IsSecretEnv(key)) continue;
+    if (value.find('\n') != std::string::npos)
+      throw LaunchError(spec.label + ": " + key + " holds a newline, which cannot pass to " + spec.host + " on stdin");
+    text += value + "\n";
+  }
+  return text;
 }
 
 std::string CommandLine(const ProcessSpec& spec) {

@@ -13,6 +13,7 @@
 #include <sstream>
 #include <thread>
 #include <tuple>
+#include <utility>
 
 #include "aura/Error.h"
 
@@ -120,14 +121,28 @@ std::size_t Supervisor::Start(const ProcessSpec& spec) {
   for (const auto& e : envStrings) envp.push_back(const_cast<char*>(e.c_str()));
   envp.push_back(nullptr);
   const std::string execFailed = "aura-launch: cannot run " + argvStrings[0] + ": ";
+  const std::string stdinText = StdinText(spec);
 
-  int outPipe[2], errPipe[2];
-  if (::pipe2(outPipe, O_CLOEXEC) != 0)
+  // A remote process's secrets go on its stdin: a few bytes, which the pipe
+  // holds until ssh reads them, so the write below cannot block.
+  int inPipe[2] = {-1, -1};
+  if (!stdinText.empty() && ::pipe2(inPipe, O_CLOEXEC) != 0)
     throw LaunchError("cannot start " + spec.label + ": pipe: " + std::strerror(errno));
+  const auto closeIn = [&] {
+    for (int& fd : inPipe)
+      if (fd >= 0) ::close(std::exchange(fd, -1));
+  };
+  int outPipe[2], errPipe[2];
+  if (::pipe2(outPipe, O_CLOEXEC) != 0) {
+    const int e = errno;
+    closeIn();
+    throw LaunchError("cannot start " + spec.label + ": pipe: " + std::strerror(e));
+  }
   if (::pipe2(errPipe, O_CLOEXEC) != 0) {
     const int e = errno;
     ::close(outPipe[0]);
     ::close(outPipe[1]);
+    closeIn();
     throw LaunchError("cannot start " + spec.label + ": pipe: " + std::strerror(e));
   }
   const pid_t parent = ::getpid();
@@ -135,6 +150,7 @@ std::size_t Supervisor::Start(const ProcessSpec& spec) {
   if (pid < 0) {
     const int e = errno;
     for (int fd : {outPipe[0], outPipe[1], errPipe[0], errPipe[1]}) ::close(fd);
+    closeIn();
     throw LaunchError("cannot start " + spec.label + ": fork: " + std::strerror(e));
   }
   if (pid == 0) {
@@ -148,8 +164,8 @@ std::size_t Supervisor::Start(const ProcessSpec& spec) {
     sigset_t none;
     sigemptyset(&none);
     ::sigprocmask(SIG_SETMASK, &none, nullptr);
-    const int devNull = ::open("/dev/null", O_RDONLY);
-    if (devNull >= 0) ::dup2(devNull, 0);
+    const int input = inPipe[0] >= 0 ? inPipe[0] : ::open("/dev/null", O_RDONLY);
+    if (input >= 0) ::dup2(input, 0);
     ::dup2(outPipe[1], 1);
     ::dup2(errPipe[1], 2);
     ::execvpe(argv[0], argv.data(), envp.data());
@@ -160,6 +176,10 @@ std::size_t Supervisor::Start(const ProcessSpec& spec) {
   ::setpgid(pid, pid);  // also here: whichever runs first, the group exists before kill()
   ::close(outPipe[1]);
   ::close(errPipe[1]);
+  if (inPipe[1] >= 0) {
+    [[maybe_unused]] const ssize_t n = ::write(inPipe[1], stdinText.data(), stdinText.size());
+    closeIn();  // then EOF: the process reads nothing else
+  }
   setNonBlocking(outPipe[0]);
   setNonBlocking(errPipe[0]);
   children_.push_back(Child{spec, pid, true, outPipe[0], errPipe[0], {}, {}});

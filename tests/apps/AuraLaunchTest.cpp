@@ -71,7 +71,7 @@ TEST_F(AuraLaunch, dryRunWithHostFileShowsTheSshCommands) {
                        "--host-file " + bin_ + "/hosts --ars-host head --ars-port 7700 --display --config " + kConfig +
                            " --bin-dir " + bin_ + " --dry-run -- master");
   ASSERT_EQ(r.status, 0) << r.output;
-  const std::string remote = "ssh -o BatchMode=yes node1 env AURA_TOKEN=tok LP_NUM_THREADS=4 " + bin_ +
+  const std::string remote = "ssh -o BatchMode=yes node1 IFS= read -r AURA_TOKEN '&&' export AURA_TOKEN '&&' exec env LP_NUM_THREADS=4 " + bin_ +
                              "/aura-slave --config " + kConfig +
                              " --set Server.ars=head:7700 --set Server.bind=0.0.0.0 --rank-hint ";
   const std::string display = " --set \"'Server.display=head:<display-port>'\"";
@@ -81,7 +81,7 @@ TEST_F(AuraLaunch, dryRunWithHostFileShowsTheSshCommands) {
                 "AURA_TOKEN=tok " + bin_ + "/aura-display --config " + kConfig +
                 " --port 0 --expect 3 --set Server.bind=0.0.0.0\n" +
                 remote + "0" + display + "\n" + remote + "1" + display + "\n" +
-                "ssh -o BatchMode=yes node2 env AURA_TOKEN=tok LP_NUM_THREADS=4 " + bin_ + "/aura-slave --config " +
+                "ssh -o BatchMode=yes node2 IFS= read -r AURA_TOKEN '&&' export AURA_TOKEN '&&' exec env LP_NUM_THREADS=4 " + bin_ + "/aura-slave --config " +
                 kConfig + " --set Server.ars=head:7700 --set Server.bind=0.0.0.0 --rank-hint 2" + display + "\n"
                 "AURA_TOKEN=tok " + master_ + " --config " + kConfig +
                 " --set Server.mode=remote --set Server.ars=127.0.0.1:7700 --set 'Server.display=127.0.0.1:<display-port>'\n");

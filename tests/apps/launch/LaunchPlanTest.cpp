@@ -163,16 +163,19 @@ TEST(LaunchPlan, hostFileStartsSlavesOverSshRoundRobinOverTheSlots) {
   const char* hostOf[] = {"a", "a", "b", "a", "a"};
   for (int i = 0; i < 5; ++i) EXPECT_EQ(plan[1 + i].host, hostOf[i]) << i;
   EXPECT_EQ(CommandLine(plan[1]),
-            "ssh -o BatchMode=yes a env AURA_TOKEN=tok123 LP_NUM_THREADS=1 aura-slave --config /etc/aura.cfg "
+            "ssh -o BatchMode=yes a IFS= read -r AURA_TOKEN '&&' export AURA_TOKEN '&&' exec env LP_NUM_THREADS=1 aura-slave --config /etc/aura.cfg "
             "--set Server.ars=head:4321 --set Server.bind=0.0.0.0 --rank-hint 0");
   EXPECT_EQ(CommandLine(plan[3]),
-            "ssh -o BatchMode=yes b env AURA_TOKEN=tok123 LP_NUM_THREADS=6 aura-slave --config /etc/aura.cfg "
+            "ssh -o BatchMode=yes b IFS= read -r AURA_TOKEN '&&' export AURA_TOKEN '&&' exec env LP_NUM_THREADS=6 aura-slave --config /etc/aura.cfg "
             "--set Server.ars=head:4321 --set Server.bind=0.0.0.0 --rank-hint 2");
   EXPECT_EQ(ExecArgv(plan[3]),
-            (std::vector<std::string>{"ssh", "-o", "BatchMode=yes", "b", "env", "AURA_TOKEN=tok123",
-                                      "LP_NUM_THREADS=6", "aura-slave", "--config", "/etc/aura.cfg", "--set",
+            (std::vector<std::string>{"ssh", "-o", "BatchMode=yes", "b", "IFS=", "read", "-r", "AURA_TOKEN", "&&",
+                                      "export", "AURA_TOKEN", "&&", "exec", "env", "LP_NUM_THREADS=6", "aura-slave", "--config", "/etc/aura.cfg", "--set",
                                       "Server.ars=head:4321", "--set", "Server.bind=0.0.0.0", "--rank-hint",
                                       "2"}));
+  // The token is on no command line: ssh's stdin carries it.
+  EXPECT_EQ(StdinText(plan[3]), "tok123\n");
+  EXPECT_EQ(StdinText(plan[0]), "");  // a local process inherits it
   // The master stays local and talks to the ARS as it reported itself.
   EXPECT_EQ(plan[6].host, "");
   EXPECT_EQ(plan[6].argv[6], "Server.ars=127.0.0.1:4321");

@@ -4,6 +4,8 @@
 
 #include <string>
 
+#include "launch/LaunchError.h"
+
 namespace aura {
 namespace {
 
@@ -28,8 +30,16 @@ TEST(LaunchShellQuoting, commandLineQuotesEnvironmentValuesAndArguments) {
   remote.host = "node1";
   // The remote words are quoted for the remote shell, then once more locally.
   EXPECT_EQ(CommandLine(remote),
-            "ssh -o BatchMode=yes node1 env AURA_TOKEN=t \"X='a b'\" /bin/app --title \"'my head'\" --set "
+            "ssh -o BatchMode=yes node1 IFS= read -r AURA_TOKEN '&&' export AURA_TOKEN '&&' exec env \"X='a b'\" /bin/app --title \"'my head'\" --set "
             "\"'Server.ars=h:<ars-port>'\"");
+  EXPECT_EQ(StdinText(remote), "t\n");
+  remote.env[0].second = "two\nlines";
+  try {
+    StdinText(remote);
+    ADD_FAILURE() << "a newline in the token was let through";
+  } catch (const LaunchError& e) {
+    EXPECT_STREQ(e.what(), "master: AURA_TOKEN holds a newline, which cannot pass to node1 on stdin");
+  }
 }
 
 }  // namespace

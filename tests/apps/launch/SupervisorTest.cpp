@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -226,6 +227,29 @@ TEST(LaunchSupervisor, childrenGetTheEnvironmentAdditions) {
   }
   ::unsetenv("AURA_TOKEN");
   EXPECT_EQ(out.str(), "[master] token=abc lp=2\n");
+}
+
+// Over ssh the token travels on stdin: an ssh stand-in runs the remote
+// command with sh, and the program gets AURA_TOKEN while neither command
+// line holds it.
+TEST(LaunchSupervisor, aRemoteProcessGetsTheTokenOnStdinNotOnItsCommandLine) {
+  const std::string dir = test::TempDir("SupervisorRemoteToken");
+  writeScript(dir, "ssh", "echo \"ssh args: $*\" >&2; shift 3; exec sh -c \"$*\"");
+  const auto m = writeScript(dir, "m", "echo \"token=$AURA_TOKEN lp=$LP_NUM_THREADS args=$*\"");
+  const std::string path = std::getenv("PATH");
+  ::setenv("PATH", (dir + ":" + path).c_str(), 1);
+  std::ostringstream out, err;
+  {
+    Supervisor sup(out, err, milliseconds(2000));
+    sup.Start({"master", {m, "--x"}, {{"AURA_TOKEN", "s3cret"}, {"LP_NUM_THREADS", "2"}}, "node1", true});
+    EXPECT_EQ(sup.Run(), 0);
+  }
+  ::setenv("PATH", path.c_str(), 1);
+  EXPECT_EQ(out.str(), "[master] token=s3cret lp=2 args=--x\n");
+  EXPECT_EQ(err.str().find("s3cret"), std::string::npos) << err.str();
+  EXPECT_NE(err.str().find("ssh args: -o BatchMode=yes node1 IFS= read -r AURA_TOKEN && export AURA_TOKEN && exec env"),
+            std::string::npos)
+      << err.str();
 }
 
 TEST(LaunchSupervisor, programThatCannotRunIsReportedByItsLabel) {
