@@ -19,6 +19,8 @@ packages=(
   # although nothing links MPI: with mpicc but no mpi.h, bench/'s
   # find_package(MPI) fails the configure.
   iproute2 openssh-server openssh-client openmpi-bin libopenmpi-dev
+  # The fuzz targets (tests/fuzz, scripts/fuzz.sh): libFuzzer, ASan, UBSan.
+  clang-14 libclang-rt-14-dev
 )
 missing=()
 for p in "${packages[@]}"; do
