@@ -5,12 +5,13 @@
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 
-# libgdcm-dev reads DICOM, nlohmann-json3-dev ParaView presets; dcmtk's
-# dump2dcm writes the tests' DICOM series.
+# libssl-dev (libcrypto) gives the hello its HMAC-SHA256; libgdcm-dev reads
+# DICOM, nlohmann-json3-dev ParaView presets; dcmtk's dump2dcm writes the
+# tests' DICOM series.
 packages=(
   build-essential cmake pkg-config
   libosmesa6-dev libegl-dev libegl1-mesa-dev libgl-dev libglfw3-dev libglm-dev
-  libtinyxml2-dev libboost-dev libpng-dev zlib1g-dev libcli11-dev liblz4-dev
+  libtinyxml2-dev libboost-dev libpng-dev zlib1g-dev libcli11-dev liblz4-dev libssl-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libgdcm-dev dcmtk nlohmann-json3-dev
   invesalius-examples mricron-data libvolpack1-dev
@@ -20,9 +21,11 @@ packages=(
   # find_package(MPI) fails the configure.
   iproute2 openssh-server openssh-client openmpi-bin libopenmpi-dev
   # The interactive display (docs/interactive.md): JPEG frames for the browser
-  # viewer; its test drives chromium (puppeteer-core from npm, tests/browser),
-  # the window's test runs under Xvfb with xdotool and imagemagick's import.
+  # viewer; its test drives chromium (puppeteer-core from npm, tests/browser).
+  # xvfb and xdotool are for the window mode's test, not built yet.
   libturbojpeg0-dev chromium nodejs xvfb xdotool imagemagick
+  # The fuzz targets (tests/fuzz, scripts/fuzz.sh): libFuzzer, ASan, UBSan.
+  clang-14 libclang-rt-14-dev
 )
 # Debian's npm, unless the installed nodejs brings its own (it then conflicts).
 command -v npm >/dev/null || packages+=(npm)
