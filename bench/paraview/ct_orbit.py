@@ -16,9 +16,14 @@ How it matches Aura (bench/README.md has the full mapping):
   up +z, vertical field of view 0.6 rad (Camera::SetPerspective).
 - Transfer function. The same control points, colour interpolated in RGB,
   opacity piecewise linear, both clamped; Aura's alpha holds for one opacity
-  unit = one slice spacing = |box diagonal| / slices, so ParaView's
-  ScalarOpacityUnitDistance is that distance in millimetres. Trilinear
-  interpolation, no shading, black background.
+  unit, by default the smallest voxel spacing, so ParaView's
+  ScalarOpacityUnitDistance is that spacing in millimetres (--opacity-unit).
+  Trilinear interpolation, black background, shading off or on (--shade).
+- Sampling. ParaView's GPU ray caster adjusts its sample distance itself
+  (AutoAdjustSampleDistances, on in ParaView, and pvbatch renders at
+  ReductionFactor 1): the smallest voxel spacing in world units
+  (vtkOpenGLGPUVolumeRayCastMapper, UpdateSamplingDistance). That is Aura's
+  <Renderer sampling="1">, so the two do equal work per ray.
 - Data. ParaView's MetaImage reader is serial (rank 0 gets the whole volume,
   the others nothing: no sort-last at all), so the raw file named by the
   .mhd header is read with the raw ImageReader, which ParaView splits into
@@ -125,7 +130,9 @@ def main():
     p.add_argument('--elevation', type=float, default=15.0, help='degrees (aura-volume default)')
     p.add_argument('--distance', type=float, default=3.6, help='volume radius 1 (aura-volume default)')
     p.add_argument('--fov', type=float, default=0.6, help='vertical field of view, radians (aura-volume)')
-    p.add_argument('--slices', type=int, default=256, help="Aura's Renderer slices (sets the opacity unit)")
+    p.add_argument('--opacity-unit', type=float, default=0.0,
+                   help="millimetres; 0: the smallest voxel spacing (Aura's default opacity unit)")
+    p.add_argument('--shade', action='store_true', help='gradient shading (Aura: <Renderer shading="on">)')
     p.add_argument('--json', help='write the result here')
     p.add_argument('--png', help='write frame 0 (azimuth 0) here')
     args = p.parse_args()
@@ -161,7 +168,7 @@ def main():
     display.SetRepresentationType('Volume')
     display.VolumeRenderingMode = 'GPU Based'
     display.InterpolationType = 'Linear'
-    display.Shade = 0
+    display.Shade = 1 if args.shade else 0
     array = reader.PointData.keys()[0]
     display.ColorArrayName = ['POINTS', array]
 
@@ -179,7 +186,7 @@ def main():
     extent = [n * s for n, s in zip(dims, spacing)]
     unit = max(extent) / 2.0
     centre = [(n - 1) * s / 2.0 for n, s in zip(dims, spacing)]
-    display.ScalarOpacityUnitDistance = math.sqrt(sum(e * e for e in extent)) / args.slices
+    display.ScalarOpacityUnitDistance = args.opacity_unit if args.opacity_unit > 0 else min(spacing)
 
     # The first Render() would reset the camera to fit the data (view angle 30 degrees).
     _DisableFirstRenderCameraReset()
@@ -214,7 +221,7 @@ def main():
     result = {
         'ranks': ranks, 'frames': args.frames, 'warmup': args.warmup, 'size': args.size,
         'median_ms': median_ms, 'fps': 1000.0 / median_ms, 'renderer': renderer,
-        'window': window.GetClassName(), 'opacity_unit_mm': display.ScalarOpacityUnitDistance,
+        'window': window.GetClassName(), 'opacity_unit_mm': display.ScalarOpacityUnitDistance, 'shade': args.shade,
     }
     print('ct_orbit.py: %d ranks, %d frames, median %.2f ms per frame (%s)' % (ranks, args.frames, median_ms, renderer))
     if args.json:
