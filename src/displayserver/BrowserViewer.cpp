@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "core/base/Bytes.h"
+#include "core/net/Handshake.h"
 #include "displayserver/JpegFrame.h"
 #include "displayserver/ViewerInput.h"
 #include "displayserver/ViewerPage.h"
@@ -31,6 +32,17 @@ constexpr std::size_t kMaxViewerMessage = 1024;  // an input line or the token
 constexpr std::size_t kMaxRequestBytes = 8192;   // an HTTP request's header
 constexpr std::size_t kMaxConnections = 32;      // viewers and requests at once
 constexpr std::size_t kMaxQueuedTexts = 4;       // role messages not yet written
+
+// The viewer's token against the session's, in time that says nothing of
+// where they differ: each keys the same HMAC, and the digests are compared
+// in constant time.
+bool sameToken(const std::string& expected, const std::string& given) {
+  const net::Nonce none{};
+  const auto prove = [&](const std::string& token) {
+    return net::ProveToken(token, net::Side::Accepting, net::Role::Display, net::Role::Display, none, none);
+  };
+  return net::DigestsEqual(prove(expected), prove(given));
+}
 
 }  // namespace
 
@@ -126,7 +138,7 @@ class ViewerSocket : public std::enable_shared_from_this<ViewerSocket> {
     const std::string text = beast::buffers_to_string(buffer_.data());
     buffer_.consume(buffer_.size());
     if (!authenticated_) {
-      if (!net::TokensEqual(impl_.options.token, text)) return reject("wrong token");
+      if (!sameToken(impl_.options.token, text)) return reject("wrong token");
       authenticated_ = true;
       tokenTimer_.cancel();
       impl_.join(shared_from_this());
