@@ -1,5 +1,6 @@
 target_sources(aura PRIVATE
   BrowserViewer.cpp
+  DisplayCompositing.cpp
   DisplayServer.cpp
   FrameAssembly.cpp
   JpegFrame.cpp

@@ -18,13 +18,10 @@
 #include "core/cluster/ConnectAs.h"
 #include "core/cluster/FramePackets.h"
 #include "core/perf/PerformanceMonitor.h"
-#include "core/gl/RenderContext.h"
-#include "core/compositing/CompositingStrategy.h"
-#include "core/compositing/GlCompositor.h"
 #include "core/net/Server.h"
 #include "displayserver/BrowserViewer.h"
+#include "displayserver/DisplayCompositing.h"
 #include "displayserver/FrameAssembly.h"
-#include "displayserver/StencilCompositor.h"
 
 namespace aura {
 namespace {
@@ -34,9 +31,6 @@ using Ms = std::chrono::milliseconds;
 // Acknowledgements kept for a master that has not connected yet; beyond
 // this the oldest are dropped (a master that late has lost its pacing anyway).
 constexpr std::size_t kMaxQueuedAcks = 1024;
-// Frames in flight at once: the master keeps at most framesInFlight, and a
-// few more cover ranks that are a frame ahead of the others.
-constexpr std::size_t kMinFramesInFlight = 8;
 // Frames whose input times, or present times, are kept for the latency.
 constexpr std::size_t kMaxInputFrames = 64;
 
@@ -57,40 +51,6 @@ net::ServerOptions serverOptions(const Config& config, std::uint16_t port, Perfo
   return o;
 }
 
-// The display's own GL context and what composites in it, made only where
-// the config asks for GL: a SortLast mode that needs depth (stencil: the
-// depth resolve, thesis 4.2.4) or compose="gl" (the layers' blending). The
-// display is headless: a glfw <Renderer context> becomes osmesa.
-struct GlCompositing {
-  std::unique_ptr<RenderContext> context;  // first: destroyed after what uses it
-  std::unique_ptr<Compositor> blend;       // null: FrameAssembly's CpuCompositor
-  std::unique_ptr<DepthCompositor> depth;  // null: the CpuDepthCompositor
-
-  explicit GlCompositing(const Config& config) {
-    const StrategyInfo* mode = FindStrategy(config.sortLast.mode);
-    const bool byDepth = mode && mode->needsDepth, glBlend = config.sortLast.compose == "gl";
-    if (!byDepth && !glBlend) return;
-    Config headless = config;
-    if (headless.renderer.context == "glfw") headless.renderer.context = "osmesa";
-    context = RenderContext::Create(headless);
-    if (glBlend) blend = CreateCompositor(config, context.get());
-    if (byDepth) depth = std::make_unique<StencilCompositor>(*context);
-  }
-};
-
-FrameAssembly::Options assemblyOptions(const Config& config, std::uint32_t expect, const GlCompositing& gl) {
-  FrameAssembly::Options o;
-  o.compositor = gl.blend.get();
-  o.depthCompositor = gl.depth.get();
-  o.timeout = Ms(config.server.timeoutMs);
-  o.maxInFlight = std::max<std::size_t>(kMinFramesInFlight, 2 * std::size_t(config.server.framesInFlight));
-  o.expectWorldSize = expect;
-  o.alpha = config.sortLast.premultiplied ? AlphaMode::Premultiplied : AlphaMode::Straight;
-  const float* bg = config.renderer.background;
-  o.background = Color(bg[0], bg[1], bg[2], bg[3]);
-  return o;
-}
-
 const Config& checked(const Config& config) {
   if (config.display.mode == "window")
     throw ConfigError(config.file.empty() ? "aura.cfg" : config.file, 0, "Display.mode", "",
@@ -105,7 +65,7 @@ struct DisplayServer::Impl {
       : pattern(options.output.empty() ? checked(config).display.output : options.output),
         writePngs(!options.http || !options.output.empty()),
         gl(checked(config)),
-        assembly(assemblyOptions(config, options.expect, gl)),
+        assembly(AssemblyOptions(config, options.expect, gl)),
         timeout(config.server.timeoutMs),
         maxMessageBytes(config.server.maxMessageBytes),
         tick(std::clamp(Ms(config.server.timeoutMs / 10), Ms(10), Ms(200))),
