@@ -29,6 +29,7 @@
 
 #include "aura/Error.h"
 #include "aura/Image.h"
+#include "RankOrder.h"
 #include "core/cluster/FramePackets.h"
 #include "core/compositing/CompositingStrategy.h"
 #include "core/compositing/CpuCompositor.h"
@@ -61,20 +62,6 @@ std::string imagePath(const Options& o, const std::string& prefix) {
   return (std::filesystem::path(o.images) / (prefix + "-frame_0000")).string();
 }
 
-// The order file lists ranks back to front, one per line.
-std::vector<int> readOrder(const std::string& path, int n) {
-  std::ifstream in(path);
-  if (!in) throw aura::FileError(path + ": cannot open");
-  std::vector<int> order;
-  for (int r; in >> r;) order.push_back(r);
-  std::vector<int> sorted = order;
-  std::sort(sorted.begin(), sorted.end());
-  for (int i = 0; i < n; ++i)
-    if (int(sorted.size()) != n || sorted[std::size_t(i)] != i)
-      throw aura::FileError(path + ": expected a permutation of the ranks 0.." + std::to_string(n - 1));
-  return order;
-}
-
 std::unique_ptr<aura::TcpCommunicator> connect(const Options& o, int rank, int size, std::uint16_t port) {
   aura::TcpCommunicator::Options options;
   options.listenAddress = o.hosts[std::size_t(rank)];
@@ -104,7 +91,7 @@ std::uint64_t u64(const std::vector<std::byte>& b) {
 void runRank(const Options& o) {
   const int n = ranks(o);
   const Image mine = Image::ReadPng(imagePath(o, "rank" + std::to_string(o.rank)) + ".png");
-  const std::vector<int> order = readOrder(imagePath(o, "order") + ".txt", n);
+  const std::vector<int> order = aura::bench::ReadRankOrder(imagePath(o, "order") + ".txt", n);
   const aura::SparseInfo* sparse = aura::FindSparse(o.sparse);
   if (!sparse) throw aura::UsageError("--sparse " + o.sparse + " (known: " + aura::SparseNames() + ")");
   const aura::CompressInfo* compress = aura::FindCompress(o.compress);
@@ -142,7 +129,7 @@ Image sequentialComposite(const Options& o, const std::vector<int>& order) {
 
 void runDisplay(const Options& o) {
   const int n = ranks(o);
-  const std::vector<int> order = readOrder(imagePath(o, "order") + ".txt", n);
+  const std::vector<int> order = aura::bench::ReadRankOrder(imagePath(o, "order") + ".txt", n);
   const auto type = o.compress == "lz4" ? aura::net::MessageType::DisplayTilesLz4 : aura::net::MessageType::DisplayTiles;
   auto link = connect(o, n, n + 1, std::uint16_t(o.port + 1));
   std::cout << "listening" << std::endl;  // the ranks may start

@@ -38,6 +38,7 @@
 
 #include "aura/Error.h"
 #include "aura/Image.h"
+#include "../RankOrder.h"
 #include "core/base/Allocator.h"
 #include "core/compositing/CompositingStrategy.h"
 #include "core/compositing/CpuCompositor.h"
@@ -96,20 +97,6 @@ std::string framePath(const Options& o, const std::string& prefix) {
   char name[64];
   std::snprintf(name, sizeof name, "%s-frame_%04u", prefix.c_str(), o.frame);
   return (std::filesystem::path(o.images) / name).string();
-}
-
-// The order file lists ranks back to front, one per line.
-std::vector<int> readOrder(const std::string& path, int n) {
-  std::ifstream in(path);
-  if (!in) throw aura::FileError(path + ": cannot open");
-  std::vector<int> order;
-  for (int r; in >> r;) order.push_back(r);
-  std::vector<int> sorted = order;
-  std::sort(sorted.begin(), sorted.end());
-  for (int i = 0; i < n; ++i)
-    if (int(sorted.size()) != n || sorted[std::size_t(i)] != i)
-      throw aura::FileError(path + ": expected a permutation of the ranks 0.." + std::to_string(n - 1));
-  return order;
 }
 
 double median(std::vector<double> v) {
@@ -357,7 +344,7 @@ int run(const Options& o) {
   MPI_Allreduce(size, lo, 2, MPI_UNSIGNED, MPI_MIN, MPI_COMM_WORLD);
   MPI_Allreduce(size, hi, 2, MPI_UNSIGNED, MPI_MAX, MPI_COMM_WORLD);
   if (lo[0] != hi[0] || lo[1] != hi[1]) throw aura::FileError(o.images + ": the ranks' images differ in size");
-  const std::vector<int> order = readOrder(framePath(o, "order") + ".txt", n);
+  const std::vector<int> order = aura::bench::ReadRankOrder(framePath(o, "order") + ".txt", n);
   if (!o.out.empty() && worldRank() == 0) std::filesystem::create_directories(o.out);
 
   Image reference = sequentialComposite(mine, order);
