@@ -273,10 +273,10 @@ struct DisplayServer::Impl {
     if (!masterGone) return;
     const bool drained = assembly.InFlight() == 0 && slaves.empty();
     if (!drained && FrameAssembly::Clock::now() - masterLeft < timeout) return;
+    // A closed slave has left rankOf: every entry is still connected.
     for (const auto& [session, rank] : rankOf)
-      if (slaves.count(session))
-        server.Log("rank " + std::to_string(rank) + " (" + session->Describe() + ") still connected " +
-                   std::to_string(timeout.count()) + " ms after the master left; closing it");
+      server.Log("rank " + std::to_string(rank) + " (" + session->Describe() + ") still connected " +
+                 std::to_string(timeout.count()) + " ms after the master left; closing it");
     finished = true;
     server.Stop();
   }
