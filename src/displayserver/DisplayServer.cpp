@@ -188,17 +188,18 @@ struct DisplayServer::Impl {
   // which frame it leaves unfinished, rather than only at the frame's timeout.
   void onSlaveClosed(const net::SessionPtr& session, const std::string& reason) {
     slaves.erase(session.get());
+    // The slave said goodbye, or the server closed it while stopping (at the
+    // session's end, or on SIGTERM from a launcher): it was not lost.
+    const bool lost = reason != "bye" && reason != "server stopping";
     const auto it = rankOf.find(session.get());
     if (it == rankOf.end()) {
-      if (reason != "bye" && !finished)
+      if (lost)
         server.Log(session->Describe() + " disconnected without a goodbye (" + reason + ") before its first frame");
       return;
     }
     const std::uint32_t rank = it->second;
     rankOf.erase(it);
-    // After the last frame the server closes whoever is left: that is the
-    // session's normal end, not a failure to report.
-    if (reason == "bye" || finished) return;
+    if (!lost) return;
     std::string missing;
     for (std::uint32_t r : assembly.Missing(nextFrame, worldSize))
       missing += (missing.empty() ? "" : ", ") + std::to_string(r);
@@ -277,7 +278,6 @@ struct DisplayServer::Impl {
     for (const auto& [session, rank] : rankOf)
       server.Log("rank " + std::to_string(rank) + " (" + session->Describe() + ") still connected " +
                  std::to_string(timeout.count()) + " ms after the master left; closing it");
-    finished = true;
     server.Stop();
   }
 
@@ -301,7 +301,6 @@ struct DisplayServer::Impl {
   bool masterGone = false;
   FrameAssembly::Clock::time_point masterLeft;
   std::set<const net::Session*> slaves;  // open slave sessions
-  bool finished = false;  // the master left and every frame was shown: the server is stopping
   std::map<const net::Session*, std::uint32_t> rankOf;  // slave sessions by the rank their pieces name
   std::uint32_t worldSize = 0;                           // as the last piece said
   std::uint64_t nextFrame = 0;                           // after the newest presented frame
