@@ -18,6 +18,29 @@ float normalized(const std::byte* data, std::size_t i, std::size_t stride, float
   return float(v) * scale;
 }
 
+// One pass of the separable Chebyshev distance transform along the axis
+// with `stride` and `count` blocks: d(i) = min over j of max(|i - j|, d(j)),
+// capped at 255. Along the first axis d is 0 (may show) or 255 (clear).
+void chebyshevPass(std::vector<std::uint8_t>& d, const glm::uvec3& size, unsigned axis) {
+  const std::size_t strides[3] = {1, size.x, std::size_t(size.x) * size.y};
+  const std::size_t stride = strides[axis];
+  const unsigned count = size[int(axis)];
+  std::vector<std::uint8_t> line(count);
+  for (std::size_t start = 0; start < d.size(); ++start) {
+    // Each line of the axis once: from the blocks whose coordinate on it is 0.
+    if ((start / stride) % count != 0) continue;
+    for (unsigned i = 0; i < count; ++i) line[i] = d[start + i * stride];
+    for (unsigned i = 0; i < count; ++i) {
+      unsigned best = line[i];
+      for (unsigned delta = 1; delta < best; ++delta) {
+        if (i >= delta) best = std::min(best, std::max(delta, unsigned(line[i - delta])));
+        if (i + delta < count) best = std::min(best, std::max(delta, unsigned(line[i + delta])));
+      }
+      d[start + i * stride] = std::uint8_t(best);
+    }
+  }
+}
+
 }  // namespace
 
 BlockGrid::BlockGrid(const Texture& texture) {
@@ -75,14 +98,15 @@ std::vector<std::uint8_t> BlockGrid::Classify(const std::vector<float>& alphas) 
   const long last = long(alphas.size()) - 1;
   std::vector<unsigned> opaque(alphas.size() + 1, 0);  // prefix counts of entries with alpha > 0
   for (std::size_t i = 0; i < alphas.size(); ++i) opaque[i + 1] = opaque[i] + (alphas[i] > 0.0f ? 1 : 0);
-  std::vector<std::uint8_t> clear(ranges_.size());
+  std::vector<std::uint8_t> radius(ranges_.size());
   for (std::size_t i = 0; i < ranges_.size(); ++i) {
     const glm::vec2 r = glm::clamp(ranges_[i], 0.0f, 1.0f);
     const long lo = std::clamp(long(std::floor(r.x * float(last))) - 1, 0L, last);
     const long hi = std::clamp(long(std::ceil(r.y * float(last))) + 1, 0L, last);
-    clear[i] = opaque[std::size_t(hi) + 1] == opaque[std::size_t(lo)] ? 1 : 0;
+    radius[i] = opaque[std::size_t(hi) + 1] == opaque[std::size_t(lo)] ? 255 : 0;
   }
-  return clear;
+  for (unsigned axis = 0; axis < 3; ++axis) chebyshevPass(radius, size_, axis);
+  return radius;
 }
 
 }  // namespace aura

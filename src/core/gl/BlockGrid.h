@@ -22,9 +22,14 @@ class BlockGrid {
 
   glm::uvec3 Size() const { return size_; }  // blocks per axis
 
-  // One byte per block, x fastest: 1 where every entry of the table that a
-  // value in the block's range can reach (entry = value x (n - 1), with a
-  // one-entry margin for filtering and rounding) has alpha 0, else 0.
+  // One byte per block, x fastest: 0 where the table may show something in
+  // the block, else its skip radius r: every block within Chebyshev
+  // distance r - 1 (a cube of 2r - 1 blocks a side) is clear, so a ray may
+  // jump to where it leaves that cube, not only the block (up to 255;
+  // blocks past the grid's edge count as clear). A block is clear when
+  // every entry of the table that a value in its range can reach (entry =
+  // value x (n - 1), with a one-entry margin for filtering and rounding)
+  // has alpha 0.
   std::vector<std::uint8_t> Classify(const std::vector<float>& alphas) const;
 
  private:

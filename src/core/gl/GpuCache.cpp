@@ -194,7 +194,7 @@ GLuint GpuCache::BlockTexture(const std::shared_ptr<Texture>& texture, const std
                             cached.generation == table.generation;
   if (cached.id != 0 && sameTexture && sameTransfer) return cached.id;
   if (!sameTexture || !cached.grid) cached.grid = grid(texture);
-  const std::vector<std::uint8_t> clear =
+  const std::vector<std::uint8_t> radius =
       cached.grid->Classify(preIntegrated ? table.preIntegratedAlphas : table.alphas);
   const glm::uvec3 size = cached.grid->Size();
   if (cached.id) deleteTexture(cached.id);  // the grid's size may have changed
@@ -203,7 +203,7 @@ GLuint GpuCache::BlockTexture(const std::shared_ptr<Texture>& texture, const std
   gl_.BindTexture(GL_TEXTURE_3D, cached.id);
   gl_.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
   gl_.TexImage3D(GL_TEXTURE_3D, 0, GL_R8UI, GLsizei(size.x), GLsizei(size.y), GLsizei(size.z), 0, GL_RED_INTEGER,
-                 GL_UNSIGNED_BYTE, clear.data());
+                 GL_UNSIGNED_BYTE, radius.data());
   gl_.TexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
   gl_.TexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
   gl_.TexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MAX_LEVEL, 0);

@@ -50,8 +50,9 @@ class GpuCache {
   // The 2D RGBA32F table of PreIntegrate(tf->Table(range, kPreIntegratedEntries)).
   GLuint PreIntegratedTable(const std::shared_ptr<TransferFunction>& tf, const glm::vec2& range);
   // The R8UI 3D texture of BlockGrid(*texture).Classify() under the alphas
-  // of tf's 1D table, or of its pre-integrated one: 1 marks a block that
-  // the transfer function leaves clear. Reclassified when either changes.
+  // of tf's 1D table, or of its pre-integrated one: each block's skip
+  // radius, 0 where the transfer function may show something. Reclassified
+  // when either changes.
   GLuint BlockTexture(const std::shared_ptr<Texture>& texture, const std::shared_ptr<TransferFunction>& tf,
                       const glm::vec2& range, bool preIntegrated);
   // The buffers of a Mesh shape, made once per shape.

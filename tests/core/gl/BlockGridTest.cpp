@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdlib>
 #include <vector>
 
 #include "aura/Texture.h"
@@ -18,14 +20,15 @@ TEST(BlockGrid, blocksCoverTheirVoxelsAndOneMoreOnEverySide) {
   // A table whose entries above 0.5 are visible.
   std::vector<float> alphas(16, 0.0f);
   for (std::size_t i = 8; i < alphas.size(); ++i) alphas[i] = 0.5f;
-  const std::vector<std::uint8_t> clear = grid.Classify(alphas);
-  ASSERT_EQ(clear.size(), 6u);
-  EXPECT_EQ(clear[0], 0);  // x blocks 0 and 1 at y block 0 see the voxel
-  EXPECT_EQ(clear[1], 0);
-  EXPECT_EQ(clear[2], 1);  // block 2 (x 16..19, reads 15..19) does not
-  EXPECT_EQ(clear[3], 1);  // y block 1 reads y 7..8: the voxel at y 4 is not there
-  EXPECT_EQ(clear[4], 1);
-  EXPECT_EQ(clear[5], 1);
+  // Clear blocks hold their skip radius: here 1, a neighbour may show.
+  const std::vector<std::uint8_t> radius = grid.Classify(alphas);
+  ASSERT_EQ(radius.size(), 6u);
+  EXPECT_EQ(radius[0], 0);  // x blocks 0 and 1 at y block 0 see the voxel
+  EXPECT_EQ(radius[1], 0);
+  EXPECT_EQ(radius[2], 1);  // block 2 (x 16..19, reads 15..19) does not
+  EXPECT_EQ(radius[3], 1);  // y block 1 reads y 7..8: the voxel at y 4 is not there
+  EXPECT_EQ(radius[4], 1);
+  EXPECT_EQ(radius[5], 1);
 }
 
 TEST(BlockGrid, aTableVisibleNearTheRangeKeepsTheBlock) {
@@ -42,7 +45,26 @@ TEST(BlockGrid, aTableVisibleNearTheRangeKeepsTheBlock) {
   EXPECT_EQ(grid.Classify(alphas), std::vector<std::uint8_t>{0});
   alphas[9] = 0.0f;
   alphas[10] = 0.1f;
-  EXPECT_EQ(grid.Classify(alphas), std::vector<std::uint8_t>{1});
+  // Clear, and nothing in the grid may show: the largest radius.
+  EXPECT_EQ(grid.Classify(alphas), std::vector<std::uint8_t>{255});
+}
+
+TEST(BlockGrid, theSkipRadiusIsTheChebyshevDistanceToTheNearestBlockThatMayShow) {
+  // 7^3 blocks; one bright voxel inside block (3, 3, 3), away from its
+  // faces, so that only that block sees it.
+  Texture texture(Texture::Format::R8, 56, 56, 56);
+  texture.Pixel(Color(1.0f), 28, 28, 28);
+  const BlockGrid grid(texture);
+  std::vector<float> alphas(16, 0.0f);
+  alphas.back() = 0.5f;
+  const std::vector<std::uint8_t> radius = grid.Classify(alphas);
+  ASSERT_EQ(radius.size(), 343u);
+  for (int z = 0; z < 7; ++z)
+    for (int y = 0; y < 7; ++y)
+      for (int x = 0; x < 7; ++x) {
+        const int expected = std::max({std::abs(x - 3), std::abs(y - 3), std::abs(z - 3)});
+        EXPECT_EQ(radius[std::size_t((z * 7 + y) * 7 + x)], expected) << x << " " << y << " " << z;
+      }
 }
 
 }  // namespace

@@ -12,7 +12,7 @@ uniform float uStep;               // world distance between samples
 uniform float uTermination;        // stop at this opacity
 uniform bool uSkipping;
 uniform bool uJitter;
-uniform usampler3D uBlocks;        // 1: a block the transfer function leaves clear
+uniform usampler3D uBlocks;        // skip radius r: the blocks within r - 1 are clear (BlockGrid)
 uniform vec3 uBlockScale;          // texture coordinates -> block coordinates
 uniform bool uMeshDepth;
 uniform sampler2D uDepth;          // the meshes' window depth
@@ -67,6 +67,7 @@ void main() {
   vec4 acc = vec4(0.0);
   bool carried = false;  // sb holds the value at sample k
   float sb = 0.0;
+  float blockEnd = -1e30;
   float j = uJitter ? jitter(uvec2(gl_FragCoord.xy)) : 0.0;
   int kEnd = int(ceil(tHi / uStep - j));
   for (int k = int(floor(tLo / uStep - j)); k <= kEnd; ++k) {
@@ -77,19 +78,28 @@ void main() {
       continue;
     }
     vec3 tc = texCoordOf(q);
-    if (uSkipping) {
+    // A block is looked up once, where the ray enters it: the samples
+    // before blockEnd lie in one that may show something.
+    if (uSkipping && t >= blockEnd) {
       ivec3 b = clamp(ivec3(floor(tc * uBlockScale)), ivec3(0), textureSize(uBlocks, 0) - 1);
-      if (texelFetch(uBlocks, b, 0).r != 0u) {
-        // Jump to the last segment that may leave this clear block: the
-        // ones before it start and end inside, and add exactly nothing.
-        vec3 exits = (vec3(b) + step(vec3(0.0), tcD)) / uBlockScale;
-        vec3 te = (exits - tcO) / nonZero(tcD);
-        int next = int(floor(min(min(te.x, te.y), te.z) / uStep - j)) - 1;
+      float r = float(texelFetch(uBlocks, b, 0).r);
+      // Where the ray leaves the cube of blocks within r - 1 of b (b alone
+      // when r is 0 or 1).
+      float reach = max(r, 1.0);
+      vec3 exits = (vec3(b) + mix(vec3(1.0 - reach), vec3(reach), step(vec3(0.0), tcD))) / uBlockScale;
+      vec3 te = (exits - tcO) / nonZero(tcD);
+      float tExit = min(min(te.x, te.y), te.z);
+      if (r > 0.0) {
+        // Jump to the last segment that may leave the clear cube: the ones
+        // before it start and end inside, and add exactly nothing.
+        int next = int(floor(tExit / uStep - j)) - 1;
         if (next > k) {
           k = next - 1;
           carried = false;
           continue;
         }
+      } else {
+        blockEnd = tExit;
       }
     }
     float sf = carried ? sb : valueAt(tc);
@@ -97,8 +107,10 @@ void main() {
     carried = true;
     vec4 c = segment(sf, sb, units);
     if (c.a <= 0.0) continue;
-    float tS = t + deposit(sf, sb) * uStep;  // lit where the segment's opacity lies
-    c = shade(c, texCoordOf(o + tS * dO), origin + tS * dir, -dir);
+    if (uShading) {
+      float tS = t + deposit(sf, sb) * uStep;  // lit where the segment's opacity lies
+      c = shade(c, texCoordOf(o + tS * dO), origin + tS * dir, -dir);
+    }
     acc += (1.0 - acc.a) * c;
     if (acc.a >= uTermination) break;
   }
