@@ -27,7 +27,7 @@ constexpr float kPi = 3.14159265f;
 class VolumeApp : public aura::Application {
  public:
   void Options(CLI::App& cli) override {
-    cli.description("Renders a volume (CT, MRI) by 3D-texture slicing: a camera orbit to PNG frames, or a window.");
+    cli.description("Renders a volume (CT, MRI) by ray casting or slicing (Renderer.method): a camera orbit to PNG frames, or a window.");
     cli.add_option("--volume", volumePath_,
                    "volume file: .mhd/.mha, .nrrd/.nhdr, .nii/.nii.gz, or .raw with --raw-* (needed unless --boxes)");
     cli.add_option("--boxes", boxes_, "N opaque boxes in a grid, each its own colour, overlapping in depth (meshes)")

@@ -65,7 +65,7 @@ struct Config {
     float sampling = 1.0f;                // samples per voxel spacing: the quality knob
     unsigned slices = 0;                  // > 0: samples across the box diagonal instead of sampling
     bool shading = true;                  // Blinn-Phong from the gradient, lit by the scene's lights
-    bool preIntegration = true;           // pre-integrated transfer function (no wood grain)
+    bool preIntegration = false;          // pre-integrated transfer function; off: jittered point samples
     float earlyTermination = 0.99f;       // a ray stops at this opacity; 1: never
     bool emptySpaceSkipping = true;       // rays skip blocks the transfer function leaves clear
     bool jitter = true;                   // each pixel's samples offset by a fixed hash: no rings

@@ -116,7 +116,7 @@ TEST(ConfigTest, defaultConfigFileHasTheDocumentedValues) {
   EXPECT_EQ(config.renderer.sampling, 1.0f);
   EXPECT_EQ(config.renderer.slices, 0u);
   EXPECT_TRUE(config.renderer.shading);
-  EXPECT_TRUE(config.renderer.preIntegration);
+  EXPECT_FALSE(config.renderer.preIntegration);
   EXPECT_EQ(config.renderer.earlyTermination, 0.99f);
   EXPECT_TRUE(config.renderer.emptySpaceSkipping);
   EXPECT_TRUE(config.renderer.jitter);
@@ -177,7 +177,7 @@ TEST(ConfigTest, everyAttributeIsReadFromTheFile) {
       "          framesInFlight=\"64\" timeoutMs=\"3600000\" maxMessageBytes=\"2147483648\"\n"
       "          idleTimeoutMs=\"0\" maxConnections=\"65536\" forward=\"chain\"/>\n"
       "  <Renderer context=\"egl\" framebuffer=\"rgba16f\" slices=\"8192\" method=\"slicing\"\n"
-      "            sampling=\"2.5\" shading=\"off\" preIntegration=\"off\" earlyTermination=\"1\"\n"
+      "            sampling=\"2.5\" shading=\"off\" preIntegration=\"on\" earlyTermination=\"1\"\n"
       "            emptySpaceSkipping=\"off\" jitter=\"off\"\n"
       "            background=\"0.25 0.5  1\t0\"/>\n"
       "  <SortLast mode=\"directsend\" premultiplied=\"off\" order=\"centroid\" compose=\"gl\"/>\n"
@@ -206,7 +206,7 @@ TEST(ConfigTest, everyAttributeIsReadFromTheFile) {
   EXPECT_EQ(config.renderer.method, "slicing");
   EXPECT_EQ(config.renderer.sampling, 2.5f);
   EXPECT_FALSE(config.renderer.shading);
-  EXPECT_FALSE(config.renderer.preIntegration);
+  EXPECT_TRUE(config.renderer.preIntegration);
   EXPECT_EQ(config.renderer.earlyTermination, 1.0f);
   EXPECT_FALSE(config.renderer.emptySpaceSkipping);
   EXPECT_FALSE(config.renderer.jitter);

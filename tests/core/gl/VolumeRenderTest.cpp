@@ -212,6 +212,9 @@ TEST(VolumeRender, jitterTurnsRingsIntoNoise) {
     Config config = test::RenderConfig("rgba32f", 128, 128, "raycast");
     config.renderer.sampling = sampling;
     config.renderer.jitter = jitter;
+    // Pre-integrated, the thin peak makes smooth rings that this measure
+    // sees; point samples alias it into a moire that it sees less (0.03).
+    config.renderer.preIntegration = true;
     Environment env(config, "default");
     Scene scene;
     scene.GetCamera()->LookAt({0.3f, 0.4f, 1.1f}, {0, 0, 0}, {0, 1, 0});
