@@ -107,6 +107,7 @@ class GlfwContext final : public RenderContext {
   }
 
   bool ShouldClose() const override { return glfwWindowShouldClose(window_) != 0; }
+  void SetTitle(const std::string& title) override { glfwSetWindowTitle(window_, title.c_str()); }
 
  private:
   void release() {
@@ -164,9 +165,18 @@ class GlfwContext final : public RenderContext {
     e.key = button;
     e.action = action;
     e.mods = mods;
-    glfwGetCursorPos(window, &e.x, &e.y);
+    // Where the pointer was at the press, as its last motion said: on X11
+    // glfwGetCursorPos asks the server for where it is now, which may be at
+    // the end of a drag whose motions are still queued behind the press.
+    GlfwContext& context = self(window);
+    if (context.cursorKnown_) {
+      e.x = context.cursorX_;
+      e.y = context.cursorY_;
+    } else {
+      glfwGetCursorPos(window, &e.x, &e.y);
+    }
     e.time = InputClock();
-    self(window).events_.push_back(e);
+    context.events_.push_back(e);
   }
   static void onCursor(GLFWwindow* window, double x, double y) {
     InputEvent e;
@@ -174,7 +184,11 @@ class GlfwContext final : public RenderContext {
     e.x = x;
     e.y = y;
     e.time = InputClock();
-    self(window).events_.push_back(e);
+    GlfwContext& context = self(window);
+    context.cursorKnown_ = true;
+    context.cursorX_ = x;
+    context.cursorY_ = y;
+    context.events_.push_back(e);
   }
   static void onScroll(GLFWwindow* window, double x, double y) {
     InputEvent e;
@@ -204,6 +218,8 @@ class GlfwContext final : public RenderContext {
   std::string description_;
   std::unique_ptr<GLRenderTarget> target_;
   std::vector<InputEvent> events_;
+  bool cursorKnown_ = false;  // after the first motion: where it put the pointer
+  double cursorX_ = 0, cursorY_ = 0;
   GLuint presentTexture_ = 0;
   GLuint presentFramebuffer_ = 0;
   unsigned presentWidth_ = 0, presentHeight_ = 0;

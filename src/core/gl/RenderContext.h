@@ -29,10 +29,12 @@ class RenderContext {
   virtual RenderTarget& Target() = 0;           // the FBO processors render into
   virtual std::string Description() const = 0;  // e.g. "osmesa: llvmpipe (LLVM 15), OpenGL 4.5"
 
-  // Window contexts show the image and swap; headless ones do nothing.
+  // Window contexts show the image and swap, poll and retitle the window;
+  // headless ones do nothing.
   virtual void Present(const Image& image) { (void)image; }
   virtual std::vector<InputEvent> PollEvents() { return {}; }
   virtual bool ShouldClose() const { return false; }
+  virtual void SetTitle(const std::string& title) { (void)title; }
 };
 
 // The back ends behind RenderContext::Create, one per file (OSMesaContext.cpp,
