@@ -6,4 +6,5 @@ target_sources(aura PRIVATE
   JpegFrame.cpp
   StencilCompositor.cpp
   ViewerInput.cpp
-  ViewerPage.cpp)
+  ViewerPage.cpp
+  WindowViewer.cpp)

@@ -22,6 +22,7 @@
 #include "displayserver/BrowserViewer.h"
 #include "displayserver/DisplayCompositing.h"
 #include "displayserver/FrameAssembly.h"
+#include "displayserver/WindowViewer.h"
 
 namespace aura {
 namespace {
@@ -51,24 +52,22 @@ net::ServerOptions serverOptions(const Config& config, std::uint16_t port, Perfo
   return o;
 }
 
-const Config& checked(const Config& config) {
-  if (config.display.mode == "window")
-    throw ConfigError(config.file.empty() ? "aura.cfg" : config.file, 0, "Display.mode", "",
-                      "window mode is not supported by aura-display yet");
-  return config;
-}
+// With a window the tick also polls its events: this often, at the latest,
+// they go to the master.
+constexpr Ms kWindowTick{8};
 
 }  // namespace
 
 struct DisplayServer::Impl {
   Impl(const Config& config, DisplayServerOptions options)
-      : pattern(options.output.empty() ? checked(config).display.output : options.output),
-        writePngs(!options.http || !options.output.empty()),
-        gl(checked(config)),
+      : pattern(options.output.empty() ? config.display.output : options.output),
+        writePngs((!options.http && config.display.mode != "window") || !options.output.empty()),
+        gl(config),
         assembly(AssemblyOptions(config, options.expect, gl)),
         timeout(config.server.timeoutMs),
         maxMessageBytes(config.server.maxMessageBytes),
-        tick(std::clamp(Ms(config.server.timeoutMs / 10), Ms(10), Ms(200))),
+        tick(config.display.mode == "window" ? kWindowTick
+                                              : std::clamp(Ms(config.server.timeoutMs / 10), Ms(10), Ms(200))),
         performance(config.performance, "display"),
         server(serverOptions(config, options.port, performance),
                net::ServerHandlers{
@@ -76,12 +75,17 @@ struct DisplayServer::Impl {
                    [this](const net::SessionPtr& s, net::Message m) { onMessage(s, std::move(m)); },
                    [this](const net::SessionPtr& s, const std::string& reason) { onClosed(s, reason); },
                }) {
+    if (config.display.mode == "window") {
+      window = std::make_unique<WindowViewer>(config);
+      if (gl.context) gl.context->MakeCurrent();
+    }
     if (!options.http) return;
     BrowserViewerOptions o;
     o.address = config.server.bind;
     o.port = *options.http;
     o.token = config.server.token;
     o.timeout = Ms(config.server.timeoutMs);
+    o.steering = !window;  // the window steers; browsers watch it
     viewer = std::make_unique<BrowserViewer>(
         o, [this](std::vector<InputEvent> events) { SendInputLater(std::move(events)); },
         [this](const std::string& line) { server.Log(line); });
@@ -179,8 +183,8 @@ struct DisplayServer::Impl {
     if (session->PeerHello().role == net::Role::Slave) return onSlaveClosed(session, reason);
     if (session != master) return;
     master.reset();
-    masterGone = true;
-    masterLeft = FrameAssembly::Clock::now();
+    if (!ending) endingSince = FrameAssembly::Clock::now();
+    ending = true;
     stopIfDone();
   }
 
@@ -213,6 +217,10 @@ struct DisplayServer::Impl {
   }
 
   void present(std::uint64_t frame, const Image& image) {
+    if (window) {
+      window->Show(frame, image);
+      if (gl.context) gl.context->MakeCurrent();
+    }
     if (viewer) {
       try {
         viewer->Publish(frame, image);
@@ -258,7 +266,21 @@ struct DisplayServer::Impl {
     }
   }
 
+  // The window's events go to the master. Its closing ends the session:
+  // the master's loop ends on the Close, and it leaves as after its last frame.
+  void pollWindow() {
+    if (!window || window->Closed()) return;
+    std::vector<InputEvent> events = window->Poll();
+    if (window->Closed()) {
+      server.Log("the window was closed; ending the session");
+      ending = true;
+      endingSince = FrameAssembly::Clock::now();
+    }
+    sendInput(std::move(events));
+  }
+
   void onTick() {
+    pollWindow();
     for (const FrameAssembly::Dropped& d : assembly.Expire(FrameAssembly::Clock::now())) {
       server.Log(d.Describe());
       ++dropped;
@@ -266,18 +288,20 @@ struct DisplayServer::Impl {
     stopIfDone();
   }
 
-  // Once the master has left, the session is over when nothing is in flight
-  // and every slave has gone. The master leaves first also when the session
-  // failed, and a slave's death may be read after it: so the slaves get a
-  // timeout to leave, and whoever is left then is named.
+  // Once the master has left (or the window closed), the session is over when
+  // nothing is in flight and every peer has gone. The master leaves first also
+  // when the session failed, and a slave's death may be read after it: so the
+  // others get a timeout to leave, and whoever is left then is named.
   void stopIfDone() {
-    if (!masterGone) return;
-    const bool drained = assembly.InFlight() == 0 && slaves.empty();
-    if (!drained && FrameAssembly::Clock::now() - masterLeft < timeout) return;
+    if (!ending) return;
+    const bool drained = assembly.InFlight() == 0 && slaves.empty() && !master;
+    if (!drained && FrameAssembly::Clock::now() - endingSince < timeout) return;
     // A closed slave has left rankOf: every entry is still connected.
+    const std::string after = " still connected " + std::to_string(timeout.count()) + " ms after " +
+                              (master ? "the window closed" : "the master left") + "; closing it";
+    if (master) server.Log(master->Describe() + after);
     for (const auto& [session, rank] : rankOf)
-      server.Log("rank " + std::to_string(rank) + " (" + session->Describe() + ") still connected " +
-                 std::to_string(timeout.count()) + " ms after the master left; closing it");
+      server.Log("rank " + std::to_string(rank) + " (" + session->Describe() + ")" + after);
     server.Stop();
   }
 
@@ -297,9 +321,9 @@ struct DisplayServer::Impl {
   Ms timeout;  // Server.timeoutMs
   std::size_t maxMessageBytes;  // also the bound of a decompressed DisplayTilesLz4
   Ms tick;
-  net::SessionPtr master;
-  bool masterGone = false;
-  FrameAssembly::Clock::time_point masterLeft;
+  net::SessionPtr master;  // reset when it leaves
+  bool ending = false;     // the master left, or the window closed
+  FrameAssembly::Clock::time_point endingSince;
   std::set<const net::Session*> slaves;  // open slave sessions
   std::map<const net::Session*, std::uint32_t> rankOf;  // slave sessions by the rank their pieces name
   std::uint32_t worldSize = 0;                           // as the last piece said
@@ -315,6 +339,7 @@ struct DisplayServer::Impl {
   bool tickerStop = false;
 
   net::Server server;  // destroyed after the viewer, which posts to it
+  std::unique_ptr<WindowViewer> window;  // Display mode="window"; on the server thread
   std::unique_ptr<BrowserViewer> viewer;  // last: destroyed first, so no input outlives the state above
 };
 

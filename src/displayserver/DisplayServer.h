@@ -23,13 +23,15 @@ struct DisplayServerOptions {
   std::string output;          // frame file pattern; "" for Display output
   std::uint32_t expect = 0;    // world size every piece must announce; 0: any
   // The browser viewer's port (BrowserViewer.h) on Server.bind; 0 an
-  // ephemeral one; none: no viewer. With a viewer, frames are written as
-  // PNGs only where `output` asks.
+  // ephemeral one; none: no viewer. With a viewer or a window, frames are
+  // written as PNGs only where `output` asks.
   std::optional<std::uint16_t> http;
 };
 
 // Listens on Server.bind; slaves (the ranks) and one master may connect with
-// the session token. Headless only: Display mode="window" is a ConfigError.
+// the session token. Display mode="window" shows the frames in a window
+// (WindowViewer.h), made here, which steers: closing it ends the session.
+// Then, as with GL compositing, Run() must run on the constructing thread.
 // SortLast mode="stencil" or compose="gl" give it its own GL context
 // (Renderer context; glfw becomes osmesa), created here: then Run() must run
 // on the constructing thread (EGL binds a context to one thread).

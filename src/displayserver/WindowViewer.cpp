@@ -1,0 +1,67 @@
+#include "displayserver/WindowViewer.h"
+
+#include <cstdio>
+
+#include "core/gl/RenderContext.h"
+
+namespace aura {
+
+WindowViewer::WindowViewer(const Config& config)
+    : context_(CreateGlfwContext(config)),
+      title_(config.display.title),
+      windowWidth_(config.display.width),
+      windowHeight_(config.display.height),
+      imageWidth_(config.display.width),
+      imageHeight_(config.display.height) {
+  context_->SetTitle(title_ + ": waiting for the first frame");
+}
+
+WindowViewer::~WindowViewer() = default;
+
+void WindowViewer::Show(std::uint64_t frame, const Image& image) {
+  if (closed_) return;
+  imageWidth_ = image.Width();
+  imageHeight_ = image.Height();
+  ++shown_;
+  const double seconds = std::chrono::duration<double>(Clock::now() - since_).count();
+  if (seconds >= 0.5) {
+    fps_ = shown_ / seconds;
+    shown_ = 0;
+    since_ = Clock::now();
+  }
+  char title[64];
+  std::snprintf(title, sizeof title, ": frame %llu, %.1f fps", static_cast<unsigned long long>(frame), fps_);
+  // Before the swap, so the title never names a frame not yet shown.
+  context_->SetTitle(title_ + title);
+  context_->Present(image);
+}
+
+std::vector<InputEvent> WindowViewer::Poll() {
+  if (closed_) return {};
+  std::vector<InputEvent> out;
+  for (InputEvent e : context_->PollEvents()) {
+    switch (e.kind) {
+      case InputEvent::Kind::Resize:
+        if (e.x > 0 && e.y > 0) {
+          windowWidth_ = e.x;
+          windowHeight_ = e.y;
+        }
+        continue;
+      case InputEvent::Kind::MouseButton:
+      case InputEvent::Kind::MouseMove:
+        e.x *= imageWidth_ / windowWidth_;
+        e.y *= imageHeight_ / windowHeight_;
+        break;
+      case InputEvent::Kind::Close:
+        closed_ = true;
+        break;
+      default:
+        break;
+    }
+    out.push_back(e);
+    if (closed_) break;  // nothing after the close counts
+  }
+  return out;
+}
+
+}  // namespace aura

@@ -1,0 +1,54 @@
+// The display's window (Display mode="window", docs/interactive.md): each
+// assembled frame goes into a GLFW window of its own, and the window's
+// pointer and key events go back to the master as the display's input.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "aura/Config.h"
+#include "aura/Event.h"
+#include "aura/Image.h"
+
+namespace aura {
+
+class RenderContext;
+
+// A window of Display width x height titled "TITLE: frame N, F fps". GLFW
+// wants one thread: construct, Show and Poll on the thread that runs the
+// display server. Show and Poll leave the window's GL context current; a
+// caller with a context of its own makes that one current again.
+class WindowViewer {
+ public:
+  explicit WindowViewer(const Config& config);  // RenderError when no window can open (no DISPLAY?)
+  ~WindowViewer();
+  WindowViewer(const WindowViewer&) = delete;
+  WindowViewer& operator=(const WindowViewer&) = delete;
+
+  // One texture upload and one blit, scaled to the window; no vsync wait.
+  void Show(std::uint64_t frame, const Image& image);
+  // The events since the last poll, each stamped when GLFW delivered it.
+  // Pointer positions are in image pixels from the top left, as the browser
+  // viewer sends them; a resize stays here (the master's viewport is the
+  // image). Closing the window gives a Close event, once.
+  std::vector<InputEvent> Poll();
+  bool Closed() const { return closed_; }
+
+ private:
+  using Clock = std::chrono::steady_clock;
+
+  std::unique_ptr<RenderContext> context_;
+  std::string title_;
+  double windowWidth_, windowHeight_;  // the window's size, as its resizes say
+  double imageWidth_, imageHeight_;    // the newest frame's size
+  bool closed_ = false;
+  // fps: the frames shown since `since_`, over at least half a second.
+  Clock::time_point since_ = Clock::now();
+  unsigned shown_ = 0;
+  double fps_ = 0;
+};
+
+}  // namespace aura
