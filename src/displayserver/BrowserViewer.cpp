@@ -57,6 +57,9 @@ struct BrowserViewer::Impl {
   void join(const std::shared_ptr<ViewerSocket>& viewer);
   void leave(const ViewerSocket* viewer);
   bool steers(const ViewerSocket* viewer) const;
+  void steer(const InputEvent& e);  // the steering viewer's event, for the master
+  void releaseHeld();               // a release of each button the steerer holds
+
 
   BrowserViewerOptions options;
   InputSink input;
@@ -67,6 +70,8 @@ struct BrowserViewer::Impl {
   std::atomic<std::size_t> connections{0};  // sockets open, authenticated or not
   // Io thread only: the authenticated viewers, oldest (the one steering) first.
   std::vector<std::shared_ptr<ViewerSocket>> viewers;
+  unsigned held = 0;      // io thread: the steerer's pressed buttons, one bit each
+  double heldX = 0, heldY = 0;  // and its pointer's last position
   std::atomic<std::size_t> viewerCount{0};
   Bytes latest;  // the newest frame message, for a viewer that joins while others watch
   std::thread thread;
@@ -147,7 +152,7 @@ class ViewerSocket : public std::enable_shared_from_this<ViewerSocket> {
       try {
         InputEvent e = ParseViewerInput(text);
         e.time = InputClock();
-        if (impl_.steers(this)) impl_.input({e});
+        if (impl_.steers(this)) impl_.steer(e);
       } catch (const DecodeError& e) {
         return reject(e.what());
       }
@@ -281,21 +286,49 @@ void BrowserViewer::Impl::accept() {
 void BrowserViewer::Impl::join(const std::shared_ptr<ViewerSocket>& viewer) {
   viewers.push_back(viewer);
   viewerCount = viewers.size();
-  viewer->SendText(viewers.size() == 1 ? "steer" : "watch");
+  viewer->SendText(options.steering && viewers.size() == 1 ? "steer" : "watch");
   if (latest) viewer->SendFrame(latest);
 }
 
 void BrowserViewer::Impl::leave(const ViewerSocket* viewer) {
   const auto it = std::find_if(viewers.begin(), viewers.end(), [&](const auto& v) { return v.get() == viewer; });
   if (it == viewers.end()) return;
-  const bool steered = it == viewers.begin();
+  const bool steered = steers(viewer);
   viewers.erase(it);
   viewerCount = viewers.size();
-  if (steered && !viewers.empty()) viewers.front()->SendText("steer");
+  if (!steered) return;
+  // A drag must not outlive its viewer: the trackball would stay in it.
+  releaseHeld();
+  if (!viewers.empty()) viewers.front()->SendText("steer");
 }
 
 bool BrowserViewer::Impl::steers(const ViewerSocket* viewer) const {
-  return !viewers.empty() && viewers.front().get() == viewer;
+  return options.steering && !viewers.empty() && viewers.front().get() == viewer;
+}
+
+void BrowserViewer::Impl::steer(const InputEvent& e) {
+  if (e.kind == InputEvent::Kind::MouseButton)
+    held = e.action ? held | (1u << e.key) : held & ~(1u << e.key);
+  if (e.kind == InputEvent::Kind::MouseButton || e.kind == InputEvent::Kind::MouseMove) {
+    heldX = e.x;
+    heldY = e.y;
+  }
+  input({e});
+}
+
+void BrowserViewer::Impl::releaseHeld() {
+  std::vector<InputEvent> releases;
+  for (int button = 0; held != 0; ++button, held >>= 1) {
+    if (!(held & 1u)) continue;
+    InputEvent e;
+    e.kind = InputEvent::Kind::MouseButton;
+    e.key = button;
+    e.x = heldX;
+    e.y = heldY;
+    e.time = InputClock();
+    releases.push_back(e);
+  }
+  if (!releases.empty()) input(std::move(releases));
 }
 
 BrowserViewer::BrowserViewer(BrowserViewerOptions options, InputSink input, Log log)

@@ -20,6 +20,7 @@ struct BrowserViewerOptions {
   std::string token;                   // the session token, the first WebSocket message
   std::chrono::milliseconds timeout{5000};  // for the token, a request, a frame's write
   int jpegQuality = 85;
+  bool steering = true;  // false: every viewer watches (the display's window steers)
 };
 
 // A viewer's WebSocket must send the session token as its first message
@@ -28,7 +29,7 @@ struct BrowserViewerOptions {
 // the image; a slow viewer skips frames, never queues them) and text
 // messages "steer" or "watch": the oldest viewer steers, and only its input
 // lines (ViewerInput.h) become input events, stamped with InputClock() on
-// arrival. A wrong token, a line that does not parse, a message over 1 KiB
+// arrival; when it leaves, each button it holds gets a release. A wrong token, a line that does not parse, a message over 1 KiB
 // or a silent first message close that viewer only, with a log line that
 // names its address, never the token.
 class BrowserViewer {

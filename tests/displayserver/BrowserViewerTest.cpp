@@ -38,8 +38,8 @@ struct Viewer {
   std::vector<std::string> log;
   BrowserViewer viewer;
 
-  explicit Viewer(std::chrono::milliseconds timeout = 2000ms)
-      : viewer(options(timeout),
+  explicit Viewer(std::chrono::milliseconds timeout = 2000ms, bool steering = true)
+      : viewer(options(timeout, steering),
                [this](std::vector<InputEvent> events) {
                  std::lock_guard lock(mutex);
                  input.insert(input.end(), events.begin(), events.end());
@@ -51,10 +51,11 @@ struct Viewer {
                  changed.notify_all();
                }) {}
 
-  static BrowserViewerOptions options(std::chrono::milliseconds timeout) {
+  static BrowserViewerOptions options(std::chrono::milliseconds timeout, bool steering) {
     BrowserViewerOptions o;
     o.token = kToken;
     o.timeout = timeout;
+    o.steering = steering;
     return o;
   }
   bool waitForLog(const std::string& text) {
@@ -167,12 +168,46 @@ TEST(BrowserViewer, framesReachEveryViewerAndTheOldestSteers) {
     EXPECT_EQ(v.input[0].mods, 1);
     EXPECT_GE(v.input[0].time, before);
   }
-  // When the steering viewer leaves, the next one steers.
+  // When the steering viewer leaves, the button it held is released where
+  // its pointer was, and the next one steers.
+  first.Send("move 30 25");
   first.ws.close(websocket::close_code::normal);
   EXPECT_EQ(second.Read().first, "steer");
+  for (int i = 0; i < 300 && v.inputCount() < 3; ++i) std::this_thread::sleep_for(10ms);
+  {
+    std::lock_guard lock(v.mutex);
+    ASSERT_EQ(v.input.size(), 3u);
+    EXPECT_EQ(v.input[2].kind, InputEvent::Kind::MouseButton);
+    EXPECT_EQ(v.input[2].key, 0);
+    EXPECT_EQ(v.input[2].action, 0);
+    EXPECT_EQ(v.input[2].x, 30);
+    EXPECT_EQ(v.input[2].y, 25);
+    EXPECT_GE(v.input[2].time, v.input[1].time);
+  }
+  // A viewer that let go of its buttons gets no release when it leaves.
+  second.Send("down 1 5 5 0");
+  second.Send("up 1 6 6 0");
   second.Send("wheel 1");
-  for (int i = 0; i < 300 && v.inputCount() < 2; ++i) std::this_thread::sleep_for(10ms);
-  EXPECT_EQ(v.inputCount(), 2u);
+  for (int i = 0; i < 300 && v.inputCount() < 6; ++i) std::this_thread::sleep_for(10ms);
+  second.ws.close(websocket::close_code::normal);
+  Client third(v.viewer.Port());
+  EXPECT_EQ(third.Read().first, "steer");  // the second has left
+  EXPECT_EQ(v.inputCount(), 6u);
+}
+
+TEST(BrowserViewer, withoutSteeringEveryViewerWatches) {
+  Viewer v(2000ms, false);  // the display's window steers
+  Client first(v.viewer.Port());
+  EXPECT_EQ(first.Read().first, "watch");
+  Client second(v.viewer.Port());
+  EXPECT_EQ(second.Read().first, "watch");
+  first.Send("down 0 1 2 0");
+  first.Send("move 5 5");
+  first.Send("jump");  // closes it once the lines before are read
+  ASSERT_TRUE(v.waitForLog("unknown verb")) << v.allLog();
+  Client third(v.viewer.Port());  // joins after the first's leaving, on the viewer's one thread
+  EXPECT_EQ(third.Read().first, "watch");
+  EXPECT_EQ(v.inputCount(), 0u);  // no input, and no release for a button a watcher held
 }
 
 TEST(BrowserViewer, aWrongTokenIsClosedAndNotLogged) {
