@@ -82,6 +82,9 @@ int main(int argc, char** argv) {
   cli.add_option("--out", options.outDir, "with --display: the display server writes the final frames to DIR/frame_NNNN.png");
   cli.add_option("--http", options.http, "with --display: the display serves the browser viewer on PORT (0: any free port)")
       ->check(CLI::Range(0, 65535));
+  cli.add_flag("--window", options.window,
+               "with --display: the display shows the frames in a window and sends its input to the master; "
+               "closing it ends the session");
   cli.add_option("--dump", options.dumpDir, "every slave also writes its rendered frames to DIR/rank<R>-frame_NNNN.png");
   cli.add_flag("--dry-run", dryRun, "print every command (with its environment) instead of running it");
   cli.footer(kFooter);

@@ -52,6 +52,7 @@ std::vector<ProcessSpec> BuildPlan(const LaunchOptions& o, const ArsEndpoint& ar
   if (o.master.empty()) throw LaunchError("no master command after --");
   if (!o.outDir.empty() && !o.display) throw LaunchError("--out needs --display (the display server writes the frames)");
   if (o.http && !o.display) throw LaunchError("--http needs --display (the display server serves the viewer)");
+  if (o.window && !o.display) throw LaunchError("--window needs --display (the display server opens the window)");
   const auto n = unsigned(o.slaves);
   const std::string localArs = "Server.ars=" + ars.host + ":" + ars.port;
   const std::string remoteArs = "Server.ars=" + o.arsHost + ":" + ars.port;
@@ -84,6 +85,8 @@ std::vector<ProcessSpec> BuildPlan(const LaunchOptions& o, const ArsEndpoint& ar
     if (!o.hosts.empty()) d.argv.insert(d.argv.end(), {"--set", "Server.bind=0.0.0.0"});
     if (!o.outDir.empty()) d.argv.insert(d.argv.end(), {"--out", o.outDir});
     if (o.http) d.argv.insert(d.argv.end(), {"--http", std::to_string(*o.http)});
+    // The display's alone: a slave or master with it would open windows too.
+    if (o.window) d.argv.insert(d.argv.end(), {"--set", "Display.mode=window", "--set", "Renderer.context=glfw"});
     plan.push_back(d);
   }
 

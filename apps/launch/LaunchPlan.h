@@ -32,6 +32,7 @@ struct LaunchOptions {
   std::string dumpDir;                    // --dump: slaves write their frames here ("": not)
   std::string outDir;                     // --out: the display writes the final frames here ("": its config's)
   std::optional<unsigned> http;           // --http: the display's browser viewer port
+  bool window = false;                    // --window: the display shows the frames in a window
   std::string token;                      // AURA_TOKEN of every process
   std::string lpNumThreads;               // the user's LP_NUM_THREADS; "": pick per slave
   unsigned cores = 1;                     // cores of this machine

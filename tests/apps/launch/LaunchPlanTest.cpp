@@ -145,6 +145,26 @@ TEST(LaunchPlan, httpGoesToTheDisplayAndNeedsIt) {
   EXPECT_EQ(tail, (std::vector<std::string>{"--http", "8080"}));
 }
 
+TEST(LaunchPlan, windowGoesToTheDisplayOnlyAndNeedsIt) {
+  LaunchOptions o = fourLocalSlaves();
+  o.window = true;
+  try {
+    BuildPlan(o, kArs);
+    FAIL() << "no error";
+  } catch (const LaunchError& e) {
+    EXPECT_STREQ(e.what(), "--window needs --display (the display server opens the window)");
+  }
+  o.display = true;
+  const auto plan = BuildPlan(o, kArs, {"127.0.0.1", "7801"});
+  ASSERT_EQ(plan[1].label, "display");
+  const std::vector<std::string> tail(plan[1].argv.end() - 4, plan[1].argv.end());
+  EXPECT_EQ(tail, (std::vector<std::string>{"--set", "Display.mode=window", "--set", "Renderer.context=glfw"}));
+  for (const ProcessSpec& p : plan) {
+    if (p.label == "display") continue;
+    for (const std::string& arg : p.argv) EXPECT_EQ(arg.find("Display.mode"), std::string::npos) << p.label;
+  }
+}
+
 TEST(LaunchPlan, badSlaveCountAndMissingMasterAreErrors) {
   LaunchOptions o = fourLocalSlaves();
   o.slaves = 0;
