@@ -22,8 +22,10 @@ packages=(
   iproute2 openssh-server openssh-client openmpi-bin libopenmpi-dev
   # The interactive display (docs/interactive.md): JPEG frames for the browser
   # viewer; its test drives chromium (puppeteer-core from npm, tests/browser).
-  # xvfb and xdotool are for the window mode's test, not built yet.
-  libturbojpeg0-dev chromium nodejs xvfb xdotool imagemagick
+  # The window's test (tests/displayserver/WindowViewerTest) runs Xvfb, drags
+  # with xdotool, grabs the window with ImageMagick's import and closes it
+  # through libX11 as a window manager would.
+  libturbojpeg0-dev chromium nodejs xvfb xdotool imagemagick libx11-dev
   # The fuzz targets (tests/fuzz, scripts/fuzz.sh): libFuzzer, ASan, UBSan.
   clang-14 libclang-rt-14-dev
 )
