@@ -231,5 +231,33 @@ TEST(WindowViewer, aDragOrbitsTheCameraTheWindowShowsTheFrameAndClosingEndsTheSe
   EXPECT_EQ(log.find("still connected"), std::string::npos) << log;
 }
 
+// Closed before any master came: the display ends at once, with status 0.
+TEST(WindowViewer, closingTheWindowOfADisplayWithoutAMasterEndsIt) {
+  const std::string xvfb = whereIs("Xvfb"), xdotool = whereIs("xdotool");
+  if (xvfb.empty() || xdotool.empty()) GTEST_SKIP() << "needs Xvfb and xdotool (scripts/setup.sh installs them)";
+  const std::string dir = test::TempDir("WindowViewerAlone");
+  Xvfb server(xvfb, dir);
+  const std::string display = server.DisplayName(15);
+  ASSERT_FALSE(display.empty()) << server.Log();
+  test::Process aura({test::Program("aura-display"), "--config", writeConfig(dir), "--set", "Display.mode=window",
+                      "--set", "Renderer.context=glfw"},
+                     dir + "/display.log", {"DISPLAY=" + display});
+  const test::CommandResult found = ShownWindow(display, "").X("xdotool search --sync --name '^" +
+                                                              std::string(kTitle) + ": waiting for the first frame'");
+  ASSERT_EQ(found.status, 0) << found.output << aura.Log();
+  ASSERT_TRUE(requestClose(display, std::stoul(found.output)));
+  EXPECT_EQ(aura.Wait(10), 0) << aura.Log();
+  EXPECT_NE(aura.Log().find("aura-display: the window was closed; ending the session"), std::string::npos)
+      << aura.Log();
+}
+
+TEST(WindowViewer, withoutAnXServerTheDisplaySaysSo) {
+  test::Process aura({test::Program("aura-display"), "--set", "Display.mode=window", "--set", "Renderer.context=glfw"},
+                     test::TempDir("WindowViewerNoX") + "/display.log", {"DISPLAY=", "WAYLAND_DISPLAY="});
+  EXPECT_EQ(aura.Wait(20), 1) << aura.Log();
+  EXPECT_NE(aura.Log().find("aura-display: error: glfw: cannot create a window (no DISPLAY?)"), std::string::npos)
+      << aura.Log();
+}
+
 }  // namespace
 }  // namespace aura
