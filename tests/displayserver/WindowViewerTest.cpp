@@ -188,9 +188,11 @@ TEST(WindowViewer, aDragOrbitsTheCameraTheWindowShowsTheFrameAndClosingEndsTheSe
   ASSERT_TRUE(close()) << "the master's camera is not at " << expected[0] << " " << expected[1] << " "
                        << expected[2] << ":\n" << launch.Log();
 
-  // A frame the turned camera rendered, in the window and in the display's PNG.
-  const long long first = window.FrameAfter(moved, 20);
-  ASSERT_GT(first, moved) << launch.Log();
+  // A frame the turned camera rendered (frame `moved` on), in the window and
+  // in the display's PNG. The title names a frame just before its swap: the
+  // window may still show the one before.
+  const long long first = window.FrameAfter(moved, 20) - 1;
+  ASSERT_GE(first, moved) << launch.Log();
   const std::string shot = dir + "/window.png";
   const test::CommandResult grab = window.X(import + " -window " + window.Id() + " png24:" + shot);
   ASSERT_EQ(grab.status, 0) << grab.output;
