@@ -3,7 +3,9 @@
 # a session at SIZE^2 with `aura-launch --display --window`, DRAGS drags by
 # xdotool across the window, then the window's own fps (its title, sampled
 # SAMPLES times a second apart), the display's median frame time and the
-# input-to-display latency over the drags' events.
+# input-to-display latency over the drags' events; "present" is the
+# display's present_ms (the window's upload, blit and swap, and the ack; no
+# PNGs are written).
 # Usage: bench/window-session.sh [BUILD_DIR] (env: SIZE=512 COUNTS="2 4" MODE=binaryswap DRAGS=4 SAMPLES=5
 #        IN_FLIGHT=1 VOLUME=: a small synthetic volume, or a file such as data/ct-head.mhd)
 set -euo pipefail
@@ -31,8 +33,13 @@ if [ -z "$volume" ]; then  # the tests' 24x20x16 volume
   printf 'ObjectType = Image\nNDims = 3\nDimSize = 24 20 16\nElementType = MET_UCHAR\nElementSpacing = 1 1 1.5\nElementDataFile = vol.raw\n' >"$work/vol.mhd"
   volume=$work/vol.mhd
 fi
-echo "| n | size | events | latency median ms | p95 ms | window fps (title, median of $((${SAMPLES:-5}))) | display frame ms (median) |"
-echo "|---|------|--------|-------------------|--------|-----------------------------|---------------------------|"
+# The median of column $2 of the CSV $1.
+median() {
+  awk -F, -v name="$2" 'NR==1 { for (i = 1; i <= NF; ++i) if ($i == name) c = i; next } c { print $c }' "$1" |
+    sort -g | awk '{ v[NR] = $1 } END { if (NR) print v[int((NR + 1) / 2)] }'
+}
+echo "| n | size | events | latency median ms | p95 ms | window fps (title, median of ${SAMPLES:-5}) | display frame ms | present ms |"
+echo "|---|------|--------|-------------------|--------|-----------------------------|------------------|------------|"
 for n in ${COUNTS:-2 4}; do
   run=$work/n$n
   mkdir -p "$run"
@@ -63,7 +70,8 @@ EOF
   launch_pid=""
   line=$(grep -o 'latency over [0-9]* events: median [0-9.]* ms, p95 [0-9.]* ms' "$run/launch.log" || echo "latency over 0 events: median 0 ms, p95 0 ms")
   read -r events median p95 < <(sed 's/latency over \([0-9]*\) events: median \([0-9.]*\) ms, p95 \([0-9.]*\) ms/\1 \2 \3/' <<<"$line")
-  frame=$(awk -F, 'NR==1 { for (i = 1; i <= NF; ++i) if ($i == "frame_ms") c = i; next } c { print $c }' \
-            "$run/perf-display.csv" | sort -g | awk '{ v[NR] = $1 } END { if (NR) print v[int((NR + 1) / 2)] }')
-  printf '| %s | %s² | %s | %.1f | %.1f | %s | %.1f |\n' "$n" "$size" "$events" "$median" "$p95" "${fps:-?}" "${frame:-0}"
+  frame=$(median "$run/perf-display.csv" frame_ms)
+  present=$(median "$run/perf-display.csv" present_ms)
+  printf '| %s | %s² | %s | %.1f | %.1f | %s | %.1f | %.2f |\n' "$n" "$size" "$events" "$median" "$p95" "${fps:-?}" \
+    "${frame:-0}" "${present:-0}"
 done
