@@ -58,10 +58,12 @@ EOF
     --tf "$([ -n "${VOLUME:-}" ] && echo ct-bone || echo grayscale)" --frames 1000000 --quiet >"$run/launch.log" 2>&1 &
   launch_pid=$!
   window=$(timeout 60 xdotool search --sync --name '^AuraBench: frame' | head -1)
-  c=$((size / 2))
+  c=$((size / 2)) step=$((size / 40))  # each drag: half the width in 20 motions
   for d in $(seq "${DRAGS:-4}"); do
-    xdotool mousemove --window "$window" $((c - 100)) "$c" mousedown 1
-    for s in $(seq 20); do xdotool mousemove --window "$window" $((c - 100 + 10 * s)) $((c + (d % 2 ? s : -s))); sleep 0.05; done
+    xdotool mousemove --window "$window" $((c / 2)) "$c" mousedown 1
+    for s in $(seq 20); do
+      xdotool mousemove --window "$window" $((c / 2 + step * s)) $((c + (d % 2 ? s : -s))); sleep 0.05
+    done
     xdotool mouseup 1
   done
   fps=$(for _ in $(seq "${SAMPLES:-5}"); do sleep 1; xdotool getwindowname "$window" | sed -n 's/.*, \([0-9.]*\) fps$/\1/p'; done |
