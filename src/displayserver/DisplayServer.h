@@ -51,7 +51,8 @@ class DisplayServer {
   // Call before Run(), on the thread that runs it.
   void StopOnSignals();
   // Serves on the calling thread until Stop(), a signal, or the master's
-  // leaving (Bye or close) once no frame is in flight any more.
+  // leaving (Bye or close) or the window's closing, once no frame is in
+  // flight and no peer is connected any more (or Server timeoutMs later).
   void Run();
   void Stop();  // thread-safe
 
