@@ -52,6 +52,7 @@ class GlfwContext final : public RenderContext {
     glfwSetScrollCallback(window_, &GlfwContext::onScroll);
     glfwSetWindowCloseCallback(window_, &GlfwContext::onClose);
     glfwSetFramebufferSizeCallback(window_, &GlfwContext::onResize);
+    glfwSetWindowRefreshCallback(window_, [](GLFWwindow* w) { self(w).refresh_ = true; });
     try {
       glfwMakeContextCurrent(window_);
       // Frame rates are measured, so no waiting for vertical sync.
@@ -84,23 +85,18 @@ class GlfwContext final : public RenderContext {
   void Present(const Image& image) override {
     MakeCurrent();
     upload(image);
-    int width = 0, height = 0;
-    glfwGetFramebufferSize(window_, &width, &height);
-    const GLboolean scissor = gl_.IsEnabled(GL_SCISSOR_TEST);
-    gl_.Disable(GL_SCISSOR_TEST);
-    gl_.BindFramebuffer(GL_READ_FRAMEBUFFER, presentFramebuffer_);
-    gl_.BindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
-    // Premultiplied colour over black is the colour itself: a plain copy.
-    gl_.BlitFramebuffer(0, 0, GLint(image.Width()), GLint(image.Height()), 0, 0, width, height,
-                        GL_COLOR_BUFFER_BIT, GL_LINEAR);
-    gl_.BindFramebuffer(GL_FRAMEBUFFER, target_->Framebuffer());
-    if (scissor) gl_.Enable(GL_SCISSOR_TEST);
-    CheckGLError(gl_, "glfw: presenting the image");
-    glfwSwapBuffers(window_);
+    show();
   }
 
   std::vector<InputEvent> PollEvents() override {
     glfwPollEvents();
+    // Uncovered or remapped: the window's pixels are gone until the next
+    // frame, which may be seconds away, so the last one is shown again.
+    if (refresh_ && presentTexture_) {
+      MakeCurrent();
+      show();
+    }
+    refresh_ = false;
     std::vector<InputEvent> out;
     out.swap(events_);
     return out;
@@ -110,6 +106,23 @@ class GlfwContext final : public RenderContext {
   void SetTitle(const std::string& title) override { glfwSetWindowTitle(window_, title.c_str()); }
 
  private:
+  // The uploaded image, blitted to the whole window, and the swap.
+  void show() {
+    int width = 0, height = 0;
+    glfwGetFramebufferSize(window_, &width, &height);
+    const GLboolean scissor = gl_.IsEnabled(GL_SCISSOR_TEST);
+    gl_.Disable(GL_SCISSOR_TEST);
+    gl_.BindFramebuffer(GL_READ_FRAMEBUFFER, presentFramebuffer_);
+    gl_.BindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
+    // Premultiplied colour over black is the colour itself: a plain copy.
+    gl_.BlitFramebuffer(0, 0, GLint(presentWidth_), GLint(presentHeight_), 0, 0, width, height,
+                        GL_COLOR_BUFFER_BIT, GL_LINEAR);
+    gl_.BindFramebuffer(GL_FRAMEBUFFER, target_->Framebuffer());
+    if (scissor) gl_.Enable(GL_SCISSOR_TEST);
+    CheckGLError(gl_, "glfw: presenting the image");
+    glfwSwapBuffers(window_);
+  }
+
   void release() {
     if (window_) glfwDestroyWindow(window_);
     window_ = nullptr;
@@ -220,6 +233,7 @@ class GlfwContext final : public RenderContext {
   std::vector<InputEvent> events_;
   bool cursorKnown_ = false;  // after the first motion: where it put the pointer
   double cursorX_ = 0, cursorY_ = 0;
+  bool refresh_ = false;  // the window wants its pixels again
   GLuint presentTexture_ = 0;
   GLuint presentFramebuffer_ = 0;
   unsigned presentWidth_ = 0, presentHeight_ = 0;
