@@ -75,10 +75,7 @@ struct DisplayServer::Impl {
                    [this](const net::SessionPtr& s, net::Message m) { onMessage(s, std::move(m)); },
                    [this](const net::SessionPtr& s, const std::string& reason) { onClosed(s, reason); },
                }) {
-    if (config.display.mode == "window") {
-      window = std::make_unique<WindowViewer>(config);
-      if (gl.context) gl.context->MakeCurrent();
-    }
+    if (config.display.mode == "window") window = std::make_unique<WindowViewer>(config, gl.context.get());
     if (!options.http) return;
     BrowserViewerOptions o;
     o.address = config.server.bind;
@@ -217,10 +214,7 @@ struct DisplayServer::Impl {
   }
 
   void present(std::uint64_t frame, const Image& image) {
-    if (window) {
-      window->Show(frame, image);
-      if (gl.context) gl.context->MakeCurrent();
-    }
+    if (window) window->Show(frame, image);
     if (viewer) {
       try {
         viewer->Publish(frame, image);

@@ -6,14 +6,16 @@
 
 namespace aura {
 
-WindowViewer::WindowViewer(const Config& config)
+WindowViewer::WindowViewer(const Config& config, RenderContext* restore)
     : context_(CreateGlfwContext(config)),
+      restore_(restore),
       title_(config.display.title),
       windowWidth_(config.display.width),
       windowHeight_(config.display.height),
       imageWidth_(config.display.width),
       imageHeight_(config.display.height) {
   context_->SetTitle(title_ + ": waiting for the first frame");
+  restoreContext();
 }
 
 WindowViewer::~WindowViewer() = default;
@@ -34,12 +36,15 @@ void WindowViewer::Show(std::uint64_t frame, const Image& image) {
   // Before the swap, so the title never names a frame not yet shown.
   context_->SetTitle(title_ + title);
   context_->Present(image);
+  restoreContext();
 }
 
 std::vector<InputEvent> WindowViewer::Poll() {
   if (closed_) return {};
   std::vector<InputEvent> out;
-  for (InputEvent e : context_->PollEvents()) {
+  std::vector<InputEvent> events = context_->PollEvents();  // may show the last frame again
+  restoreContext();
+  for (InputEvent e : events) {
     switch (e.kind) {
       case InputEvent::Kind::Resize:
         if (e.x > 0 && e.y > 0) {
@@ -62,6 +67,10 @@ std::vector<InputEvent> WindowViewer::Poll() {
     if (closed_) break;  // nothing after the close counts
   }
   return out;
+}
+
+void WindowViewer::restoreContext() {
+  if (restore_) restore_->MakeCurrent();
 }
 
 }  // namespace aura

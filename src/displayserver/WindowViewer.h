@@ -17,13 +17,15 @@ namespace aura {
 
 class RenderContext;
 
-// A window of Display width x height titled "TITLE: frame N, F fps". GLFW
-// wants one thread: construct, Show and Poll on the thread that runs the
-// display server. Show and Poll leave the window's GL context current; a
-// caller with a context of its own makes that one current again.
+// A window of Display width x height titled "TITLE: frame N, F fps"; one
+// that was covered or remapped shows the last frame again. GLFW wants one
+// thread: construct, Show and Poll on the thread that runs the display
+// server. Each makes `restore` (the display's compositing context, if any)
+// current again after its GL work.
 class WindowViewer {
  public:
-  explicit WindowViewer(const Config& config);  // RenderError when no window can open (no DISPLAY?)
+  // RenderError when no window can open (no DISPLAY?).
+  explicit WindowViewer(const Config& config, RenderContext* restore = nullptr);
   ~WindowViewer();
   WindowViewer(const WindowViewer&) = delete;
   WindowViewer& operator=(const WindowViewer&) = delete;
@@ -40,7 +42,10 @@ class WindowViewer {
  private:
   using Clock = std::chrono::steady_clock;
 
+  void restoreContext();
+
   std::unique_ptr<RenderContext> context_;
+  RenderContext* restore_;
   std::string title_;
   double windowWidth_, windowHeight_;  // the window's size, as its resizes say
   double imageWidth_, imageHeight_;    // the newest frame's size

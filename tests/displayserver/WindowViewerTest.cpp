@@ -8,12 +8,14 @@
 #include <chrono>
 #include <cmath>
 #include <csignal>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <regex>
 #include <thread>
 
 #include "aura/Image.h"
+#include "displayserver/WindowViewer.h"
 #include "support/TestSupport.h"
 
 #include <X11/Xlib.h>  // last: its macros (None, Success, ...) break the headers above
@@ -251,6 +253,87 @@ TEST(WindowViewer, closingTheWindowOfADisplayWithoutAMasterEndsIt) {
   EXPECT_EQ(aura.Wait(10), 0) << aura.Log();
   EXPECT_NE(aura.Log().find("aura-display: the window was closed; ending the session"), std::string::npos)
       << aura.Log();
+}
+
+// Polls until an event of `kind` comes (up to 5 s); the events seen.
+std::vector<InputEvent> pollFor(WindowViewer& viewer, InputEvent::Kind kind) {
+  std::vector<InputEvent> seen;
+  for (int i = 0; i < 250; ++i) {
+    for (const InputEvent& e : viewer.Poll()) seen.push_back(e);
+    for (const InputEvent& e : seen)
+      if (e.kind == kind) return seen;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return seen;
+}
+
+// The viewer alone, in this process: a 64x32 frame scaled to the 128x128
+// window, the pointer in image pixels, the last frame again after the window
+// was unmapped and mapped, and the close.
+TEST(WindowViewer, scalesTheFrameAndThePointerRedrawsAndCloses) {
+  const std::string xvfb = whereIs("Xvfb"), xdotool = whereIs("xdotool"), import = whereIs("import");
+  if (xvfb.empty() || xdotool.empty() || import.empty())
+    GTEST_SKIP() << "needs Xvfb, xdotool and ImageMagick's import (scripts/setup.sh installs them)";
+  const std::string dir = test::TempDir("WindowViewerUnit");
+  Xvfb server(xvfb, dir);
+  const std::string display = server.DisplayName(15);
+  ASSERT_FALSE(display.empty()) << server.Log();
+  const char* before = std::getenv("DISPLAY");
+  const std::string previous = before ? before : "";
+  ::setenv("DISPLAY", display.c_str(), 1);  // glfwInit reads it
+  struct Restore {
+    const std::string& value;
+    bool had;
+    ~Restore() { had ? ::setenv("DISPLAY", value.c_str(), 1) : ::unsetenv("DISPLAY"); }
+  } restore{previous, before != nullptr};
+
+  Config config;
+  config.display.width = config.display.height = 128;
+  config.display.title = "AuraViewerUnit";
+  WindowViewer viewer(config);
+  Image frame(Image::Format::RGBA8, 64, 32);
+  for (unsigned y = 0; y < 32; ++y)  // rows bottom-up: the top half blue, the bottom red
+    for (unsigned x = 0; x < 64; ++x) frame.Set(x, y, y >= 16 ? Color(0, 0, 1, 1) : Color(1, 0, 0, 1));
+  viewer.Show(5, frame);
+  const test::CommandResult found =
+      ShownWindow(display, "").X("xdotool search --sync --name '^AuraViewerUnit: frame 5, 0.0 fps$'");
+  ASSERT_EQ(found.status, 0) << found.output;
+  const ShownWindow window(display, found.output.substr(0, found.output.find('\n')));
+  const std::string shot = dir + "/window.png";
+  auto grab = [&] {
+    const test::CommandResult r = window.X(import + " -window " + window.Id() + " png24:" + shot);
+    EXPECT_EQ(r.status, 0) << r.output;
+    return Image::ReadPng(shot);
+  };
+  auto shownRight = [](const Image& s) {  // away from the blended middle rows
+    return s.Width() == 128 && s.Height() == 128 && s.At(10, 10) == Color(1, 0, 0, 1) &&
+           s.At(120, 50) == Color(1, 0, 0, 1) && s.At(10, 120) == Color(0, 0, 1, 1) &&
+           s.At(120, 80) == Color(0, 0, 1, 1);
+  };
+  EXPECT_TRUE(shownRight(grab()));
+
+  ASSERT_EQ(window.X("xdotool mousemove --window " + window.Id() + " 64 96").status, 0);
+  const std::vector<InputEvent> moved = pollFor(viewer, InputEvent::Kind::MouseMove);
+  ASSERT_FALSE(moved.empty());
+  EXPECT_EQ(moved.back().kind, InputEvent::Kind::MouseMove);
+  EXPECT_EQ(moved.back().x, 32);  // 64 of 128 window pixels: 32 of 64 image pixels
+  EXPECT_EQ(moved.back().y, 24);  // 96 of 128: 24 of 32
+  for (const InputEvent& e : moved) EXPECT_NE(e.kind, InputEvent::Kind::Resize);
+
+  ASSERT_EQ(window.X("xdotool windowunmap --sync " + window.Id() + " windowmap --sync " + window.Id()).status, 0);
+  bool redrawn = false;
+  for (int i = 0; i < 25 && !redrawn; ++i) {
+    viewer.Poll();
+    redrawn = shownRight(grab());
+  }
+  EXPECT_TRUE(redrawn) << "the remapped window did not show the frame again";
+
+  ASSERT_TRUE(requestClose(display, std::stoul(window.Id())));
+  const std::vector<InputEvent> closing = pollFor(viewer, InputEvent::Kind::Close);
+  ASSERT_FALSE(closing.empty());
+  EXPECT_EQ(closing.back().kind, InputEvent::Kind::Close);
+  EXPECT_TRUE(viewer.Closed());
+  EXPECT_TRUE(viewer.Poll().empty());
 }
 
 TEST(WindowViewer, withoutAnXServerTheDisplaySaysSo) {
