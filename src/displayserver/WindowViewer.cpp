@@ -33,7 +33,7 @@ void WindowViewer::Show(std::uint64_t frame, const Image& image) {
   }
   char title[64];
   std::snprintf(title, sizeof title, ": frame %llu, %.1f fps", static_cast<unsigned long long>(frame), fps_);
-  // Before the swap, so the title never names a frame not yet shown.
+  // Before the swap: for a moment the title names the frame about to show.
   context_->SetTitle(title_ + title);
   context_->Present(image);
   restoreContext();
