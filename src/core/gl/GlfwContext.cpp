@@ -52,6 +52,7 @@ class GlfwContext final : public RenderContext {
     glfwSetScrollCallback(window_, &GlfwContext::onScroll);
     glfwSetWindowCloseCallback(window_, &GlfwContext::onClose);
     glfwSetFramebufferSizeCallback(window_, &GlfwContext::onResize);
+    glfwSetWindowRefreshCallback(window_, [](GLFWwindow* w) { self(w).refresh_ = true; });
     try {
       glfwMakeContextCurrent(window_);
       // Frame rates are measured, so no waiting for vertical sync.
@@ -84,6 +85,29 @@ class GlfwContext final : public RenderContext {
   void Present(const Image& image) override {
     MakeCurrent();
     upload(image);
+    show();
+  }
+
+  std::vector<InputEvent> PollEvents() override {
+    glfwPollEvents();
+    // Uncovered or remapped: the window's pixels are gone until the next
+    // frame, which may be seconds away, so the last one is shown again.
+    if (refresh_ && presentTexture_) {
+      MakeCurrent();
+      show();
+    }
+    refresh_ = false;
+    std::vector<InputEvent> out;
+    out.swap(events_);
+    return out;
+  }
+
+  bool ShouldClose() const override { return glfwWindowShouldClose(window_) != 0; }
+  void SetTitle(const std::string& title) override { glfwSetWindowTitle(window_, title.c_str()); }
+
+ private:
+  // The uploaded image, blitted to the whole window, and the swap.
+  void show() {
     int width = 0, height = 0;
     glfwGetFramebufferSize(window_, &width, &height);
     const GLboolean scissor = gl_.IsEnabled(GL_SCISSOR_TEST);
@@ -91,7 +115,7 @@ class GlfwContext final : public RenderContext {
     gl_.BindFramebuffer(GL_READ_FRAMEBUFFER, presentFramebuffer_);
     gl_.BindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
     // Premultiplied colour over black is the colour itself: a plain copy.
-    gl_.BlitFramebuffer(0, 0, GLint(image.Width()), GLint(image.Height()), 0, 0, width, height,
+    gl_.BlitFramebuffer(0, 0, GLint(presentWidth_), GLint(presentHeight_), 0, 0, width, height,
                         GL_COLOR_BUFFER_BIT, GL_LINEAR);
     gl_.BindFramebuffer(GL_FRAMEBUFFER, target_->Framebuffer());
     if (scissor) gl_.Enable(GL_SCISSOR_TEST);
@@ -99,16 +123,6 @@ class GlfwContext final : public RenderContext {
     glfwSwapBuffers(window_);
   }
 
-  std::vector<InputEvent> PollEvents() override {
-    glfwPollEvents();
-    std::vector<InputEvent> out;
-    out.swap(events_);
-    return out;
-  }
-
-  bool ShouldClose() const override { return glfwWindowShouldClose(window_) != 0; }
-
- private:
   void release() {
     if (window_) glfwDestroyWindow(window_);
     window_ = nullptr;
@@ -164,9 +178,18 @@ class GlfwContext final : public RenderContext {
     e.key = button;
     e.action = action;
     e.mods = mods;
-    glfwGetCursorPos(window, &e.x, &e.y);
+    // Where the pointer was at the press, as its last motion said: on X11
+    // glfwGetCursorPos asks the server for where it is now, which may be at
+    // the end of a drag whose motions are still queued behind the press.
+    GlfwContext& context = self(window);
+    if (context.cursorKnown_) {
+      e.x = context.cursorX_;
+      e.y = context.cursorY_;
+    } else {
+      glfwGetCursorPos(window, &e.x, &e.y);
+    }
     e.time = InputClock();
-    self(window).events_.push_back(e);
+    context.events_.push_back(e);
   }
   static void onCursor(GLFWwindow* window, double x, double y) {
     InputEvent e;
@@ -174,7 +197,11 @@ class GlfwContext final : public RenderContext {
     e.x = x;
     e.y = y;
     e.time = InputClock();
-    self(window).events_.push_back(e);
+    GlfwContext& context = self(window);
+    context.cursorKnown_ = true;
+    context.cursorX_ = x;
+    context.cursorY_ = y;
+    context.events_.push_back(e);
   }
   static void onScroll(GLFWwindow* window, double x, double y) {
     InputEvent e;
@@ -204,6 +231,9 @@ class GlfwContext final : public RenderContext {
   std::string description_;
   std::unique_ptr<GLRenderTarget> target_;
   std::vector<InputEvent> events_;
+  bool cursorKnown_ = false;  // after the first motion: where it put the pointer
+  double cursorX_ = 0, cursorY_ = 0;
+  bool refresh_ = false;  // the window wants its pixels again
   GLuint presentTexture_ = 0;
   GLuint presentFramebuffer_ = 0;
   unsigned presentWidth_ = 0, presentHeight_ = 0;
