@@ -7,6 +7,7 @@ build="${AURA_BUILD_DIR:-$root/build}"
 bash "$root/scripts/setup.sh"
 bash "$root/scripts/build.sh"
 ctest --test-dir "$build" --output-on-failure -j"$(nproc)" --timeout 600
-# Every fuzz target over its seeds, then AURA_FUZZ_SECONDS (default 30) more
-# each: about 2 minutes with the build on 2 cores. scripts/fuzz.sh runs longer.
-bash "$root/scripts/fuzz.sh" "${AURA_FUZZ_SECONDS:-30}"
+# Every fuzz target over its seeds, then AURA_FUZZ_SECONDS (default 20) more
+# each: 8 targets, about 3 minutes with the build on 2 cores. scripts/fuzz.sh
+# runs longer.
+bash "$root/scripts/fuzz.sh" "${AURA_FUZZ_SECONDS:-20}"
