@@ -119,7 +119,7 @@ int main(int argc, char** argv) {
     if (rank == 0) std::cerr << "aura-slave: rank 0: session over after " << frames << " frames\n";
   } catch (const std::exception& e) {
     const std::string who = session ? "slave " + std::to_string(session->Rank()) : std::string("slave");
-    std::cerr << "aura-slave: " << who << ": error: " << e.what() << "\n";
+    std::cerr << ("aura-slave: " + who + ": error: " + e.what() + "\n");  // one write, as Run()'s
     if (session) session->ReportError(who + ": " + e.what());
     return 1;
   }

@@ -150,7 +150,9 @@ int RunApplication(Application& app, int argc, char** argv) {
       std::cout << program << ": " << frameMs.size() << " frames, median " << median(frameMs)
                 << " ms per frame\n";
   } catch (const std::exception& e) {
-    std::cerr << program << ": error: " << e.what() << "\n";
+    // One write: a launcher that stops the session when a peer fails must
+    // not cut the line that names the failure in two.
+    std::cerr << (program + ": error: " + e.what() + "\n");
     return kExitError;
   }
   return 0;
