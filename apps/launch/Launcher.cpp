@@ -29,9 +29,15 @@ std::string DryRun(const LaunchOptions& options, const std::string& binDir) {
 
 int Launch(const LaunchOptions& options, const std::string& binDir, std::ostream& out, std::ostream& err) {
   std::vector<ProcessSpec> plan;
+  std::chrono::milliseconds masterWait{0};
   try {
     // Checked here once rather than reported by every process.
     const Config config = LoadConfig(options.config);
+    // The master's waits end within Server.timeoutMs (its ack wait a little
+    // later, TransmitProcessor): the --set ones count, as every process gets them.
+    Config withOverrides = config;
+    for (const auto& o : options.overrides) ApplyOverride(withOverrides, o);
+    masterWait = std::chrono::milliseconds(withOverrides.server.timeoutMs) + std::chrono::seconds(1);
     plan = BuildPlan(options, ExpectedArsEndpoint(options, config.server.bind));
     ResolvePrograms(plan, binDir);
     if (std::any_of(plan.begin(), plan.end(), [](const ProcessSpec& p) { return !p.host.empty(); }))
@@ -42,6 +48,7 @@ int Launch(const LaunchOptions& options, const std::string& binDir, std::ostream
   }
 
   Supervisor supervisor(out, err, options.grace);
+  supervisor.SetMasterWait(masterWait);
   try {
     supervisor.Start(plan[0]);
     const auto line = supervisor.WaitForLine(0, kArsListeningPrefix, options.arsTimeout);

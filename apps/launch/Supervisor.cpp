@@ -212,8 +212,22 @@ void Supervisor::Fail(const std::string& message, int status) {
 int Supervisor::Run() {
   if (children_.empty()) Fail("", 0);
   while (!result_) pump(milliseconds(200));
+  awaitMaster();
   stopAll();
   return *result_;
+}
+
+void Supervisor::awaitMaster() {
+  if (!serviceFailed_) return;
+  const auto master = [&] {
+    return std::any_of(children_.begin(), children_.end(), [](const Child& c) { return c.spec.master && c.running; });
+  };
+  const auto deadline = Clock::now() + masterWait_;
+  while (master() && !signalled_) {
+    const auto left = std::chrono::ceil<milliseconds>(deadline - Clock::now());
+    if (left <= milliseconds(0)) break;
+    pump(std::min(left, milliseconds(50)));
+  }
 }
 
 void Supervisor::pump(milliseconds wait) {
@@ -232,6 +246,8 @@ void Supervisor::pump(milliseconds wait) {
       if (sig != SIGINT && sig != SIGTERM) continue;
       if (stopping_) {
         hurry_ = true;
+      } else if (result_) {
+        signalled_ = true;
       } else {
         Fail(std::string("received ") + (sig == SIGINT ? "SIGINT" : "SIGTERM") + ", stopping", 128 + sig);
       }
@@ -320,6 +336,7 @@ void Supervisor::reap() {
   }
   const auto [child, status] = best();
   if (!child->spec.master && status != 0) {
+    serviceFailed_ = !result_;
     Fail(child->spec.label + " " + describeStatus(status), 1);
   } else if (child->spec.master) {
     Fail(status == 0 ? "" : "master " + describeStatus(status), statusCode(status));

@@ -46,7 +46,11 @@ class Supervisor {
   void Fail(const std::string& message, int status);
 
   // Supervises until the run ends, stops every process and returns the result.
+  // When a process other than the master failed, the master first gets up to
+  // SetMasterWait() to exit on its own: its waits are bounded, and its last
+  // lines name the failure as it saw it (a signal to this process cuts it short).
   int Run();
+  void SetMasterWait(std::chrono::milliseconds wait) { masterWait_ = wait; }
 
   bool Ended() const { return result_.has_value(); }
 
@@ -56,6 +60,7 @@ class Supervisor {
   void readOutput(Child& child);
   void emitLines(Child& child, std::string& buffer, bool isStdout, bool all);
   void reap();
+  void awaitMaster();
   void stopAll();
   bool anyRunning() const;
 
@@ -66,6 +71,9 @@ class Supervisor {
   std::optional<int> result_;
   bool stopping_ = false;
   bool hurry_ = false;  // a second SIGINT/SIGTERM: skip the grace period
+  std::chrono::milliseconds masterWait_{0};
+  bool serviceFailed_ = false;  // the run ended because a process other than the master failed
+  bool signalled_ = false;      // SIGINT/SIGTERM after the run ended: no more waiting for the master
   bool stopped_ = false;
   std::optional<std::size_t> watchIndex_;  // WaitForLine(): whose stdout to watch
   std::string watchPrefix_;

@@ -127,6 +127,54 @@ TEST(LaunchSupervisor, serviceExitingWithOneIsReportedAndStopsTheOthers) {
   EXPECT_EQ(count, 3);
 }
 
+// The master's waits are bounded: given the time, it names the failure it
+// saw in its last words before everything is stopped.
+TEST(LaunchSupervisor, afterAServiceFailsTheMasterMayExitOnItsOwnAndItsLastLineIsKept) {
+  const std::string dir = test::TempDir("SupervisorMasterWait");
+  const auto sleeper = writeScript(dir, "sleeper", "exec sleep 30");
+  const auto failing = writeScript(dir, "failing", "sleep 0.2; exit 1");
+  // Exits 1 some time after the service failed, as a master whose wait ended.
+  const auto m = writeScript(dir, "m", "sleep 0.6; echo 'aura-volume: error: slave 1 failed in frame 3' >&2; exit 1");
+  std::ostringstream out, err;
+  int result = -1;
+  {
+    Supervisor sup(out, err, milliseconds(2000));
+    sup.SetMasterWait(milliseconds(5000));
+    sup.Start(service("slave 0", sleeper));
+    sup.Start(service("slave 1", failing));
+    sup.Start(master(m));
+    result = sup.Run();
+  }
+  EXPECT_EQ(result, 1);
+  EXPECT_NE(err.str().find("aura-launch: slave 1 exited with status 1\n"), std::string::npos) << err.str();
+  EXPECT_NE(err.str().find("[master] aura-volume: error: slave 1 failed in frame 3\n"), std::string::npos)
+      << err.str();
+  EXPECT_EQ(err.str().find("master exited"), std::string::npos) << err.str();  // the root cause stays named
+}
+
+TEST(LaunchSupervisor, aMasterThatDoesNotExitAfterAServiceFailedIsStoppedAfterTheMasterWait) {
+  const std::string dir = test::TempDir("SupervisorMasterWaitEnds");
+  const auto sleeper = writeScript(dir, "sleeper", "echo $$ >> " + dir + "/pids; exec sleep 30");
+  const auto failing = writeScript(dir, "failing", "sleep 0.2; exit 1");
+  std::ostringstream out, err;
+  const auto start = Clock::now();
+  int result = -1;
+  {
+    Supervisor sup(out, err, milliseconds(2000));
+    sup.SetMasterWait(milliseconds(500));
+    sup.Start(service("slave 0", failing));
+    sup.Start(master(sleeper));
+    result = sup.Run();
+  }
+  EXPECT_EQ(result, 1);
+  EXPECT_GE(secondsSince(start), 0.7);  // 0.2 s, then the whole master wait
+  EXPECT_LT(secondsSince(start), 3.0);
+  std::ifstream pids(dir + "/pids");
+  pid_t pid = 0;
+  ASSERT_TRUE(pids >> pid);
+  EXPECT_TRUE(diesSoon(pid)) << pid;
+}
+
 TEST(LaunchSupervisor, serviceKilledBySignalIsReportedWithTheSignal) {
   const std::string dir = test::TempDir("SupervisorKilled");
   const auto killed = writeScript(dir, "killed", "sleep 0.2; kill -9 $$");
