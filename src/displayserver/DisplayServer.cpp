@@ -178,6 +178,9 @@ struct DisplayServer::Impl {
   void onClosed(const net::SessionPtr& session, const std::string& reason) {
     if (session->PeerHello().role == net::Role::Slave) return onSlaveClosed(session, reason);
     if (session != master) return;
+    // As for a slave: a master that leaves without its goodbye died or failed.
+    if (reason != "bye" && reason != "server stopping")
+      server.Log("the master " + session->Describe() + " disconnected without a goodbye (" + reason + ")");
     master.reset();
     masterGone = true;
     masterLeft = FrameAssembly::Clock::now();

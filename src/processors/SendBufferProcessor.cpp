@@ -6,7 +6,6 @@
 #include "aura/sdk/Frame.h"
 #include "aura/sdk/RenderTarget.h"
 #include "core/cluster/ClusterSession.h"
-#include "core/cluster/ConnectAs.h"
 #include "core/cluster/FramePackets.h"
 #include "core/compositing/AlphaConversion.h"
 #include "core/perf/PerformanceMonitor.h"
@@ -38,7 +37,7 @@ void SendBufferProcessor::doConfigure(ProcessorParams& params, Environment& envi
   if (!config.server.display)
     throw ConfigError(file, 0, "Server.display", "",
                       "the host:port of aura-display, which send_buffer sends pixels to (aura-launch --display sets it)");
-  display_ = ConnectAs(config, *config.server.display, net::Role::Slave, "slave " + std::to_string(session_->Rank()));
+  display_ = &session_->Display(config, *config.server.display);
   // <Performance>: "compose" for the blending, and the display link's bytes.
   PerformanceMonitor* performance = environment.Performance().Enabled() ? &environment.Performance() : nullptr;
   compositor_->SetMonitor(performance);

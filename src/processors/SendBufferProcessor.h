@@ -42,7 +42,7 @@ class SendBufferProcessor : public Processor {
   Compress compress_ = Compress::Off;
   bool straight_ = false;  // <SortLast premultiplied="off">: composite straight colour
   bool treeOrder_ = true;  // the order is the k-d tree's (bsp): binary swap pairs by the tree
-  std::unique_ptr<net::Connection> display_;
+  net::Connection* display_ = nullptr;  // the session's (ClusterSession::Display)
 };
 
 }  // namespace aura

@@ -10,6 +10,7 @@
 #include "core/cluster/FramePackets.h"
 #include "core/perf/PerformanceMonitor.h"
 #include "core/cluster/ArsClient.h"
+#include "core/cluster/ClusterSession.h"
 #include "core/cluster/ConnectAs.h"
 #include "core/net/Connection.h"
 
@@ -19,6 +20,17 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 double msSince(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
+
+// The access point is rank 0, whose hello names no rank (it listens before
+// the ARS gives it one): errors on its connection say which slave it is.
+template <class F>
+auto onRankZero(F&& f) {
+  try {
+    return f();
+  } catch (const net::NetError& e) {
+    throw net::NetError(std::string("slave 0: ") + e.what());
+  }
+}
 
 }  // namespace
 
@@ -33,6 +45,8 @@ void TransmitProcessor::doConfigure(ProcessorParams& params, Environment& enviro
   worldSize_ = ap.worldSize;
   environment_ = &environment;
   connection_ = ConnectAs(config, ap.endpoint, net::Role::Master, "master");
+  // Longer than the slaves' waits, so that their reports come first (ClusterSession.h).
+  connection_->SetTimeout(std::chrono::milliseconds(config.server.timeoutMs) + kReportMargin);
   // With a display server, a frame is done when the display has shown it.
   if (config.server.display) display_ = ConnectAs(config, *config.server.display, net::Role::Master, "master");
   if (environment.Performance().Enabled()) {
@@ -58,7 +72,7 @@ void TransmitProcessor::doProcess(Frame& frame) {
     display_->Send(PackFrameInput(inputTimes_, frame.number));
     inputTimes_.clear();
   }
-  connection_->Send(message);
+  onRankZero([&] { connection_->Send(message); });
   if (updateBytes_.empty()) {
     initialSendMs_ = msSince(start);
     initialTextureBytes_ = stats.textureBytes;
@@ -81,7 +95,7 @@ void TransmitProcessor::doProcess(Frame& frame) {
 
 void TransmitProcessor::awaitAck() {
   const InFlight expected = inFlight_.front();
-  const net::Message m = connection_->Receive();  // an Error from a slave arrives as a NetError
+  const net::Message m = onRankZero([&] { return connection_->Receive(); });  // a slave's Error arrives as a NetError
   if (m.type != net::MessageType::FrameDone || m.frame != expected.frame)
     throw net::NetError(connection_->Describe() + ": expected FrameDone of frame " + std::to_string(expected.frame) +
                         ", got " + net::TypeName(m.type) + " of frame " + std::to_string(m.frame));

@@ -287,18 +287,49 @@ TEST(Cluster, aSlaveKilledMidFrameIsReportedByTheDisplayServerAsMissing) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   slaves[2]->Kill(SIGKILL);
   const auto killed = Clock::now();
-  // At once, when the connection drops: the rank and the frame it leaves unfinished.
-  ASSERT_TRUE(display.WaitForLog("disconnected without a goodbye", 5)) << display.Log();
-  EXPECT_LT(std::chrono::duration<double>(Clock::now() - killed).count(), 3.0);
-  const std::string log = display.Log();
+  // At once, when the connection drops: the rank and the frame it leaves
+  // unfinished (its peers, which then fail, are named too, each on its line).
+  const std::regex named("frame [0-9]+: rank 2 \\(.*\\) disconnected without a goodbye \\(.*\\); missing ranks ([0-9, ]+)");
   std::smatch m;
-  ASSERT_TRUE(std::regex_search(log, m, std::regex("frame [0-9]+: rank 2 \\(.*\\) disconnected without a goodbye "
-                                                   "\\(.*\\); missing ranks ([0-9, ]+)")))
-      << log;
+  std::string log;
+  while (!std::regex_search(log = display.Log(), m, named) && test::Since(killed).count() < 5000)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  ASSERT_FALSE(m.empty()) << log;
+  EXPECT_LT(std::chrono::duration<double>(Clock::now() - killed).count(), 3.0);
   EXPECT_NE(m[1].str().find('2'), std::string::npos) << m[0];
   // The peers fail their frame too, and the master reports the failure and exits.
   EXPECT_EQ(master.Wait(10), 1) << master.Log();
   EXPECT_EQ(display.Wait(10), 0) << display.Log();
+}
+
+// A frozen slave (SIGSTOP) closes nothing: its peers time out on it and say
+// so before they go, to the display and up the tree, so the display and the
+// master name it, not only the ranks that then gave up.
+TEST(Cluster, aFrozenSlaveIsNamedByTheDisplayServerAndTheMaster) {
+  const std::string dir = test::TempDir("ClusterFrozenSlave");
+  const std::string cfg = writeConfig(dir, "tree", true, true, "binaryswap");
+  const std::string vol = writeVolume(dir);
+  const std::vector<std::string> env = {"AURA_TOKEN=frozen-test", "LP_NUM_THREADS=1"};
+  test::Process launch({test::Program("aura-launch"), "-n", "4", "--config", cfg, "--display", "--out",
+                        dir + "/frames", "--set", "Server.timeoutMs=1500", "--", "aura-volume", "--volume", vol,
+                        "--frames", "100000"},
+                       dir + "/launch.log", env);
+  const auto started = Clock::now();
+  while (!std::filesystem::exists(dir + "/frames/frame_0001.png") && test::Since(started).count() < 30000)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  const auto victims = findProcesses({"aura-slave", cfg, "--rank-hint 2"});
+  ASSERT_EQ(victims.size(), 1u) << launch.Log();
+  ::kill(victims[0], SIGSTOP);
+  EXPECT_EQ(launch.Wait(20), 1) << launch.Log();
+  const std::string log = launch.Log();
+  // "rank 3: receive from rank 2 timed out after 1500 ms" from its compositing
+  // partner, or "slave 2 failed in frame 5: ... receive timed out after 1500 ms"
+  // from its parent in the tree, whichever waited on it.
+  EXPECT_TRUE(std::regex_search(log, std::regex("\\[display\\] aura-display: .*peer reported an error: "
+                                                ".*\\b(rank|slave) 2\\b.* timed out after 1500 ms")))
+      << log;
+  EXPECT_TRUE(std::regex_search(log, std::regex("\\[master\\] aura-volume: error: .*\\b(rank|slave) 2\\b"))) << log;
+  EXPECT_TRUE(findProcesses({cfg}).empty()) << "processes of the session survived";
 }
 
 TEST(Cluster, aSlaveKilledUnderTheLauncherIsReportedAndEverythingStops) {

@@ -1,6 +1,8 @@
 // The real aura-display process over real sockets: fake ranks send their
 // DisplayTiles, a fake master collects the FrameDone acknowledgements.
 #include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
 #include <csignal>
@@ -254,6 +256,41 @@ TEST(DisplayServer, aSlaveStillConnectedAfterTheMasterLeftIsNamedAndClosed) {
   EXPECT_NE(log.find("rank 2 (127.0.0.1:"), std::string::npos) << log;
   EXPECT_EQ(log.find("rank 0 ("), std::string::npos) << log;  // ranks 0 and 1 said goodbye
   EXPECT_EQ(log.find("rank 1 ("), std::string::npos) << log;
+}
+
+// A master that dies (its socket closes without a Bye) is named at once.
+TEST(DisplayServer, aMasterThatLeavesWithoutItsGoodbyeIsNamed) {
+  Display display("master-lost");
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    auto master = display.Connect(net::Role::Master, "master");
+    std::_Exit(0);  // no destructor, so no Bye: the kernel closes the socket
+  }
+  int status = -1;
+  ASSERT_EQ(::waitpid(child, &status, 0), child);
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+  EXPECT_EQ(display.Process().Wait(5), 0) << display.Log();
+  const std::string log = display.Log();
+  EXPECT_NE(log.find("aura-display: the master 127.0.0.1:"), std::string::npos) << log;
+  EXPECT_NE(log.find(" (master) disconnected without a goodbye ("), std::string::npos) << log;
+}
+
+// A slave that fails sends its reason first (ClusterSession::ReportError):
+// the display names the rank with it, and the frame's missing ranks.
+TEST(DisplayServer, aSlavesReportedErrorIsLoggedWithItsRank) {
+  Display display("slave-error");
+  auto master = display.Connect(net::Role::Master, "master");
+  auto ranks = connectRanks(display, 2);
+  sendStrips(ranks, 0);
+  EXPECT_EQ(receiveFrameDone(*master), 0u);
+  ranks[1]->Send(net::PackText(net::MessageType::Error, "slave 1: rank 1: receive from rank 0 timed out after 500 ms"));
+  ASSERT_TRUE(display.Process().WaitForLog("disconnected without a goodbye", 5)) << display.Log();
+  EXPECT_NE(display.Log().find("frame 1: rank 1 (127.0.0.1:"), std::string::npos) << display.Log();
+  EXPECT_NE(display.Log().find("(slave 1)) disconnected without a goodbye (peer reported an error: slave 1: rank 1: "
+                               "receive from rank 0 timed out after 500 ms); missing ranks 0, 1"),
+            std::string::npos)
+      << display.Log();
 }
 
 // Slaves that go silent after a frame are dropped after Server.idleTimeoutMs,

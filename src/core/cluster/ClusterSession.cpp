@@ -29,6 +29,13 @@ std::optional<unsigned> ForwardParent(unsigned rank, const std::string& topology
   return topology == "chain" ? rank - 1 : (rank - 1) / 2;
 }
 
+std::chrono::milliseconds UpstreamMargin(unsigned rank, const std::string& topology) {
+  std::chrono::milliseconds margin{0};
+  for (auto parent = ForwardParent(rank, topology); parent; parent = ForwardParent(*parent, topology))
+    margin += kReportMargin;
+  return margin;
+}
+
 std::unique_ptr<ClusterSession> ClusterSession::Join(const Config& config, int rankHint) {
   const milliseconds timeout(config.server.timeoutMs);
   std::unique_ptr<ClusterSession> s(new ClusterSession());
@@ -73,9 +80,10 @@ std::unique_ptr<ClusterSession> ClusterSession::Join(const Config& config, int r
       std::cerr << "aura-slave: " << self << ": " << e.what() << "\n";
       continue;
     }
-    if (c->PeerHello().role == upstreamRole)
+    if (c->PeerHello().role == upstreamRole) {
       s->upstream_ = std::move(c);
-    else
+      s->upstream_->SetTimeout(timeout + UpstreamMargin(s->rank_, config.server.forward));
+    } else
       std::cerr << "aura-slave: " << self << ": refused " << c->Describe() << ": expected the "
                 << net::RoleName(upstreamRole) << "\n";
   }
@@ -128,12 +136,31 @@ void ClusterSession::SayGoodbye() {
 }
 
 void ClusterSession::ReportError(const std::string& what) {
-  if (!upstream_ || !upstream_->IsOpen()) return;
-  try {
-    upstream_->Send(net::PackText(net::MessageType::Error, what));
-  } catch (const net::NetError&) {
-    // Upstream is gone too; it will see the closed connection.
+  // A child that failed first has sent its reason already: pass it on, as
+  // it may name the peer that began the failure (a frozen one, say), where
+  // `what` names only the child that then closed.
+  std::string text = what;
+  for (Child& c : children_) {
+    try {
+      c.connection->Poll(std::chrono::milliseconds(0));
+    } catch (const net::NetError& e) {
+      text += "; " + std::string(e.what());
+    }
   }
+  if (text.size() > net::kMaxTextLength) text.resize(net::kMaxTextLength);
+  for (net::Connection* c : {upstream_.get(), display_.get()}) {
+    if (!c || !c->IsOpen()) continue;
+    try {
+      c->Send(net::PackText(net::MessageType::Error, text));
+    } catch (const net::NetError&) {
+      // That peer is gone too; it will see the closed connection.
+    }
+  }
+}
+
+net::Connection& ClusterSession::Display(const Config& config, const Endpoint& display) {
+  if (!display_) display_ = ConnectAs(config, display, net::Role::Slave, "slave " + std::to_string(rank_));
+  return *display_;
 }
 
 std::uint64_t ClusterSession::BytesSent() const {

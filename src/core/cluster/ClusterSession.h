@@ -4,6 +4,7 @@
 // processors and aura-slave's frame loop share it.
 #pragma once
 
+#include <chrono>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -23,6 +24,14 @@ namespace aura {
 // ceil(log2(n + 1)).
 std::vector<unsigned> ForwardChildren(unsigned rank, unsigned worldSize, const std::string& topology);
 std::optional<unsigned> ForwardParent(unsigned rank, const std::string& topology);
+
+// A rank that stops waiting (Server.timeoutMs) reports why upstream; whoever
+// waits on it waits this much longer, so that the report naming the peer it
+// lost arrives before that wait ends and blames the reporter instead: the
+// master on rank 0 waits timeoutMs + kReportMargin, a slave on its parent
+// timeoutMs + UpstreamMargin (kReportMargin per hop between it and rank 0).
+inline constexpr std::chrono::milliseconds kReportMargin{750};
+std::chrono::milliseconds UpstreamMargin(unsigned rank, const std::string& topology);
 
 class ClusterSession {
  public:
@@ -66,8 +75,14 @@ class ClusterSession {
   void FinishFrame(std::uint64_t frame);
   // Passes a Bye down the tree and closes everything.
   void SayGoodbye();
-  // Best effort: tells upstream why this rank stops.
+  // Best effort: tells upstream, and the display server if this rank has
+  // a connection to it, why this rank stops (the display names the rank a
+  // failing peer timed out on, which may be a frozen one it cannot see).
   void ReportError(const std::string& what);
+  // This rank's connection to the display server (send_buffer's tiles), made
+  // by the first call (ConnectAs to `display`). The session holds it, so that
+  // ReportError still reaches the display once the processors are gone.
+  net::Connection& Display(const Config& config, const Endpoint& display);
 
   std::uint64_t BytesSent() const;
   std::uint64_t BytesReceived() const;
@@ -83,6 +98,7 @@ class ClusterSession {
   std::unique_ptr<net::Listener> listener_;
   ArsRegistration registration_;  // keeps the ARS connection open for the session
   std::unique_ptr<net::Connection> upstream_;
+  std::unique_ptr<net::Connection> display_;
   std::vector<Child> children_;
   std::unique_ptr<TcpCommunicator> peers_;
   net::Message current_;
