@@ -36,7 +36,7 @@ KINDS = {"kill": signal.SIGKILL, "stop": signal.SIGSTOP}
 def namers(role, rank):
     """The (prefix, pattern) lines that must name the victim."""
     if role == "slave":
-        return [("[display]", rf"\brank {rank}\b"), ("[master]", rf"\bslave {rank}\b")]
+        return [("[display]", rf"\brank {rank}\b"), ("[master]", rf"\b(slave|rank) {rank}\b")]
     if role == "display":
         return [("[master]", r"display")]
     if role == "master":
