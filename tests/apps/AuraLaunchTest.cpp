@@ -186,9 +186,12 @@ TEST_F(AuraLaunch, failingMasterGivesItsStatus) {
 }
 
 TEST_F(AuraLaunch, slaveDyingStopsTheRunWithinSeconds) {
-  writeScript(bin_ + "/aura-slave", "[ \"$6\" = 1 ] && exit 1; exec sleep 30");
+  writeScript(bin_ + "/aura-slave", "[ \"$8\" = 1 ] && exit 1; exec sleep 30");
   const auto start = std::chrono::steady_clock::now();
-  const Result r = run("UP=99", "-n 2 --config " + kConfig + " --bin-dir " + bin_ + " -- master");
+  // The master (which never exits here) gets Server.timeoutMs + 1 s to name
+  // the failure, then everything is stopped.
+  const Result r = run("UP=99", "-n 2 --config " + kConfig + " --set Server.timeoutMs=500 --bin-dir " + bin_ +
+                                    " -- master");
   EXPECT_EQ(r.status, 1);
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 5.0);
   EXPECT_NE(r.output.find("aura-launch: slave 1 exited with status 1\n"), std::string::npos) << r.output;

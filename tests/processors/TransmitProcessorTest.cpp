@@ -126,7 +126,10 @@ TEST(TransmitProcessor, waitsForTheAcknowledgementBeyondFramesInFlight) {
   master.slave.FinishFrame(0);  // acknowledged ahead: frame 0 need not wait
   master.transmit(0);
   EXPECT_EQ(master.slave.ReceiveFromUpstream().frame, 0u);
-  EXPECT_EQ(test::NetErrorOf([&] { master.transmit(1); }), master.rankZero() + ": receive timed out after 300 ms");
+  // Server.timeoutMs + kReportMargin: a slave's report of a peer it waited
+  // on comes first (ClusterSession.h). Errors of this link name rank 0.
+  EXPECT_EQ(test::NetErrorOf([&] { master.transmit(1); }),
+            "slave 0: " + master.rankZero() + ": receive timed out after 1050 ms");
 }
 
 TEST(TransmitProcessor, verifyComparesEveryReplicaWithTheMastersScene) {
