@@ -29,15 +29,15 @@ std::string DryRun(const LaunchOptions& options, const std::string& binDir) {
 
 int Launch(const LaunchOptions& options, const std::string& binDir, std::ostream& out, std::ostream& err) {
   std::vector<ProcessSpec> plan;
-  std::chrono::milliseconds masterWait{0};
+  std::chrono::milliseconds failureWait{0};
   try {
     // Checked here once rather than reported by every process.
     const Config config = LoadConfig(options.config);
-    // The master's waits end within Server.timeoutMs (its ack wait a little
-    // later, TransmitProcessor): the --set ones count, as every process gets them.
+    // After a failure the others' waits end within Server.timeoutMs (plus
+    // kReportMargin per hop, ClusterSession.h): the --set ones count.
     Config withOverrides = config;
     for (const auto& o : options.overrides) ApplyOverride(withOverrides, o);
-    masterWait = std::chrono::milliseconds(withOverrides.server.timeoutMs) + std::chrono::seconds(1);
+    failureWait = std::chrono::milliseconds(withOverrides.server.timeoutMs) + std::chrono::seconds(1);
     plan = BuildPlan(options, ExpectedArsEndpoint(options, config.server.bind));
     ResolvePrograms(plan, binDir);
     if (std::any_of(plan.begin(), plan.end(), [](const ProcessSpec& p) { return !p.host.empty(); }))
@@ -48,7 +48,7 @@ int Launch(const LaunchOptions& options, const std::string& binDir, std::ostream
   }
 
   Supervisor supervisor(out, err, options.grace);
-  supervisor.SetMasterWait(masterWait);
+  supervisor.SetFailureWait(failureWait);
   try {
     supervisor.Start(plan[0]);
     const auto line = supervisor.WaitForLine(0, kArsListeningPrefix, options.arsTimeout);

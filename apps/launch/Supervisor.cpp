@@ -212,18 +212,18 @@ void Supervisor::Fail(const std::string& message, int status) {
 int Supervisor::Run() {
   if (children_.empty()) Fail("", 0);
   while (!result_) pump(milliseconds(200));
-  awaitMaster();
+  awaitExits();
   stopAll();
   return *result_;
 }
 
-void Supervisor::awaitMaster() {
-  if (!serviceFailed_) return;
-  const auto master = [&] {
-    return std::any_of(children_.begin(), children_.end(), [](const Child& c) { return c.spec.master && c.running; });
+void Supervisor::awaitExits() {
+  if (!failed_) return;
+  const auto waited = [&] {
+    return std::any_of(children_.begin(), children_.end(), [](const Child& c) { return c.running && c.spec.label != "ars"; });
   };
-  const auto deadline = Clock::now() + masterWait_;
-  while (master() && !signalled_) {
+  const auto deadline = Clock::now() + failureWait_;
+  while (waited() && !signalled_) {
     const auto left = std::chrono::ceil<milliseconds>(deadline - Clock::now());
     if (left <= milliseconds(0)) break;
     pump(std::min(left, milliseconds(50)));
@@ -336,9 +336,10 @@ void Supervisor::reap() {
   }
   const auto [child, status] = best();
   if (!child->spec.master && status != 0) {
-    serviceFailed_ = !result_;
+    failed_ = !result_;
     Fail(child->spec.label + " " + describeStatus(status), 1);
   } else if (child->spec.master) {
+    failed_ = !result_ && status != 0;
     Fail(status == 0 ? "" : "master " + describeStatus(status), statusCode(status));
   }
 }

@@ -46,11 +46,12 @@ class Supervisor {
   void Fail(const std::string& message, int status);
 
   // Supervises until the run ends, stops every process and returns the result.
-  // When a process other than the master failed, the master first gets up to
-  // SetMasterWait() to exit on its own: its waits are bounded, and its last
-  // lines name the failure as it saw it (a signal to this process cuts it short).
+  // When a process failed, the others first get up to SetFailureWait() to
+  // exit on their own: their waits are bounded, and their last lines name
+  // the failure as each saw it (the ARS, which runs until it is stopped, is
+  // not waited for; a signal to this process cuts the wait short).
   int Run();
-  void SetMasterWait(std::chrono::milliseconds wait) { masterWait_ = wait; }
+  void SetFailureWait(std::chrono::milliseconds wait) { failureWait_ = wait; }
 
   bool Ended() const { return result_.has_value(); }
 
@@ -60,7 +61,7 @@ class Supervisor {
   void readOutput(Child& child);
   void emitLines(Child& child, std::string& buffer, bool isStdout, bool all);
   void reap();
-  void awaitMaster();
+  void awaitExits();
   void stopAll();
   bool anyRunning() const;
 
@@ -71,9 +72,9 @@ class Supervisor {
   std::optional<int> result_;
   bool stopping_ = false;
   bool hurry_ = false;  // a second SIGINT/SIGTERM: skip the grace period
-  std::chrono::milliseconds masterWait_{0};
-  bool serviceFailed_ = false;  // the run ended because a process other than the master failed
-  bool signalled_ = false;      // SIGINT/SIGTERM after the run ended: no more waiting for the master
+  std::chrono::milliseconds failureWait_{0};
+  bool failed_ = false;     // the run ended because a process failed
+  bool signalled_ = false;  // SIGINT/SIGTERM after the run ended: no more waiting (awaitExits)
   bool stopped_ = false;
   std::optional<std::size_t> watchIndex_;  // WaitForLine(): whose stdout to watch
   std::string watchPrefix_;

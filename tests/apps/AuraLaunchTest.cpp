@@ -180,7 +180,9 @@ TEST_F(AuraLaunch, runsTheProcessesAndForwardsTheirOutputWithPrefixes) {
 }
 
 TEST_F(AuraLaunch, failingMasterGivesItsStatus) {
-  const Result r = run("UP=1 STATUS=4", "-n 1 --config " + kConfig + " --bin-dir " + bin_ + " -- master");
+  // The fake slave stays: a short Server.timeoutMs bounds the wait for it to leave.
+  const Result r = run("UP=1 STATUS=4", "-n 1 --config " + kConfig + " --set Server.timeoutMs=500 --bin-dir " + bin_ +
+                                            " -- master");
   EXPECT_EQ(r.status, 4);
   EXPECT_NE(r.output.find("aura-launch: master exited with status 4\n"), std::string::npos) << r.output;
 }

@@ -128,8 +128,9 @@ TEST(LaunchSupervisor, serviceExitingWithOneIsReportedAndStopsTheOthers) {
 }
 
 // The master's waits are bounded: given the time, it names the failure it
-// saw in its last words before everything is stopped.
-TEST(LaunchSupervisor, afterAServiceFailsTheMasterMayExitOnItsOwnAndItsLastLineIsKept) {
+// saw in its last words before everything is stopped; so do the slaves when
+// the master fails.
+TEST(LaunchSupervisor, afterAServiceFailsTheOthersMayExitOnTheirOwnAndTheirLastLinesAreKept) {
   const std::string dir = test::TempDir("SupervisorMasterWait");
   const auto sleeper = writeScript(dir, "sleeper", "exec sleep 30");
   const auto failing = writeScript(dir, "failing", "sleep 0.2; exit 1");
@@ -139,8 +140,8 @@ TEST(LaunchSupervisor, afterAServiceFailsTheMasterMayExitOnItsOwnAndItsLastLineI
   int result = -1;
   {
     Supervisor sup(out, err, milliseconds(2000));
-    sup.SetMasterWait(milliseconds(5000));
-    sup.Start(service("slave 0", sleeper));
+    sup.SetFailureWait(milliseconds(5000));
+    sup.Start(service("ars", sleeper));
     sup.Start(service("slave 1", failing));
     sup.Start(master(m));
     result = sup.Run();
@@ -152,7 +153,7 @@ TEST(LaunchSupervisor, afterAServiceFailsTheMasterMayExitOnItsOwnAndItsLastLineI
   EXPECT_EQ(err.str().find("master exited"), std::string::npos) << err.str();  // the root cause stays named
 }
 
-TEST(LaunchSupervisor, aMasterThatDoesNotExitAfterAServiceFailedIsStoppedAfterTheMasterWait) {
+TEST(LaunchSupervisor, aMasterThatDoesNotExitAfterAServiceFailedIsStoppedAfterTheFailureWait) {
   const std::string dir = test::TempDir("SupervisorMasterWaitEnds");
   const auto sleeper = writeScript(dir, "sleeper", "echo $$ >> " + dir + "/pids; exec sleep 30");
   const auto failing = writeScript(dir, "failing", "sleep 0.2; exit 1");
@@ -161,18 +162,40 @@ TEST(LaunchSupervisor, aMasterThatDoesNotExitAfterAServiceFailedIsStoppedAfterTh
   int result = -1;
   {
     Supervisor sup(out, err, milliseconds(2000));
-    sup.SetMasterWait(milliseconds(500));
+    sup.SetFailureWait(milliseconds(500));
     sup.Start(service("slave 0", failing));
     sup.Start(master(sleeper));
     result = sup.Run();
   }
   EXPECT_EQ(result, 1);
-  EXPECT_GE(secondsSince(start), 0.7);  // 0.2 s, then the whole master wait
+  EXPECT_GE(secondsSince(start), 0.7);  // 0.2 s, then the whole failure wait
   EXPECT_LT(secondsSince(start), 3.0);
   std::ifstream pids(dir + "/pids");
   pid_t pid = 0;
   ASSERT_TRUE(pids >> pid);
   EXPECT_TRUE(diesSoon(pid)) << pid;
+}
+
+TEST(LaunchSupervisor, afterTheMasterFailsTheSlavesMayExitOnTheirOwnButTheArsIsNotWaitedFor) {
+  const std::string dir = test::TempDir("SupervisorFailureWaitMaster");
+  const auto ars = writeScript(dir, "ars", "exec sleep 30");
+  const auto slave = writeScript(dir, "slave", "sleep 0.5; echo 'slave 1: error: (master): receive timed out' >&2; exit 1");
+  const auto m = writeScript(dir, "m", "sleep 0.1; exit 3");
+  std::ostringstream out, err;
+  const auto start = Clock::now();
+  int result = -1;
+  {
+    Supervisor sup(out, err, milliseconds(2000));
+    sup.SetFailureWait(milliseconds(5000));
+    sup.Start(service("ars", ars));
+    sup.Start(service("slave 1", slave));
+    sup.Start(master(m));
+    result = sup.Run();
+  }
+  EXPECT_EQ(result, 3);
+  EXPECT_LT(secondsSince(start), 3.0);  // not the whole wait: the ARS is stopped, not waited for
+  EXPECT_NE(err.str().find("aura-launch: master exited with status 3\n"), std::string::npos) << err.str();
+  EXPECT_NE(err.str().find("[slave 1] slave 1: error: (master): receive timed out\n"), std::string::npos) << err.str();
 }
 
 TEST(LaunchSupervisor, serviceKilledBySignalIsReportedWithTheSignal) {
