@@ -47,13 +47,13 @@ def namers(role, rank):
 class Session:
     """One aura-launch session; its output lines kept with their times."""
 
-    def __init__(self, build, out, timeout_ms, volume):
+    def __init__(self, build, out, timeout_ms, volume, frames=100000):
         self.out = out
         shutil.rmtree(out, ignore_errors=True)
         os.makedirs(out)
         cmd = [os.path.join(build, "apps", "aura-launch"), "-n", "4", "--display", "--out", os.path.join(out, "frames"),
                "--config", os.path.join(ROOT, "config", "aura.cfg"), "--set", f"Server.timeoutMs={timeout_ms}", "--",
-               "aura-volume", "--volume", volume, "--tf", "mri-brain", "--frames", "100000", "--size", "128x128",
+               "aura-volume", "--volume", volume, "--tf", "mri-brain", "--frames", str(frames), "--size", "128x128",
                "--eye", "0", "-3", "1"]
         env = dict(os.environ, AURA_TOKEN="faults-bench", LP_NUM_THREADS="1")
         self.proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, env=env, text=True,

@@ -19,5 +19,5 @@ done
 for bin in aura-launch aura-ars aura-volume aura-slave aura-display; do
   [ -x "$build/apps/$bin" ] || { echo "faults: $build/apps/$bin missing: build Aura first (scripts/build.sh)" >&2; exit 1; }
 done
-[ -f data/ct-head.mhd ] || bash scripts/setup.sh
+[ -f data/mri-head.nii.gz ] || bash scripts/setup.sh
 exec python3 bench/faults.py "$@"
