@@ -179,7 +179,8 @@ TEST(LaunchSupervisor, aMasterThatDoesNotExitAfterAServiceFailedIsStoppedAfterTh
 TEST(LaunchSupervisor, afterTheMasterFailsTheSlavesMayExitOnTheirOwnButTheArsIsNotWaitedFor) {
   const std::string dir = test::TempDir("SupervisorFailureWaitMaster");
   const auto ars = writeScript(dir, "ars", "exec sleep 30");
-  const auto slave = writeScript(dir, "slave", "sleep 0.5; echo 'slave 1: error: (master): receive timed out' >&2; exit 1");
+  // Well after the master: its exit is then the root cause the launcher names.
+  const auto slave = writeScript(dir, "slave", "sleep 1.5; echo 'slave 1: error: (master): receive timed out' >&2; exit 1");
   const auto m = writeScript(dir, "m", "sleep 0.1; exit 3");
   std::ostringstream out, err;
   const auto start = Clock::now();
@@ -193,7 +194,7 @@ TEST(LaunchSupervisor, afterTheMasterFailsTheSlavesMayExitOnTheirOwnButTheArsIsN
     result = sup.Run();
   }
   EXPECT_EQ(result, 3);
-  EXPECT_LT(secondsSince(start), 3.0);  // not the whole wait: the ARS is stopped, not waited for
+  EXPECT_LT(secondsSince(start), 4.0);  // not the whole 5 s wait: the ARS is stopped, not waited for
   EXPECT_NE(err.str().find("aura-launch: master exited with status 3\n"), std::string::npos) << err.str();
   EXPECT_NE(err.str().find("[slave 1] slave 1: error: (master): receive timed out\n"), std::string::npos) << err.str();
 }
