@@ -212,8 +212,22 @@ void Supervisor::Fail(const std::string& message, int status) {
 int Supervisor::Run() {
   if (children_.empty()) Fail("", 0);
   while (!result_) pump(milliseconds(200));
+  awaitExits();
   stopAll();
   return *result_;
+}
+
+void Supervisor::awaitExits() {
+  if (!failed_) return;
+  const auto waited = [&] {
+    return std::any_of(children_.begin(), children_.end(), [](const Child& c) { return c.running && c.spec.label != "ars"; });
+  };
+  const auto deadline = Clock::now() + failureWait_;
+  while (waited() && !signalled_) {
+    const auto left = std::chrono::ceil<milliseconds>(deadline - Clock::now());
+    if (left <= milliseconds(0)) break;
+    pump(std::min(left, milliseconds(50)));
+  }
 }
 
 void Supervisor::pump(milliseconds wait) {
@@ -232,6 +246,8 @@ void Supervisor::pump(milliseconds wait) {
       if (sig != SIGINT && sig != SIGTERM) continue;
       if (stopping_) {
         hurry_ = true;
+      } else if (result_) {
+        signalled_ = true;
       } else {
         Fail(std::string("received ") + (sig == SIGINT ? "SIGINT" : "SIGTERM") + ", stopping", 128 + sig);
       }
@@ -320,8 +336,10 @@ void Supervisor::reap() {
   }
   const auto [child, status] = best();
   if (!child->spec.master && status != 0) {
+    failed_ = !result_;
     Fail(child->spec.label + " " + describeStatus(status), 1);
   } else if (child->spec.master) {
+    failed_ = !result_ && status != 0;
     Fail(status == 0 ? "" : "master " + describeStatus(status), statusCode(status));
   }
 }

@@ -46,7 +46,12 @@ class Supervisor {
   void Fail(const std::string& message, int status);
 
   // Supervises until the run ends, stops every process and returns the result.
+  // When a process failed, the others first get up to SetFailureWait() to
+  // exit on their own: their waits are bounded, and their last lines name
+  // the failure as each saw it (the ARS, which runs until it is stopped, is
+  // not waited for; a signal to this process cuts the wait short).
   int Run();
+  void SetFailureWait(std::chrono::milliseconds wait) { failureWait_ = wait; }
 
   bool Ended() const { return result_.has_value(); }
 
@@ -56,6 +61,7 @@ class Supervisor {
   void readOutput(Child& child);
   void emitLines(Child& child, std::string& buffer, bool isStdout, bool all);
   void reap();
+  void awaitExits();
   void stopAll();
   bool anyRunning() const;
 
@@ -66,6 +72,9 @@ class Supervisor {
   std::optional<int> result_;
   bool stopping_ = false;
   bool hurry_ = false;  // a second SIGINT/SIGTERM: skip the grace period
+  std::chrono::milliseconds failureWait_{0};
+  bool failed_ = false;     // the run ended because a process failed
+  bool signalled_ = false;  // SIGINT/SIGTERM after the run ended: no more waiting (awaitExits)
   bool stopped_ = false;
   std::optional<std::size_t> watchIndex_;  // WaitForLine(): whose stdout to watch
   std::string watchPrefix_;
