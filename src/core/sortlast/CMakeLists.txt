@@ -2,4 +2,4 @@
 # a volume to a brick with ghost voxels, the visibility order of the bricks
 # and the dealing of meshes to ranks (docs/sortlast.md).
 # may include: base scene
-target_sources(aura PRIVATE Decomposition.cpp VisibilityOrder.cpp BrickCrop.cpp MeshAssignment.cpp)
+target_sources(aura PRIVATE Decomposition.cpp VoxelWork.cpp VisibilityOrder.cpp BrickCrop.cpp MeshAssignment.cpp)

@@ -1,8 +1,10 @@
 #include "core/sortlast/Decomposition.h"
 
+#include <algorithm>
 #include <string>
 
 #include "aura/Error.h"
+#include "core/sortlast/VoxelWork.h"
 
 namespace aura {
 namespace {
@@ -25,13 +27,66 @@ unsigned longestAxis(glm::uvec3 extent, glm::vec3 spacing) {
   return best;
 }
 
-struct Builder {
+// The cut (voxels from lo) that gives the left side's `left` of `ranks` its
+// share of the work best, each side keeping kMinBalancedThickness voxels per
+// rank; of equally good cuts the one nearest `even`. `even` when the node is
+// too thin for that or holds no work.
+unsigned balancedCut(const std::vector<std::uint64_t>& layers, unsigned left, unsigned ranks, unsigned even) {
+  const unsigned extent = unsigned(layers.size());
+  if (extent < kMinBalancedThickness * ranks) return even;
+  std::uint64_t total = 0;
+  for (std::uint64_t l : layers) total += l;
+  if (total == 0) return even;
+  const unsigned first = kMinBalancedThickness * left, last = extent - kMinBalancedThickness * (ranks - left);
+  // Compare prefix x ranks with total x left: integers, so every rank agrees.
+  const auto error = [&](std::uint64_t prefix) {
+    const std::uint64_t a = prefix * ranks, b = total * left;
+    return a > b ? a - b : b - a;
+  };
+  const auto distance = [&](unsigned c) { return c > even ? c - even : even - c; };
+  std::uint64_t prefix = 0;
+  for (unsigned c = 0; c < first; ++c) prefix += layers[c];
+  unsigned best = first;
+  std::uint64_t bestError = error(prefix);
+  for (unsigned c = first + 1; c <= last; ++c) {
+    prefix += layers[c - 1];
+    const std::uint64_t e = error(prefix);
+    if (e < bestError || (e == bestError && distance(c) < distance(best))) {
+      best = c;
+      bestError = e;
+    }
+  }
+  return best;
+}
+
+}  // namespace
+
+// Builds the tree; KdTree's friend.
+struct KdTreeBuilder {
   glm::uvec3 size;
   glm::vec3 spacing;
   unsigned n;
+  const VoxelWork* work;  // null: cut by voxel count
   std::vector<KdNode>& nodes;
   std::vector<Brick>& bricks;
   std::vector<unsigned>& leaves;
+
+  static KdTree Make(glm::uvec3 size, glm::vec3 spacing, unsigned n, const VoxelWork* work) {
+    AURA_ASSERT(n >= 1, "aura::Decompose(): need at least one rank");
+    AURA_ASSERT(glm::all(glm::greaterThan(size, glm::uvec3(0u))),
+                "aura::Decompose(): volume size " + dims(size) + " has an empty axis");
+    AURA_ASSERT(
+        glm::all(glm::greaterThan(spacing, glm::vec3(0.0f))) && glm::all(glm::lessThan(spacing, glm::vec3(3e38f))),
+        "aura::Decompose(): voxel spacing must be positive and finite");
+    KdTree tree;
+    tree.size_ = size;
+    tree.nodes_.reserve(2 * std::size_t(n) - 1);
+    tree.bricks_.resize(n);
+    tree.leaves_.resize(n);
+    KdTreeBuilder builder{size, spacing, n, work, tree.nodes_, tree.bricks_, tree.leaves_};
+    builder.build(glm::uvec3(0u), size, 0, n, KdNode::kNone);
+    return tree;
+  }
 
   void build(glm::uvec3 lo, glm::uvec3 hi, unsigned firstRank, unsigned ranks, unsigned parent) {
     const unsigned index = unsigned(nodes.size());
@@ -52,12 +107,14 @@ struct Builder {
     if (axis == 3)
       throw UsageError("aura::Decompose(): cannot split " + dims(size) + " voxels into " + std::to_string(n) +
                        " bricks (a 1x1x1 brick would go to " + std::to_string(ranks) + " ranks)");
-    // Cut in proportion to the ranks on each side, rounding half up, so each
+    // Even: in proportion to the ranks on each side, rounding half up, so each
     // rank gets its share of the node to within half a voxel slab. Since
     // left/ranks lies in [1/3, 1/2] and extent >= 2, both sides keep a voxel.
+    // Balanced: the same share of the node's work instead.
     const unsigned left = ranks / 2;
     const unsigned long long s = extent[axis];
-    const unsigned cut = unsigned((2 * s * left + ranks) / (2ull * ranks));
+    const unsigned even = unsigned((2 * s * left + ranks) / (2ull * ranks));
+    const unsigned cut = work ? balancedCut(work->Layers(lo, hi, axis), left, ranks, even) : even;
     nodes[index].axis = axis;
     nodes[index].split = lo[axis] + cut;
 
@@ -70,23 +127,24 @@ struct Builder {
   }
 };
 
-}  // namespace
-
 KdTree Decompose(glm::uvec3 size, glm::vec3 spacing, unsigned n) {
-  AURA_ASSERT(n >= 1, "aura::Decompose(): need at least one rank");
-  AURA_ASSERT(glm::all(glm::greaterThan(size, glm::uvec3(0u))),
-              "aura::Decompose(): volume size " + dims(size) + " has an empty axis");
-  AURA_ASSERT(
-      glm::all(glm::greaterThan(spacing, glm::vec3(0.0f))) && glm::all(glm::lessThan(spacing, glm::vec3(3e38f))),
-      "aura::Decompose(): voxel spacing must be positive and finite");
-  KdTree tree;
-  tree.size_ = size;
-  tree.nodes_.reserve(2 * std::size_t(n) - 1);
-  tree.bricks_.resize(n);
-  tree.leaves_.resize(n);
-  Builder builder{size, spacing, n, tree.nodes_, tree.bricks_, tree.leaves_};
-  builder.build(glm::uvec3(0u), size, 0, n, KdNode::kNone);
-  return tree;
+  return KdTreeBuilder::Make(size, spacing, n, nullptr);
+}
+
+KdTree Decompose(const VoxelWork& work, glm::vec3 spacing, unsigned n) {
+  return KdTreeBuilder::Make(work.Size(), spacing, n, &work);
+}
+
+double PredictedImbalance(const KdTree& tree, const VoxelWork& work) {
+  AURA_ASSERT(tree.Size() == work.Size(), "aura::PredictedImbalance(): the tree is of a " + dims(tree.Size()) +
+                                              " volume, the work of a " + dims(work.Size()) + " one");
+  std::uint64_t total = 0, most = 0;
+  for (const Brick& b : tree.Bricks()) {
+    const std::uint64_t w = work.In(b.lo, b.hi);
+    total += w;
+    most = std::max(most, w);
+  }
+  return total == 0 ? 1.0 : double(most) * double(tree.Ranks()) / double(total);
 }
 
 }  // namespace aura

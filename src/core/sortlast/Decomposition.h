@@ -7,6 +7,13 @@
 
 namespace aura {
 
+class VoxelWork;
+
+// A balanced cut leaves every rank at least this many voxel layers across
+// each axis it cuts (where the node is thick enough): a thinner brick would
+// be mostly ghost voxels.
+constexpr unsigned kMinBalancedThickness = 4;
+
 // The voxels [lo, hi) that one rank renders.
 struct Brick {
   unsigned rank = 0;
@@ -44,7 +51,7 @@ class KdTree {
   unsigned LeafOf(unsigned rank) const { return leaves_.at(rank); }  // node index
 
  private:
-  friend KdTree Decompose(glm::uvec3 size, glm::vec3 spacing, unsigned n);
+  friend struct KdTreeBuilder;
   glm::uvec3 size_{0u};
   std::vector<KdNode> nodes_;
   std::vector<Brick> bricks_;
@@ -59,5 +66,18 @@ class KdTree {
 // halves its node, and leaves 2k and 2k+1 are siblings. Throws UsageError
 // for n = 0 or when some brick would be left without a voxel.
 KdTree Decompose(glm::uvec3 size, glm::vec3 spacing, unsigned n);
+
+// The same tree (nodes, ranks, parents and children; axes by the node's
+// physical extent) with each cut where the left ranks get their share of
+// the node's work (VoxelWork) instead of its voxels: the voxel plane that
+// comes nearest (of equally near ones, the one nearest Decompose()'s), each
+// side keeping kMinBalancedThickness layers per rank; a node without work or
+// too thin for that is cut as Decompose() cuts it.
+// Integer arithmetic only: every rank computes the same cuts.
+KdTree Decompose(const VoxelWork& work, glm::vec3 spacing, unsigned n);
+
+// The largest brick's work over the mean (1 when there is no work): what
+// rendering with `tree` under `work` is predicted to lose to the slowest rank.
+double PredictedImbalance(const KdTree& tree, const VoxelWork& work);
 
 }  // namespace aura

@@ -1,0 +1,319 @@
+// The balanced k-d decomposition: VoxelWork counts the voxels the transfer
+// function leaves visible, and Decompose(work, ...) moves the cuts of the
+// even tree so that every rank gets its share of that work; and
+// CropSceneToBrick with Balance::Voxels, which cuts again when the transfer
+// function changes enough.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "aura/Geometry.h"
+#include "aura/Scene.h"
+#include "aura/Texture.h"
+#include "aura/TransferFunction.h"
+#include "core/sortlast/BrickCrop.h"
+#include "core/sortlast/Decomposition.h"
+#include "core/sortlast/VoxelWork.h"
+#include "support/CompositingSupport.h"
+
+namespace aura {
+namespace {
+
+const glm::uvec3 kSize(64, 48, 40);
+const glm::vec3 kSpacing(1.0f, 1.0f, 1.2f);
+
+// Lopsided: a dense ball in the (-x, -y) corner and a thin plate at high x,
+// in a clear background (0.1). Under transfer() only values above 0.3 show.
+float value(unsigned x, unsigned y, unsigned z) {
+  const glm::vec3 d = glm::vec3(x, y, z) - glm::vec3(10, 9, 20);
+  if (glm::dot(d, d) < 81.0f) return 0.8f;
+  if (x >= 44 && z >= 28 && z < 32) return 0.6f;
+  return 0.1f;
+}
+
+Texture volume(Texture::Format format = Texture::Format::R16) {
+  Texture t(format, kSize.x, kSize.y, kSize.z);
+  t.SetSpacing(kSpacing);
+  for (unsigned z = 0; z < kSize.z; ++z)
+    for (unsigned y = 0; y < kSize.y; ++y)
+      for (unsigned x = 0; x < kSize.x; ++x) t.Pixel(Color(value(x, y, z)), x, y, z);
+  return t;
+}
+
+TransferFunction transfer() {
+  return TransferFunction({{0.0f, {0, 0, 0, 0}}, {0.3f, {0, 0, 0, 0}}, {0.5f, {1, 0.5f, 0, 0.3f}}, {1.0f, {1, 1, 1, 0.8f}}},
+                          true);
+}
+
+std::uint64_t visibleIn(glm::uvec3 lo, glm::uvec3 hi) {
+  std::uint64_t n = 0;
+  for (unsigned z = lo.z; z < hi.z; ++z)
+    for (unsigned y = lo.y; y < hi.y; ++y)
+      for (unsigned x = lo.x; x < hi.x; ++x) n += value(x, y, z) > 0.3f ? 1 : 0;
+  return n;
+}
+
+unsigned long long voxels(glm::uvec3 s) { return 1ull * s.x * s.y * s.z; }
+
+TEST(VoxelWork, countsTheVoxelsTheTransferFunctionShowsInEveryFormat) {
+  const std::uint64_t expected = visibleIn(glm::uvec3(0), kSize);
+  ASSERT_GT(expected, 2000u);
+  for (Texture::Format f : {Texture::Format::R8, Texture::Format::R16, Texture::Format::R32F}) {
+    const VoxelWork work(volume(f), transfer());
+    EXPECT_EQ(work.Size(), kSize);
+    EXPECT_EQ(work.In(glm::uvec3(0), kSize), expected) << "format " << int(f);
+  }
+  const VoxelWork work(volume(), transfer());
+  const glm::uvec3 lo(3, 5, 18), hi(40, 30, 33);
+  EXPECT_EQ(work.In(lo, hi), visibleIn(lo, hi));
+  for (unsigned a = 0; a < 3; ++a) {
+    const std::vector<std::uint64_t> layers = work.Layers(lo, hi, a);
+    ASSERT_EQ(layers.size(), hi[a] - lo[a]);
+    glm::uvec3 layerLo = lo, layerHi = hi;
+    layerLo[a] = lo[a] + 7;
+    layerHi[a] = lo[a] + 8;
+    EXPECT_EQ(layers[7], visibleIn(layerLo, layerHi)) << "axis " << a;
+  }
+}
+
+TEST(VoxelWork, mapsDataUnitsThroughTheTexturesValueRange) {
+  Texture t = volume();
+  t.SetValueRange({-1000.0f, 3000.0f});  // normalized 0.3 is data value 200
+  const TransferFunction hu({{0.0f, {0, 0, 0, 0}}, {200.0f, {0, 0, 0, 0}}, {3000.0f, {1, 1, 1, 1}}});
+  EXPECT_EQ(VoxelWork(t, hu).In(glm::uvec3(0), kSize), visibleIn(glm::uvec3(0), kSize));
+  const TransferFunction clear({{0.0f, {1, 1, 1, 0}}, {1.0f, {1, 1, 1, 0}}}, true);
+  EXPECT_EQ(VoxelWork(t, clear).In(glm::uvec3(0), kSize), 0u);
+}
+
+void expectSameNodes(const KdTree& a, const KdTree& b, bool samePositions) {
+  ASSERT_EQ(a.Nodes().size(), b.Nodes().size());
+  for (std::size_t i = 0; i < a.Nodes().size(); ++i) {
+    const KdNode &x = a.Nodes()[i], &y = b.Nodes()[i];
+    EXPECT_EQ(x.firstRank, y.firstRank) << "node " << i;
+    EXPECT_EQ(x.ranks, y.ranks) << "node " << i;
+    EXPECT_EQ(x.parent, y.parent) << "node " << i;
+    EXPECT_EQ(x.left, y.left) << "node " << i;
+    EXPECT_EQ(x.right, y.right) << "node " << i;
+    if (samePositions) {
+      EXPECT_EQ(x.lo, y.lo) << "node " << i;
+      EXPECT_EQ(x.hi, y.hi) << "node " << i;
+      EXPECT_EQ(x.axis, y.axis) << "node " << i;
+      EXPECT_EQ(x.split, y.split) << "node " << i;
+    }
+  }
+  for (unsigned r = 0; r < a.Ranks(); ++r) EXPECT_EQ(a.LeafOf(r), b.LeafOf(r)) << "rank " << r;
+}
+
+// Only the cut positions move: nodes, ranks, parents and children are the
+// even tree's, which the compositing plans (SwapPlanFromTree) rely on; the
+// bricks still cover every voxel exactly once.
+TEST(BalancedDecomposition, keepsTheTreeShapeAndCoversTheVolume) {
+  const VoxelWork work(volume(), transfer());
+  for (unsigned n = 1; n <= 16; ++n) {
+    SCOPED_TRACE("n=" + std::to_string(n));
+    const KdTree balanced = Decompose(work, kSpacing, n);
+    expectSameNodes(balanced, Decompose(kSize, kSpacing, n), false);
+    unsigned long long sum = 0;
+    for (const Brick& a : balanced.Bricks()) {
+      ASSERT_TRUE(glm::all(glm::lessThan(a.lo, a.hi)));
+      sum += voxels(a.Size());
+      for (const Brick& b : balanced.Bricks())
+        if (a.rank < b.rank) EXPECT_FALSE(glm::all(glm::lessThan(glm::max(a.lo, b.lo), glm::min(a.hi, b.hi))));
+    }
+    EXPECT_EQ(sum, voxels(kSize));
+  }
+}
+
+// Each cut is the voxel plane nearest the left ranks' share of the node's
+// work: it errs by at most half the work of the layer on either side of it,
+// unless the minimum thickness held it back.
+TEST(BalancedDecomposition, eachCutGivesTheLeftRanksTheirShareWithinHalfALayer) {
+  const VoxelWork work(volume(), transfer());
+  unsigned clamped = 0, cuts = 0;
+  for (unsigned n = 2; n <= 16; ++n) {
+    SCOPED_TRACE("n=" + std::to_string(n));
+    const KdTree tree = Decompose(work, kSpacing, n);
+    for (const KdNode& node : tree.Nodes()) {
+      if (node.IsLeaf()) continue;
+      const unsigned a = node.axis, left = node.ranks / 2, extent = node.hi[a] - node.lo[a];
+      if (extent < kMinBalancedThickness * node.ranks) continue;
+      const std::vector<std::uint64_t> layers = work.Layers(node.lo, node.hi, a);
+      const unsigned c = node.split - node.lo[a];
+      std::uint64_t before = 0, total = 0;
+      for (unsigned i = 0; i < layers.size(); ++i) (i < c ? before : total) += layers[i];
+      total += before;
+      if (c == kMinBalancedThickness * left || extent - c == kMinBalancedThickness * (node.ranks - left)) {
+        ++clamped;
+        continue;
+      }
+      ++cuts;
+      const double share = double(total) * left / node.ranks;
+      const double layer = double(std::max(layers[c - 1], layers[c]));
+      EXPECT_LE(std::abs(double(before) - share), 0.5 * layer + 1e-9) << "node split " << node.split << " axis " << a;
+    }
+  }
+  EXPECT_GT(cuts, 30u);  // most cuts are free to go where the work is
+  EXPECT_GT(clamped, 0u);
+}
+
+TEST(BalancedDecomposition, dividesTheWorkWhereEvenCutsDoNot) {
+  const VoxelWork work(volume(), transfer());
+  for (unsigned n : {2u, 3u, 4u, 5u, 8u}) {
+    const double even = PredictedImbalance(Decompose(kSize, kSpacing, n), work);
+    const double balanced = PredictedImbalance(Decompose(work, kSpacing, n), work);
+    std::printf("n=%u: predicted max/mean even %.3f, balanced %.3f\n", n, even, balanced);
+    EXPECT_GT(even, 1.5) << "n=" << n << ": the volume must be lopsided";
+    EXPECT_LE(balanced, 1.1) << "n=" << n;
+  }
+  EXPECT_EQ(PredictedImbalance(Decompose(kSize, kSpacing, 1), work), 1.0);
+}
+
+// Bricks keep kMinBalancedThickness layers across every axis they are cut on,
+// even when all the work lies in two layers.
+TEST(BalancedDecomposition, bricksKeepTheMinimumThickness) {
+  Texture t(Texture::Format::R8, kSize.x, kSize.y, kSize.z);
+  for (unsigned z = 0; z < kSize.z; ++z)
+    for (unsigned y = 0; y < kSize.y; ++y)
+      for (unsigned x = 0; x < 2; ++x) t.Pixel(Color(1.0f), x, y, z);
+  const VoxelWork work(t, transfer());
+  for (unsigned n = 2; n <= 8; ++n) {
+    const KdTree tree = Decompose(work, kSpacing, n);
+    EXPECT_NE(tree.Bricks(), Decompose(kSize, kSpacing, n).Bricks()) << "n=" << n;
+    for (const Brick& b : tree.Bricks())
+      for (unsigned a = 0; a < 3; ++a)
+        if (b.Size()[a] < kSize[a]) EXPECT_GE(b.Size()[a], kMinBalancedThickness) << "n=" << n << " rank " << b.rank;
+  }
+}
+
+TEST(BalancedDecomposition, isDeterministicAndEvenWithoutWork) {
+  for (unsigned n : {3u, 8u}) {
+    const KdTree a = Decompose(VoxelWork(volume(), transfer()), kSpacing, n);
+    const Texture copy = volume();
+    const KdTree b = Decompose(VoxelWork(copy, transfer()), kSpacing, n);
+    expectSameNodes(a, b, true);
+    EXPECT_EQ(a.Bricks(), b.Bricks());
+    const TransferFunction clear({{0.0f, {1, 1, 1, 0}}, {1.0f, {1, 1, 1, 0}}}, true);
+    const KdTree none = Decompose(VoxelWork(volume(), clear), kSpacing, n);
+    expectSameNodes(none, Decompose(kSize, kSpacing, n), true);
+  }
+}
+
+TEST(BalancedDecomposition, imbalanceOfAnotherVolumesTreeIsAUsageError) {
+  const VoxelWork work(volume(), transfer());
+  EXPECT_EQ(test::UsageErrorOf([&] { PredictedImbalance(Decompose({8, 8, 8}, kSpacing, 2), work); }),
+            "aura::PredictedImbalance(): the tree is of a 8x8x8 volume, the work of a 64x48x40 one");
+}
+
+// ---------------------------------------------------------------------------
+// Cropping with balance
+
+const SamplingSettings kSampling{1.0f, 0};
+const Box kBox(-0.5f, -0.375f, -0.375f, 0.5f, 0.375f, 0.375f);
+
+// Shows only the plate (values near 0.6), not the ball (0.8).
+TransferFunction plateOnly() {
+  return TransferFunction({{0.0f, {0, 0, 0, 0}}, {0.5f, {0, 0, 0, 0}}, {0.6f, {1, 1, 1, 0.5f}}, {0.7f, {0, 0, 0, 0}}},
+                          true);
+}
+
+struct Replica {
+  std::unique_ptr<Scene> scene = std::make_unique<Scene>();
+  std::shared_ptr<Geometry> geometry = std::make_shared<Geometry>("volume");
+  std::shared_ptr<TransferFunction> tf;
+
+  Replica(const std::shared_ptr<Texture>& texture, const TransferFunction& f)
+      : tf(std::make_shared<TransferFunction>(f)) {
+    geometry->AddShape(std::make_shared<VolumeCube>(kBox));
+    geometry->SetAppearance(std::make_shared<Appearance>());
+    geometry->GetAppearance()->AddTexture(texture);
+    geometry->GetAppearance()->SetTransferFunction(tf);
+    scene->AddGraph(geometry);
+  }
+  CroppedVolume Crop(unsigned rank, unsigned n, Balance balance = Balance::Voxels) {
+    std::vector<CroppedVolume> v = CropSceneToBrick(*scene, rank, n, kSampling, balance);
+    EXPECT_EQ(v.size(), 1u);
+    return v.front();
+  }
+  std::shared_ptr<Texture> Texture() const { return geometry->GetAppearance()->Textures()[0]; }
+};
+
+TEST(BalancedCrop, everyRankCropsItsBrickOfTheBalancedTree) {
+  const auto whole = std::make_shared<Texture>(volume());
+  for (unsigned n : {3u, 4u}) {
+    const KdTree expected = Decompose(VoxelWork(*whole, transfer()), kSpacing, n);
+    for (unsigned rank = 0; rank < n; ++rank) {
+      Replica replica(whole, transfer());
+      const CroppedVolume v = replica.Crop(rank, n);
+      EXPECT_EQ(v.tree.Bricks(), expected.Bricks());
+      EXPECT_EQ(v.brick, expected.BrickOf(rank));
+      EXPECT_EQ(replica.Texture()->Size(), v.view.cropHi - v.view.cropLo);
+      EXPECT_EQ(replica.Texture()->Pixel(1, 2, 3), whole->Pixel(v.view.cropLo.x + 1, v.view.cropLo.y + 2, v.view.cropLo.z + 3));
+      // Balance off keeps the even cuts whatever the transfer function.
+      Replica even(whole, transfer());
+      EXPECT_EQ(even.Crop(rank, n, Balance::Off).tree.Bricks(), Decompose(kSize, kSpacing, n).Bricks());
+    }
+  }
+}
+
+// A transfer function change that the current cuts still divide within
+// kRebalanceAbove leaves every brick and texture as it is.
+TEST(BalancedCrop, aSmallTransferFunctionChangeKeepsTheCuts) {
+  const auto whole = std::make_shared<Texture>(volume());
+  Replica replica(whole, transfer());
+  const CroppedVolume first = replica.Crop(1, 4);
+  const auto shape = replica.geometry->Shapes()[0];
+  const auto texture = replica.Texture();
+  TransferFunction brighter = transfer();
+  brighter.AddPoint(0.9f, {1, 1, 1, 0.9f});
+  *replica.tf = brighter;
+  ASSERT_LE(PredictedImbalance(first.tree, VoxelWork(*whole, brighter)), kRebalanceAbove);
+  const CroppedVolume second = replica.Crop(1, 4);
+  EXPECT_EQ(second.tree.Bricks(), first.tree.Bricks());
+  EXPECT_EQ(replica.geometry->Shapes()[0], shape);
+  EXPECT_EQ(replica.Texture(), texture);
+}
+
+// A change that would leave the cuts lopsided moves them on every rank alike,
+// and a rank whose brick moved holds what a fresh crop under the new transfer
+// function gives: the same brick, view and voxels.
+TEST(BalancedCrop, aLargeTransferFunctionChangeCutsAgainOnEveryRank) {
+  const auto whole = std::make_shared<Texture>(volume());
+  constexpr unsigned n = 4;
+  const KdTree before = Decompose(VoxelWork(*whole, transfer()), kSpacing, n);
+  const KdTree after = Decompose(VoxelWork(*whole, plateOnly()), kSpacing, n);
+  ASSERT_GT(PredictedImbalance(before, VoxelWork(*whole, plateOnly())), kRebalanceAbove);
+  unsigned moved = 0;
+  for (unsigned rank = 0; rank < n; ++rank) {
+    SCOPED_TRACE("rank " + std::to_string(rank));
+    Replica replica(whole, transfer());
+    EXPECT_EQ(replica.Crop(rank, n).tree.Bricks(), before.Bricks());
+    const auto texture = replica.Texture();
+    *replica.tf = plateOnly();
+    const CroppedVolume v = replica.Crop(rank, n);
+    EXPECT_EQ(v.tree.Bricks(), after.Bricks());
+    Replica fresh(whole, plateOnly());
+    const CroppedVolume f = fresh.Crop(rank, n);
+    EXPECT_EQ(v.brick, f.brick);
+    EXPECT_EQ(v.view.box, f.view.box);
+    EXPECT_EQ(v.view.textureBox, f.view.textureBox);
+    EXPECT_EQ(replica.Texture()->Data(), fresh.Texture()->Data());
+    EXPECT_EQ(replica.Texture()->Id(), whole->Id());
+    if (before.BrickOf(rank) != after.BrickOf(rank)) {
+      ++moved;
+      EXPECT_NE(replica.Texture(), texture) << "a moved brick is cropped again";
+    } else {
+      EXPECT_EQ(replica.Texture(), texture);
+    }
+    // Cropping again under the same function changes nothing.
+    const auto shape = replica.geometry->Shapes()[0];
+    EXPECT_EQ(replica.Crop(rank, n).tree.Bricks(), after.Bricks());
+    EXPECT_EQ(replica.geometry->Shapes()[0], shape);
+  }
+  EXPECT_GT(moved, 0u);
+}
+
+}  // namespace
+}  // namespace aura
