@@ -10,7 +10,6 @@
 #include "aura/Geometry.h"
 #include "core/cluster/ClusterSession.h"
 #include "core/compositing/CompositingStrategy.h"
-#include "core/sortlast/BrickCrop.h"
 #include "core/sortlast/MeshAssignment.h"
 
 namespace aura {
@@ -20,6 +19,7 @@ void SortLastProcessor::doConfigure(ProcessorParams& params, Environment& enviro
   if (!session_) params.Fail("name", "sort_last", "a slave chain: sort_last runs only in aura-slave");
   // The config parser has checked the name already.
   order_ = OrderFromName(environment.GetConfig().sortLast.order).value_or(Order::Bsp);
+  balance_ = environment.GetConfig().sortLast.balance == "off" ? Balance::Off : Balance::Voxels;
   const StrategyInfo* strategy = FindStrategy(environment.GetConfig().sortLast.mode);
   byDepth_ = strategy && strategy->needsDepth;
   const Config::Renderer& renderer = environment.GetConfig().renderer;
@@ -46,7 +46,7 @@ void SortLastProcessor::doProcess(Frame& frame) {
     session_->SetVisibility(std::move(ranks));
     return;
   }
-  const auto volumes = CropSceneToBrick(frame.scene, session_->Rank(), session_->WorldSize(), sampling_);
+  const auto volumes = CropSceneToBrick(frame.scene, session_->Rank(), session_->WorldSize(), sampling_, balance_);
   if (volumes.empty()) {
     // Nothing to split (opaque meshes only): every rank renders the whole
     // scene, and the order is only a convention.

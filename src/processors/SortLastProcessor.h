@@ -4,6 +4,7 @@
 
 #include "aura/sdk/Processor.h"
 #include "core/scene/Sampling.h"
+#include "core/sortlast/BrickCrop.h"
 #include "core/sortlast/VisibilityOrder.h"
 
 namespace aura {
@@ -12,7 +13,8 @@ class ClusterSession;
 
 // Every frame (cheap when nothing changed): CropSceneToBrick(scene, rank,
 // world size) cuts each volume down to the k-d brick of this rank, once per
-// texture revision; then the visibility order of all bricks from this
+// texture revision and, with <SortLast balance="voxels">, again when a
+// transfer function change moves the balanced cuts; then the visibility order of all bricks from this
 // frame's camera (<SortLast order>: bsp, exact, or the thesis' centroid) goes
 // to the ClusterSession for send_buffer. Every slave computes the same
 // order locally, with no messages. In a mode that composites by depth
@@ -26,6 +28,7 @@ class SortLastProcessor : public Processor {
 
   ClusterSession* session_ = nullptr;
   Order order_ = Order::Bsp;
+  Balance balance_ = Balance::Voxels;  // <SortLast balance>
   bool byDepth_ = false;  // the SortLast mode's strategy needs depth
   SamplingSettings sampling_;  // <Renderer sampling, slices>: the bricks' ghost voxels and sample distance
 };

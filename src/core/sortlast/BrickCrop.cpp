@@ -8,6 +8,7 @@
 #include "aura/Geometry.h"
 #include "aura/Scene.h"
 #include "aura/Texture.h"
+#include "core/sortlast/VoxelWork.h"
 
 namespace aura {
 namespace {
@@ -38,6 +39,23 @@ double voxelAt(const VolumeCube& whole, unsigned a, double x, unsigned n) {
   const Box& t = whole.TextureBox();
   const double s = (x - double(b.min[a])) / (double(b.max[a]) - double(b.min[a]));
   return double(n) * (double(t.min[a]) + s * (double(t.max[a]) - double(t.min[a])));
+}
+
+// Fresh cuts of `whole`: balanced for tf's work, or even without tf.
+BrickCuts cut(const std::shared_ptr<const Texture>& whole, const TransferFunction* tf, unsigned n) {
+  if (!tf) return {Decompose(whole->Size(), whole->Spacing(), n), whole, std::nullopt};
+  return {Decompose(VoxelWork(*whole, *tf), whole->Spacing(), n), whole, *tf};
+}
+
+// The cuts that replace `old` under tf (null: even cuts), or none while old
+// still holds: the same tf, or the predicted imbalance under the new one
+// within kRebalanceAbove (then only the tf they stand for changes).
+std::optional<BrickCuts> recut(const BrickCuts& old, const TransferFunction* tf, unsigned n) {
+  if (!tf) return old.balancedFor ? std::optional(cut(old.whole, nullptr, n)) : std::nullopt;
+  if (old.balancedFor && *old.balancedFor == *tf) return std::nullopt;
+  const VoxelWork work(*old.whole, *tf);
+  if (old.balancedFor && PredictedImbalance(old.tree, work) <= kRebalanceAbove) return BrickCuts{old.tree, old.whole, *tf};
+  return BrickCuts{Decompose(work, old.whole->Spacing(), n), old.whole, *tf};
 }
 
 std::string describe(const Geometry& g) { return "geometry '" + g.Name() + "' (id " + std::to_string(g.Id()) + ")"; }
@@ -93,7 +111,7 @@ std::shared_ptr<Texture> CropToBrick(const Texture& whole, const BrickView& view
 
 BrickVolumeCube::BrickVolumeCube(const VolumeCube& whole, const BrickView& view, unsigned rank, unsigned worldSize,
                                  glm::uvec3 wholeTextureSize, const std::shared_ptr<Texture>& cropped,
-                                 const SamplingSettings& settings)
+                                 const SamplingSettings& settings, BrickCuts cuts)
     : VolumeCube(view.box),
       wholeBox_(whole.GetBox()),
       wholeTextureBox_(whole.TextureBox()),
@@ -102,7 +120,8 @@ BrickVolumeCube::BrickVolumeCube(const VolumeCube& whole, const BrickView& view,
       wholeTextureSize_(wholeTextureSize),
       rank_(rank),
       worldSize_(worldSize),
-      cropped_(cropped) {
+      cropped_(cropped),
+      cuts_(std::move(cuts)) {
   SetTextureBox(view.textureBox);
   SetSampleDistance(SampleDistanceOf(whole, wholeTextureSize, settings));
   SetVoxelSpacing(VoxelSpacingOf(whole, wholeTextureSize));
@@ -121,7 +140,7 @@ bool BrickVolumeCube::IsCroppedTexture(const std::shared_ptr<Texture>& texture) 
 }
 
 std::vector<CroppedVolume> CropSceneToBrick(Scene& scene, unsigned rank, unsigned worldSize,
-                                            const SamplingSettings& settings) {
+                                            const SamplingSettings& settings, Balance balance) {
   AURA_ASSERT(rank < worldSize, "aura::CropSceneToBrick(): rank " + std::to_string(rank) +
                                     " is not below the world size " + std::to_string(worldSize));
   std::vector<CroppedVolume> volumes;
@@ -142,8 +161,7 @@ std::vector<CroppedVolume> CropSceneToBrick(Scene& scene, unsigned rank, unsigne
     }
     if (index == shapes.size()) return;
 
-    const auto& cube = static_cast<const VolumeCube&>(*shapes[index]);
-    const auto* brickCube = dynamic_cast<const BrickVolumeCube*>(&cube);
+    auto* brickCube = dynamic_cast<BrickVolumeCube*>(shapes[index].get());
     const bool cropped = brickCube && brickCube->IsCroppedTexture(texture);
     AURA_ASSERT(!cropped || (brickCube->Rank() == rank && brickCube->WorldSize() == worldSize),
                 "aura::CropSceneToBrick(): " + describe(geometry) + " is cropped for rank " +
@@ -151,18 +169,30 @@ std::vector<CroppedVolume> CropSceneToBrick(Scene& scene, unsigned rank, unsigne
                     ", not rank " + std::to_string(rank) + " of " + std::to_string(worldSize));
     // The whole volume: this cube when fresh, else the one the brick cube
     // remembers (its texture is a crop, or a new whole texture replaced it).
-    const VolumeCube whole = brickCube ? brickCube->Whole() : cube;
-    const glm::uvec3 size = cropped ? brickCube->WholeTextureSize() : texture->Size();
+    const VolumeCube whole = brickCube ? brickCube->Whole() : static_cast<const VolumeCube&>(*shapes[index]);
+    const TransferFunction* tf = balance == Balance::Voxels ? appearance->GetTransferFunction().get() : nullptr;
+    // Cuts to crop with anew: a fresh volume's, or moved cuts that move this
+    // rank's brick (moved cuts that keep it only update the brick cube's).
+    std::optional<BrickCuts> fresh;
+    if (!cropped) {
+      fresh = cut(texture, tf, worldSize);
+    } else if (std::optional<BrickCuts> moved = recut(brickCube->Cuts(), tf, worldSize)) {
+      if (moved->tree.BrickOf(rank) == brickCube->Cuts().tree.BrickOf(rank)) brickCube->SetCuts(std::move(*moved));
+      else fresh = std::move(moved);
+    }
+    const BrickCuts& cuts = fresh ? *fresh : brickCube->Cuts();
+    const glm::uvec3 size = cuts.whole->Size();
     CroppedVolume volume;
     volume.geometry = &geometry;
     volume.world = world;
     volume.gridBox = GridBox(whole);
-    volume.tree = Decompose(size, texture->Spacing(), worldSize);
+    volume.tree = cuts.tree;
     volume.brick = volume.tree.BrickOf(rank);
     volume.view = ViewOfBrick(whole, size, volume.brick, GhostVoxels(whole, size, settings));
-    if (!cropped) {
-      const std::shared_ptr<Texture> crop = CropToBrick(*texture, volume.view);
-      shapes[index] = std::make_shared<BrickVolumeCube>(whole, volume.view, rank, worldSize, size, crop, settings);
+    if (fresh) {
+      const std::shared_ptr<Texture> crop = CropToBrick(*fresh->whole, volume.view);
+      shapes[index] = std::make_shared<BrickVolumeCube>(whole, volume.view, rank, worldSize, size, crop, settings,
+                                                        std::move(*fresh));
       appearance->SetTexture(0, crop);
       geometry.ClearShapes();
       for (auto& shape : shapes) geometry.AddShape(std::move(shape));

@@ -5,11 +5,13 @@
 
 #include <glm/glm.hpp>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "aura/Fwd.h"
 #include "aura/Math.h"
 #include "aura/Shape.h"
+#include "aura/TransferFunction.h"
 #include "core/scene/Sampling.h"
 #include "core/sortlast/Decomposition.h"
 
@@ -45,6 +47,24 @@ BrickView ViewOfBrick(const VolumeCube& whole, glm::uvec3 textureSize, const Bri
 unsigned GhostVoxels(const VolumeCube& whole, glm::uvec3 textureSize, const SamplingSettings& settings);
 std::shared_ptr<Texture> CropToBrick(const Texture& whole, const BrickView& view);  // keeps the whole's Id
 
+// <SortLast balance>: where the k-d cuts go. Off: equal voxel counts
+// (Decompose(size, ...)); Voxels: equal work under the volume's transfer
+// function (Decompose(VoxelWork, ...)).
+enum class Balance { Off, Voxels };
+
+// Balanced cuts are made again when a transfer function change would leave
+// the slowest brick this much above the mean (PredictedImbalance).
+constexpr double kRebalanceAbove = 1.05;
+
+// The cuts a brick was made with: the tree, the whole texture it was cut
+// from (for cropping again when the cuts move) and the transfer function
+// whose work they divide (none: even cuts).
+struct BrickCuts {
+  KdTree tree;
+  std::shared_ptr<const Texture> whole;
+  std::optional<TransferFunction> balancedFor;
+};
+
 // The VolumeCube that CropSceneToBrick puts in place of a whole one. It
 // remembers the whole cube and the cropped texture it was made for, so that
 // cropping again is recognised and never cuts a brick out of a brick.
@@ -54,13 +74,15 @@ class BrickVolumeCube : public VolumeCube {
   // voxel spacing are set on the brick explicitly.
   BrickVolumeCube(const VolumeCube& whole, const BrickView& view, unsigned rank, unsigned worldSize,
                   glm::uvec3 wholeTextureSize, const std::shared_ptr<Texture>& cropped,
-                  const SamplingSettings& settings);
+                  const SamplingSettings& settings, BrickCuts cuts);
 
   VolumeCube Whole() const;  // the cube it replaced
   glm::uvec3 WholeTextureSize() const { return wholeTextureSize_; }
   unsigned Rank() const { return rank_; }
   unsigned WorldSize() const { return worldSize_; }
   bool IsCroppedTexture(const std::shared_ptr<Texture>& texture) const;  // the one made with this cube
+  const BrickCuts& Cuts() const { return cuts_; }
+  void SetCuts(BrickCuts cuts) { cuts_ = std::move(cuts); }  // cuts that leave this rank's brick as it is
 
  private:
   Box wholeBox_, wholeTextureBox_;
@@ -68,6 +90,7 @@ class BrickVolumeCube : public VolumeCube {
   glm::uvec3 wholeTextureSize_;
   unsigned rank_, worldSize_;
   std::weak_ptr<Texture> cropped_;
+  BrickCuts cuts_;
 };
 
 // One volume of the scene as CropSceneToBrick left it.
@@ -82,7 +105,9 @@ struct CroppedVolume {
 
 // Cuts every volume of the scene (a Geometry with one VolumeCube shape whose
 // Appearance's first texture is 3D) down to brick `rank` of Decompose(texture
-// size, texture spacing, worldSize): the texture is replaced by
+// size, texture spacing, worldSize), or with Balance::Voxels and a transfer
+// function in the Appearance of Decompose(VoxelWork(texture, tf), texture
+// spacing, worldSize): the texture is replaced by
 // CropToBrick()'s (with GhostVoxels()), the shape by a BrickVolumeCube with
 // the brick's Box and TextureBox and the whole cube's sample distance and
 // voxel spacing under settings (distances that every brick must share).
@@ -93,11 +118,16 @@ struct CroppedVolume {
 // rank and world size that still holds its cropped texture is left as it is;
 // one whose texture was replaced (a new revision from the master swapped in
 // its place) is cropped again from the new texture with the remembered whole
-// cube; a fresh whole VolumeCube is cropped. The caller must not share an
+// cube; a fresh whole VolumeCube is cropped. Balanced, a transfer function
+// unlike the one the cuts were made for moves the cuts when the predicted
+// imbalance under it exceeds kRebalanceAbove, and a rank whose brick moved
+// crops again from the whole texture: every rank sees the same transfer
+// functions on the same frames, so every rank moves on the same frame.
+// The caller must not share an
 // Appearance between geometries. Throws UsageError when a geometry holds
 // several VolumeCubes, when a brick cube holds its texture for another rank
 // or world size, or when Decompose() does.
 std::vector<CroppedVolume> CropSceneToBrick(Scene& scene, unsigned rank, unsigned worldSize,
-                                            const SamplingSettings& settings);
+                                            const SamplingSettings& settings, Balance balance = Balance::Off);
 
 }  // namespace aura

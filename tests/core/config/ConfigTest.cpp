@@ -73,6 +73,7 @@ void expectSameSettings(const Config& a, const Config& b) {
   EXPECT_EQ(a.sortLast.mode, b.sortLast.mode);
   EXPECT_EQ(a.sortLast.premultiplied, b.sortLast.premultiplied);
   EXPECT_EQ(a.sortLast.order, b.sortLast.order);
+  EXPECT_EQ(a.sortLast.balance, b.sortLast.balance);
   EXPECT_EQ(a.sortLast.compose, b.sortLast.compose);
   EXPECT_EQ(a.sortLast.sparse, b.sortLast.sparse);
   EXPECT_EQ(a.sortLast.compress, b.sortLast.compress);
@@ -126,6 +127,7 @@ TEST(ConfigTest, defaultConfigFileHasTheDocumentedValues) {
   EXPECT_EQ(config.sortLast.mode, "binaryswap");
   EXPECT_TRUE(config.sortLast.premultiplied);
   EXPECT_EQ(config.sortLast.order, "bsp");
+  EXPECT_EQ(config.sortLast.balance, "voxels");
   EXPECT_EQ(config.sortLast.compose, "cpu");
   EXPECT_FALSE(config.performance.enabled);
   EXPECT_EQ(config.performance.interval, 1u);
@@ -180,7 +182,8 @@ TEST(ConfigTest, everyAttributeIsReadFromTheFile) {
       "            sampling=\"2.5\" shading=\"off\" preIntegration=\"off\" earlyTermination=\"1\"\n"
       "            emptySpaceSkipping=\"off\" jitter=\"off\"\n"
       "            background=\"0.25 0.5  1\t0\"/>\n"
-      "  <SortLast mode=\"directsend\" premultiplied=\"off\" order=\"centroid\" compose=\"gl\"/>\n"
+      "  <SortLast mode=\"directsend\" premultiplied=\"off\" order=\"centroid\" compose=\"gl\"\n"
+      "            balance=\"off\"/>\n"
       "  <Performance enabled=\"on\" interval=\"10\" output=\"perf/%s-100%%.csv\"/>\n"
       "</Aura>\n",
       "full.cfg");
@@ -217,6 +220,7 @@ TEST(ConfigTest, everyAttributeIsReadFromTheFile) {
   EXPECT_EQ(config.sortLast.mode, "directsend");
   EXPECT_FALSE(config.sortLast.premultiplied);
   EXPECT_EQ(config.sortLast.order, "centroid");
+  EXPECT_EQ(config.sortLast.balance, "off");
   EXPECT_EQ(config.sortLast.compose, "gl");
   EXPECT_TRUE(config.performance.enabled);
   EXPECT_EQ(config.performance.interval, 10u);
@@ -514,6 +518,8 @@ TEST(ConfigTest, badOverridesAreRejectedWithExactMessages) {
        "command line:0: Renderer.framebufer: unknown attribute (expected one of: context, "
        "framebuffer, method, sampling, slices, shading, preIntegration, earlyTermination, "
        "emptySpaceSkipping, jitter, background)"},
+      {"SortLast.balance=even",
+       "command line:0: SortLast.balance: bad value \"even\" (expected one of: off, voxels)"},
       {"Renderer.framebuffer=rgba64",
        "command line:0: Renderer.framebuffer: bad value \"rgba64\" (expected one of: rgba8, "
        "rgba16f, rgba32f)"},
@@ -551,6 +557,7 @@ TEST(ConfigTest, fileAndOverrideShareValidation) {
       "Server.timeoutMs=0",      "Renderer.slices=lots",       "SortLast.order=depth",
       "SortLast.compose=gpu",    "Performance.output=p.csv",   "Performance.interval=-2",
       "Display.hight=5",         "SortLast.premultiplied=yes", "Server.ars=host:port",
+      "SortLast.balance=work",
   };
   for (const auto& assignment : assignments) {
     const auto dot = assignment.find('.');
