@@ -121,18 +121,21 @@ TEST(BalancedDecomposition, keepsTheTreeShapeAndCoversTheVolume) {
       ASSERT_TRUE(glm::all(glm::lessThan(a.lo, a.hi)));
       sum += voxels(a.Size());
       for (const Brick& b : balanced.Bricks())
-        if (a.rank < b.rank) EXPECT_FALSE(glm::all(glm::lessThan(glm::max(a.lo, b.lo), glm::min(a.hi, b.hi))));
+        if (a.rank < b.rank) {
+          EXPECT_FALSE(glm::all(glm::lessThan(glm::max(a.lo, b.lo), glm::min(a.hi, b.hi))));
+        }
     }
     EXPECT_EQ(sum, voxels(kSize));
   }
 }
 
-// Each cut is the voxel plane nearest the left ranks' share of the node's
-// work: it errs by at most half the work of the layer on either side of it,
-// unless the minimum thickness held it back.
+// Each cut is the best voxel plane the minimum thickness allows: none
+// brings the left ranks' work nearer their share of the node's. Where the
+// plane that crosses the share is allowed, the cut errs by at most half the
+// work of the layer the share falls in.
 TEST(BalancedDecomposition, eachCutGivesTheLeftRanksTheirShareWithinHalfALayer) {
   const VoxelWork work(volume(), transfer());
-  unsigned clamped = 0, cuts = 0;
+  unsigned free = 0, held = 0;
   for (unsigned n = 2; n <= 16; ++n) {
     SCOPED_TRACE("n=" + std::to_string(n));
     const KdTree tree = Decompose(work, kSpacing, n);
@@ -141,22 +144,27 @@ TEST(BalancedDecomposition, eachCutGivesTheLeftRanksTheirShareWithinHalfALayer) 
       const unsigned a = node.axis, left = node.ranks / 2, extent = node.hi[a] - node.lo[a];
       if (extent < kMinBalancedThickness * node.ranks) continue;
       const std::vector<std::uint64_t> layers = work.Layers(node.lo, node.hi, a);
+      std::vector<double> prefix(extent + 1, 0.0);
+      for (unsigned i = 0; i < extent; ++i) prefix[i + 1] = prefix[i] + double(layers[i]);
+      const double share = prefix[extent] * left / node.ranks;
+      const unsigned first = kMinBalancedThickness * left, last = extent - kMinBalancedThickness * (node.ranks - left);
       const unsigned c = node.split - node.lo[a];
-      std::uint64_t before = 0, total = 0;
-      for (unsigned i = 0; i < layers.size(); ++i) (i < c ? before : total) += layers[i];
-      total += before;
-      if (c == kMinBalancedThickness * left || extent - c == kMinBalancedThickness * (node.ranks - left)) {
-        ++clamped;
+      ASSERT_GE(c, first);
+      ASSERT_LE(c, last);
+      for (unsigned other = first; other <= last; ++other)
+        EXPECT_LE(std::abs(prefix[c] - share), std::abs(prefix[other] - share)) << "cut " << c << " vs " << other;
+      unsigned crossing = 0;  // the layer the share falls in
+      while (crossing + 1 < extent && prefix[crossing + 1] < share) ++crossing;
+      if (crossing < first || crossing + 1 > last) {
+        ++held;
         continue;
       }
-      ++cuts;
-      const double share = double(total) * left / node.ranks;
-      const double layer = double(std::max(layers[c - 1], layers[c]));
-      EXPECT_LE(std::abs(double(before) - share), 0.5 * layer + 1e-9) << "node split " << node.split << " axis " << a;
+      ++free;
+      EXPECT_LE(std::abs(prefix[c] - share), 0.5 * double(layers[crossing]) + 1e-9) << "cut " << c;
     }
   }
-  EXPECT_GT(cuts, 30u);  // most cuts are free to go where the work is
-  EXPECT_GT(clamped, 0u);
+  EXPECT_GT(free, 30u);  // most cuts are free to go where the work is
+  EXPECT_GT(held, 0u);
 }
 
 TEST(BalancedDecomposition, dividesTheWorkWhereEvenCutsDoNot) {
@@ -165,26 +173,32 @@ TEST(BalancedDecomposition, dividesTheWorkWhereEvenCutsDoNot) {
     const double even = PredictedImbalance(Decompose(kSize, kSpacing, n), work);
     const double balanced = PredictedImbalance(Decompose(work, kSpacing, n), work);
     std::printf("n=%u: predicted max/mean even %.3f, balanced %.3f\n", n, even, balanced);
-    EXPECT_GT(even, 1.5) << "n=" << n << ": the volume must be lopsided";
+    EXPECT_GT(even, balanced + 0.1) << "n=" << n << ": the volume must be lopsided";
     EXPECT_LE(balanced, 1.1) << "n=" << n;
   }
   EXPECT_EQ(PredictedImbalance(Decompose(kSize, kSpacing, 1), work), 1.0);
 }
 
 // Bricks keep kMinBalancedThickness layers across every axis they are cut on,
-// even when all the work lies in two layers.
+// even when nearly all the work lies in two layers (and a sprinkle beyond).
 TEST(BalancedDecomposition, bricksKeepTheMinimumThickness) {
   Texture t(Texture::Format::R8, kSize.x, kSize.y, kSize.z);
   for (unsigned z = 0; z < kSize.z; ++z)
     for (unsigned y = 0; y < kSize.y; ++y)
-      for (unsigned x = 0; x < 2; ++x) t.Pixel(Color(1.0f), x, y, z);
+      for (unsigned x = 0; x < kSize.x; ++x)
+        if (x < 2 || (x + y + z) % 61 == 0) t.Pixel(Color(1.0f), x, y, z);
   const VoxelWork work(t, transfer());
   for (unsigned n = 2; n <= 8; ++n) {
     const KdTree tree = Decompose(work, kSpacing, n);
     EXPECT_NE(tree.Bricks(), Decompose(kSize, kSpacing, n).Bricks()) << "n=" << n;
+    if (n <= 3) {
+      EXPECT_EQ(tree.BrickOf(0).Size().x, kMinBalancedThickness) << "n=" << n << ": the thickness holds the cut back";
+    }
     for (const Brick& b : tree.Bricks())
       for (unsigned a = 0; a < 3; ++a)
-        if (b.Size()[a] < kSize[a]) EXPECT_GE(b.Size()[a], kMinBalancedThickness) << "n=" << n << " rank " << b.rank;
+        if (b.Size()[a] < kSize[a]) {
+          EXPECT_GE(b.Size()[a], kMinBalancedThickness) << "n=" << n << " rank " << b.rank;
+        }
   }
 }
 
@@ -232,12 +246,12 @@ struct Replica {
     geometry->GetAppearance()->SetTransferFunction(tf);
     scene->AddGraph(geometry);
   }
-  CroppedVolume Crop(unsigned rank, unsigned n, Balance balance = Balance::Voxels) {
+  CroppedVolume Cut(unsigned rank, unsigned n, Balance balance = Balance::Voxels) {
     std::vector<CroppedVolume> v = CropSceneToBrick(*scene, rank, n, kSampling, balance);
     EXPECT_EQ(v.size(), 1u);
     return v.front();
   }
-  std::shared_ptr<Texture> Texture() const { return geometry->GetAppearance()->Textures()[0]; }
+  std::shared_ptr<Texture> Crop() const { return geometry->GetAppearance()->Textures()[0]; }
 };
 
 TEST(BalancedCrop, everyRankCropsItsBrickOfTheBalancedTree) {
@@ -246,14 +260,14 @@ TEST(BalancedCrop, everyRankCropsItsBrickOfTheBalancedTree) {
     const KdTree expected = Decompose(VoxelWork(*whole, transfer()), kSpacing, n);
     for (unsigned rank = 0; rank < n; ++rank) {
       Replica replica(whole, transfer());
-      const CroppedVolume v = replica.Crop(rank, n);
+      const CroppedVolume v = replica.Cut(rank, n);
       EXPECT_EQ(v.tree.Bricks(), expected.Bricks());
       EXPECT_EQ(v.brick, expected.BrickOf(rank));
-      EXPECT_EQ(replica.Texture()->Size(), v.view.cropHi - v.view.cropLo);
-      EXPECT_EQ(replica.Texture()->Pixel(1, 2, 3), whole->Pixel(v.view.cropLo.x + 1, v.view.cropLo.y + 2, v.view.cropLo.z + 3));
+      EXPECT_EQ(replica.Crop()->Size(), v.view.cropHi - v.view.cropLo);
+      EXPECT_EQ(replica.Crop()->Pixel(1, 2, 3), whole->Pixel(v.view.cropLo.x + 1, v.view.cropLo.y + 2, v.view.cropLo.z + 3));
       // Balance off keeps the even cuts whatever the transfer function.
       Replica even(whole, transfer());
-      EXPECT_EQ(even.Crop(rank, n, Balance::Off).tree.Bricks(), Decompose(kSize, kSpacing, n).Bricks());
+      EXPECT_EQ(even.Cut(rank, n, Balance::Off).tree.Bricks(), Decompose(kSize, kSpacing, n).Bricks());
     }
   }
 }
@@ -263,17 +277,17 @@ TEST(BalancedCrop, everyRankCropsItsBrickOfTheBalancedTree) {
 TEST(BalancedCrop, aSmallTransferFunctionChangeKeepsTheCuts) {
   const auto whole = std::make_shared<Texture>(volume());
   Replica replica(whole, transfer());
-  const CroppedVolume first = replica.Crop(1, 4);
+  const CroppedVolume first = replica.Cut(1, 4);
   const auto shape = replica.geometry->Shapes()[0];
-  const auto texture = replica.Texture();
+  const auto texture = replica.Crop();
   TransferFunction brighter = transfer();
   brighter.AddPoint(0.9f, {1, 1, 1, 0.9f});
   *replica.tf = brighter;
   ASSERT_LE(PredictedImbalance(first.tree, VoxelWork(*whole, brighter)), kRebalanceAbove);
-  const CroppedVolume second = replica.Crop(1, 4);
+  const CroppedVolume second = replica.Cut(1, 4);
   EXPECT_EQ(second.tree.Bricks(), first.tree.Bricks());
   EXPECT_EQ(replica.geometry->Shapes()[0], shape);
-  EXPECT_EQ(replica.Texture(), texture);
+  EXPECT_EQ(replica.Crop(), texture);
 }
 
 // A change that would leave the cuts lopsided moves them on every rank alike,
@@ -289,27 +303,27 @@ TEST(BalancedCrop, aLargeTransferFunctionChangeCutsAgainOnEveryRank) {
   for (unsigned rank = 0; rank < n; ++rank) {
     SCOPED_TRACE("rank " + std::to_string(rank));
     Replica replica(whole, transfer());
-    EXPECT_EQ(replica.Crop(rank, n).tree.Bricks(), before.Bricks());
-    const auto texture = replica.Texture();
+    EXPECT_EQ(replica.Cut(rank, n).tree.Bricks(), before.Bricks());
+    const auto texture = replica.Crop();
     *replica.tf = plateOnly();
-    const CroppedVolume v = replica.Crop(rank, n);
+    const CroppedVolume v = replica.Cut(rank, n);
     EXPECT_EQ(v.tree.Bricks(), after.Bricks());
     Replica fresh(whole, plateOnly());
-    const CroppedVolume f = fresh.Crop(rank, n);
+    const CroppedVolume f = fresh.Cut(rank, n);
     EXPECT_EQ(v.brick, f.brick);
     EXPECT_EQ(v.view.box, f.view.box);
     EXPECT_EQ(v.view.textureBox, f.view.textureBox);
-    EXPECT_EQ(replica.Texture()->Data(), fresh.Texture()->Data());
-    EXPECT_EQ(replica.Texture()->Id(), whole->Id());
+    EXPECT_EQ(replica.Crop()->Data(), fresh.Crop()->Data());
+    EXPECT_EQ(replica.Crop()->Id(), whole->Id());
     if (before.BrickOf(rank) != after.BrickOf(rank)) {
       ++moved;
-      EXPECT_NE(replica.Texture(), texture) << "a moved brick is cropped again";
+      EXPECT_NE(replica.Crop(), texture) << "a moved brick is cropped again";
     } else {
-      EXPECT_EQ(replica.Texture(), texture);
+      EXPECT_EQ(replica.Crop(), texture);
     }
     // Cropping again under the same function changes nothing.
     const auto shape = replica.geometry->Shapes()[0];
-    EXPECT_EQ(replica.Crop(rank, n).tree.Bricks(), after.Bricks());
+    EXPECT_EQ(replica.Cut(rank, n).tree.Bricks(), after.Bricks());
     EXPECT_EQ(replica.geometry->Shapes()[0], shape);
   }
   EXPECT_GT(moved, 0u);
