@@ -7,6 +7,11 @@
 
 #include <tuple>
 
+#include "aura/Texture.h"
+#include "aura/TransferFunction.h"
+#include "aura/Volume.h"
+#include "core/sortlast/Decomposition.h"
+#include "core/sortlast/VoxelWork.h"
 #include "support/SortLastOracle.h"
 #include "support/TestSupport.h"
 
@@ -18,7 +23,8 @@ namespace {
 void checkOracle(const test::VolumeOracle& o, int ranks) {
   const std::string dir = test::TempDir("SortLastOracle-" + o.method + "-" + o.mode + "-" + std::to_string(ranks) +
                                         "-" + o.framebuffer + (o.volume.empty() ? "" : "-ct") +
-                                        (o.premultiplied ? "" : "-straight") + "-" + o.sparse + "-" + o.compress);
+                                        (o.premultiplied ? "" : "-straight") + "-" + o.sparse + "-" + o.compress +
+                                        (o.lopsided ? "-lopsided-" : "-") + o.balance);
   const test::OracleScene scene = test::WriteVolumeScene(dir, o);
   ASSERT_NO_FATAL_FAILURE(test::RenderReference(scene));
   ASSERT_NO_FATAL_FAILURE(test::RenderOnRanks(scene, ranks, "sortlast"));
@@ -93,6 +99,44 @@ INSTANTIATE_TEST_SUITE_P(EveryMode, SortLastOracleLz4,
                          ::testing::Combine(::testing::Values("normal", "binaryswap", "directsend", "pipeline"),
                                             ::testing::Values("off", "rle")),
                          [](const auto& info) { return std::get<0>(info.param) + "_" + std::get<1>(info.param); });
+
+// Balanced cuts (the default, <SortLast balance="voxels">) on a volume whose
+// content lies in 20 of its 48 x layers, so that the cuts move far from the
+// even ones; and the even cuts (balance="off") on it for comparison.
+using BalanceParam = std::tuple<std::string, int, std::string>;
+class SortLastOracleLopsided : public ::testing::TestWithParam<BalanceParam> {};
+
+TEST_P(SortLastOracleLopsided, nRanksCompositeToTheOneRankImage) {
+  test::VolumeOracle o;
+  o.mode = std::get<0>(GetParam());
+  o.lopsided = true;
+  o.balance = std::get<2>(GetParam());
+  const int ranks = std::get<1>(GetParam());
+  if (o.balance == "voxels" && ranks > 1) {
+    // The ranks cut where the work is, not where the voxels are.
+    const std::string dir = test::TempDir("SortLastOracle-lopsided-volume-" + std::to_string(ranks));
+    const auto texture = LoadTexture(test::WriteSyntheticVolume(dir, true));
+    const VoxelWork work(*texture, TransferFunctionPreset(o.tf));
+    const KdTree even = Decompose(texture->Size(), texture->Spacing(), unsigned(ranks));
+    const KdTree balanced = Decompose(work, texture->Spacing(), unsigned(ranks));
+    EXPECT_NE(balanced.Bricks(), even.Bricks());
+    EXPECT_LT(PredictedImbalance(balanced, work), PredictedImbalance(even, work));
+  }
+  checkOracle(o, ranks);
+}
+
+std::string lopsidedName(const ::testing::TestParamInfo<BalanceParam>& info) {
+  return std::get<0>(info.param) + "_" + std::to_string(std::get<1>(info.param)) + "_" + std::get<2>(info.param);
+}
+
+INSTANTIATE_TEST_SUITE_P(EveryMode, SortLastOracleLopsided,
+                         ::testing::Combine(::testing::Values("normal", "binaryswap", "directsend", "pipeline"),
+                                            ::testing::Values(1, 2, 3, 4, 5, 8), ::testing::Values("voxels")),
+                         lopsidedName);
+INSTANTIATE_TEST_SUITE_P(EvenCuts, SortLastOracleLopsided,
+                         ::testing::Combine(::testing::Values("binaryswap"), ::testing::Values(3, 8),
+                                            ::testing::Values("off")),
+                         lopsidedName);
 
 // The CT head at 256x256 with 4 ranks, every mode.
 class SortLastOracleCt : public ::testing::TestWithParam<std::string> {};

@@ -11,28 +11,33 @@
 #include "support/TestSupport.h"
 
 namespace aura::test {
-namespace {
 
 // A 24x20x16 uint16 volume with smooth structure in every direction, as
 // MetaImage. 16-bit on purpose: llvmpipe (like GPUs) filters 8-bit textures
 // with 8-bit weights, so where a brick's texture coordinate rounds apart
 // from the whole volume's a sample moves by up to 1/256 of a voxel step,
 // about 4e-4 after compositing, above the rgba32f tolerance; 16-bit
-// textures are filtered in float. docs/sortlast.md explains it.
-std::string writeVolume(const std::string& dir) {
+// textures are filtered in float. docs/sortlast.md explains it. Lopsided:
+// 48x24x16, the same structure for x < 20 and 0 (clear under every preset)
+// beyond, so that even cuts give the ranks very unequal work.
+std::string WriteSyntheticVolume(const std::string& dir, bool lopsided) {
+  const int nx = lopsided ? 48 : 24, ny = lopsided ? 24 : 20, nz = 16;
   std::ofstream raw(dir + "/vol.raw", std::ios::binary);
-  for (int z = 0; z < 16; ++z)
-    for (int y = 0; y < 20; ++y)
-      for (int x = 0; x < 24; ++x) {
+  for (int z = 0; z < nz; ++z)
+    for (int y = 0; y < ny; ++y)
+      for (int x = 0; x < nx; ++x) {
         const double v = 128 + 60 * std::sin(0.35 * x + 0.3 * z) * std::cos(0.3 * y) + 50 * std::cos(0.4 * z - 0.25 * x);
-        const auto u = std::uint16_t(std::clamp(std::lround(v * 257), 0L, 65535L));
+        const auto u = lopsided && x >= 20 ? std::uint16_t(0) : std::uint16_t(std::clamp(std::lround(v * 257), 0L, 65535L));
         raw.put(char(u & 0xFF)).put(char(u >> 8));
       }
   std::ofstream mhd(dir + "/vol.mhd");
-  mhd << "ObjectType = Image\nNDims = 3\nDimSize = 24 20 16\nElementType = MET_USHORT\n"
+  mhd << "ObjectType = Image\nNDims = 3\nDimSize = " << nx << " " << ny << " " << nz
+      << "\nElementType = MET_USHORT\n"
          "ElementSpacing = 1 1 1.5\nElementByteOrderMSB = False\nElementDataFile = vol.raw\n";
   return dir + "/vol.mhd";
 }
+
+namespace {
 
 // The slave chain and the master's of every oracle scene.
 constexpr const char* kViewports =
@@ -56,11 +61,11 @@ OracleScene WriteVolumeScene(const std::string& dir, const VolumeOracle& o) {
       // transparent background keeps every pixel's alpha in the comparison.
       << "\" earlyTermination=\"1\" background=\"0 0 0 0\"/>\n"
       << "  <SortLast mode=\"" << o.mode << "\" order=\"bsp\" premultiplied=\"" << (o.premultiplied ? "on" : "off")
-      << "\" sparse=\"" << o.sparse << "\" compress=\"" << o.compress << "\"/>\n"
+      << "\" sparse=\"" << o.sparse << "\" compress=\"" << o.compress << "\" balance=\"" << o.balance << "\"/>\n"
       << kViewports << "</Aura>\n";
   // Along -y, oblique, and close on the diagonal (volume radius 1).
   OracleScene scene{dir, dir + "/aura.cfg",
-                    {"aura-volume", "--volume", o.volume.empty() ? writeVolume(dir) : o.volume, "--tf", o.tf,
+                    {"aura-volume", "--volume", o.volume.empty() ? WriteSyntheticVolume(dir, o.lopsided) : o.volume, "--tf", o.tf,
                      "--frames", std::to_string(kOracleFrames), "--eye", "0", "-3.5", "0", "--eye", "2.1", "-2.5",
                      "1.4", "--eye", "1.3", "1.15", "1.05"},
                     o.framebuffer,

@@ -41,7 +41,12 @@ struct VolumeOracle {
   bool premultiplied = true;       // SortLast premultiplied: off composites straight alpha
   std::string sparse = "off";      // SortLast sparse
   std::string compress = "off";    // SortLast compress
+  std::string balance = "voxels";  // SortLast balance
+  bool lopsided = false;           // the synthetic volume 48x24x16, clear (0) but for x < 20
 };
+
+// The synthetic volume WriteVolumeScene writes into dir (vol.mhd), its path.
+std::string WriteSyntheticVolume(const std::string& dir, bool lopsided);
 
 // A volume seen from three viewpoints, the last one close to the volume on
 // the diagonal through the centre, where the visibility order is hardest.
