@@ -19,7 +19,8 @@ void SortLastProcessor::doConfigure(ProcessorParams& params, Environment& enviro
   if (!session_) params.Fail("name", "sort_last", "a slave chain: sort_last runs only in aura-slave");
   // The config parser has checked the name already.
   order_ = OrderFromName(environment.GetConfig().sortLast.order).value_or(Order::Bsp);
-  balance_ = environment.GetConfig().sortLast.balance == "off" ? Balance::Off : Balance::Voxels;
+  const std::string& balance = environment.GetConfig().sortLast.balance;
+  balance_ = balance == "off" ? Balance::Off : balance == "blocks" ? Balance::Blocks : Balance::Voxels;
   const StrategyInfo* strategy = FindStrategy(environment.GetConfig().sortLast.mode);
   byDepth_ = strategy && strategy->needsDepth;
   const Config::Renderer& renderer = environment.GetConfig().renderer;

@@ -197,7 +197,7 @@ const std::vector<AttributeRule>& attributeRules() {
        choice(&C::sortLast, &C::SortLast::mode, namesOf(Strategies()))},
       {"SortLast", "premultiplied", onOff(&C::sortLast, &C::SortLast::premultiplied)},
       {"SortLast", "order", choice(&C::sortLast, &C::SortLast::order, {"bsp", "centroid"})},
-      {"SortLast", "balance", choice(&C::sortLast, &C::SortLast::balance, {"off", "voxels"})},
+      {"SortLast", "balance", choice(&C::sortLast, &C::SortLast::balance, {"off", "voxels", "blocks"})},
       {"SortLast", "compose", choice(&C::sortLast, &C::SortLast::compose, {"cpu", "gl"})},
       {"SortLast", "sparse", sparse()},
       {"SortLast", "compress", compress()},

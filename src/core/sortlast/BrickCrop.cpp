@@ -41,19 +41,23 @@ double voxelAt(const VolumeCube& whole, unsigned a, double x, unsigned n) {
   return double(n) * (double(t.min[a]) + s * (double(t.max[a]) - double(t.min[a])));
 }
 
+VoxelWork::Unit unitOf(Balance balance) {
+  return balance == Balance::Blocks ? VoxelWork::Unit::Block : VoxelWork::Unit::Voxel;
+}
+
 // Fresh cuts of `whole`: balanced for tf's work, or even without tf.
-BrickCuts cut(const std::shared_ptr<const Texture>& whole, const TransferFunction* tf, unsigned n) {
+BrickCuts cut(const std::shared_ptr<const Texture>& whole, const TransferFunction* tf, unsigned n, Balance balance) {
   if (!tf) return {Decompose(whole->Size(), whole->Spacing(), n), whole, std::nullopt};
-  return {Decompose(VoxelWork(*whole, *tf), whole->Spacing(), n), whole, *tf};
+  return {Decompose(VoxelWork(*whole, *tf, unitOf(balance)), whole->Spacing(), n), whole, *tf};
 }
 
 // The cuts that replace `old` under tf (null: even cuts), or none while old
 // still holds: the same tf, or the predicted imbalance under the new one
 // within kRebalanceAbove (then only the tf they stand for changes).
-std::optional<BrickCuts> recut(const BrickCuts& old, const TransferFunction* tf, unsigned n) {
-  if (!tf) return old.balancedFor ? std::optional(cut(old.whole, nullptr, n)) : std::nullopt;
+std::optional<BrickCuts> recut(const BrickCuts& old, const TransferFunction* tf, unsigned n, Balance balance) {
+  if (!tf) return old.balancedFor ? std::optional(cut(old.whole, nullptr, n, balance)) : std::nullopt;
   if (old.balancedFor && *old.balancedFor == *tf) return std::nullopt;
-  const VoxelWork work(*old.whole, *tf);
+  const VoxelWork work(*old.whole, *tf, unitOf(balance));
   if (old.balancedFor && PredictedImbalance(old.tree, work) <= kRebalanceAbove) return BrickCuts{old.tree, old.whole, *tf};
   return BrickCuts{Decompose(work, old.whole->Spacing(), n), old.whole, *tf};
 }
@@ -170,13 +174,13 @@ std::vector<CroppedVolume> CropSceneToBrick(Scene& scene, unsigned rank, unsigne
     // The whole volume: this cube when fresh, else the one the brick cube
     // remembers (its texture is a crop, or a new whole texture replaced it).
     const VolumeCube whole = brickCube ? brickCube->Whole() : static_cast<const VolumeCube&>(*shapes[index]);
-    const TransferFunction* tf = balance == Balance::Voxels ? appearance->GetTransferFunction().get() : nullptr;
+    const TransferFunction* tf = balance != Balance::Off ? appearance->GetTransferFunction().get() : nullptr;
     // Cuts to crop with anew: a fresh volume's, or moved cuts that move this
     // rank's brick (moved cuts that keep it only update the brick cube's).
     std::optional<BrickCuts> fresh;
     if (!cropped) {
-      fresh = cut(texture, tf, worldSize);
-    } else if (std::optional<BrickCuts> moved = recut(brickCube->Cuts(), tf, worldSize)) {
+      fresh = cut(texture, tf, worldSize, balance);
+    } else if (std::optional<BrickCuts> moved = recut(brickCube->Cuts(), tf, worldSize, balance)) {
       if (moved->tree.BrickOf(rank) == brickCube->Cuts().tree.BrickOf(rank)) brickCube->SetCuts(std::move(*moved));
       else fresh = std::move(moved);
     }

@@ -48,9 +48,9 @@ unsigned GhostVoxels(const VolumeCube& whole, glm::uvec3 textureSize, const Samp
 std::shared_ptr<Texture> CropToBrick(const Texture& whole, const BrickView& view);  // keeps the whole's Id
 
 // <SortLast balance>: where the k-d cuts go. Off: equal voxel counts
-// (Decompose(size, ...)); Voxels: equal work under the volume's transfer
-// function (Decompose(VoxelWork, ...)).
-enum class Balance { Off, Voxels };
+// (Decompose(size, ...)); Voxels, Blocks: equal work under the volume's
+// transfer function (Decompose(VoxelWork, ...)) counted by voxel or block.
+enum class Balance { Off, Voxels, Blocks };
 
 // Balanced cuts are made again when a transfer function change would leave
 // the slowest brick this much above the mean (PredictedImbalance).

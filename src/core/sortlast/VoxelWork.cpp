@@ -31,7 +31,7 @@ void classify(const Texture& volume, const std::vector<std::uint8_t>& opaqueEntr
 
 }  // namespace
 
-VoxelWork::VoxelWork(const Texture& volume, const TransferFunction& tf) : size_(volume.Size()) {
+VoxelWork::VoxelWork(const Texture& volume, const TransferFunction& tf, Unit unit) : size_(volume.Size()) {
   AURA_ASSERT(volume.Dimension() == 3, "aura::VoxelWork: needs a 3D texture");
   const glm::vec2 range = volume.ValueRange();
   const std::vector<Color> table = tf.Table(range.x, range.y, kEntries);
@@ -51,6 +51,30 @@ VoxelWork::VoxelWork(const Texture& volume, const TransferFunction& tf) : size_(
       classify<float>(volume, opaqueEntry, opaque_);
       break;
   }
+  if (unit == Unit::Block) spreadToBlocks();
+}
+
+void VoxelWork::spreadToBlocks() {
+  const glm::uvec3 blocks = (size_ + kBlock - 1u) / kBlock;
+  std::vector<std::uint8_t> sampled(std::size_t(blocks.x) * blocks.y * blocks.z, 0);
+  // A voxel feeds the blocks whose extent grown by one voxel holds it.
+  const auto range = [](unsigned v, unsigned count) {
+    return glm::uvec2(v > 0 ? (v - 1) / kBlock : 0, std::min(count - 1, (v + 1) / kBlock));
+  };
+  for (unsigned z = 0; z < size_.z; ++z)
+    for (unsigned y = 0; y < size_.y; ++y)
+      for (unsigned x = 0; x < size_.x; ++x) {
+        if (!opaque_[(std::size_t(z) * size_.y + y) * size_.x + x]) continue;
+        const glm::uvec2 bx = range(x, blocks.x), by = range(y, blocks.y), bz = range(z, blocks.z);
+        for (unsigned k = bz.x; k <= bz.y; ++k)
+          for (unsigned j = by.x; j <= by.y; ++j)
+            for (unsigned i = bx.x; i <= bx.y; ++i) sampled[(std::size_t(k) * blocks.y + j) * blocks.x + i] = 1;
+      }
+  for (unsigned z = 0; z < size_.z; ++z)
+    for (unsigned y = 0; y < size_.y; ++y)
+      for (unsigned x = 0; x < size_.x; ++x)
+        opaque_[(std::size_t(z) * size_.y + y) * size_.x + x] =
+            sampled[(std::size_t(z / kBlock) * blocks.y + y / kBlock) * blocks.x + x / kBlock];
 }
 
 std::vector<std::uint64_t> VoxelWork::Layers(glm::uvec3 lo, glm::uvec3 hi, unsigned axis) const {

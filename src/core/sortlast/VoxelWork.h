@@ -1,8 +1,9 @@
-// What each voxel costs a sort-last brick to render: 1 where the transfer
-// function gives the voxel's value an opacity above 0, else 0 (empty-space
-// skipping and early termination make clear voxels nearly free). Every rank
-// holds the replicated volume and transfer function, so every rank counts
-// the same numbers.
+// What each voxel costs a sort-last brick to render, 1 or 0: by voxel, 1
+// where the transfer function gives the voxel's value an opacity above 0;
+// by block, 1 for every voxel of a block that empty-space skipping samples
+// (one that holds such a voxel, or has one within a voxel of it), since
+// rays skip only whole clear blocks. Every rank holds the replicated volume
+// and transfer function, so every rank counts the same numbers.
 #pragma once
 
 #include <cstdint>
@@ -16,10 +17,15 @@ class TransferFunction;
 
 class VoxelWork {
  public:
+  enum class Unit { Voxel, Block };
+  // Blocks of kBlock^3 voxels from the volume's origin, as BlockGrid
+  // (core/gl) makes them for the whole texture.
+  static constexpr unsigned kBlock = 8;
+
   // Opacity as the renderer looks it up: tf over the texture's ValueRange()
   // (or [0, 1] for a normalized tf) at the voxel's normalized value, to
   // 1/65535 of the range.
-  VoxelWork(const Texture& volume, const TransferFunction& tf);
+  VoxelWork(const Texture& volume, const TransferFunction& tf, Unit unit = Unit::Voxel);
 
   glm::uvec3 Size() const { return size_; }
   std::uint64_t In(glm::uvec3 lo, glm::uvec3 hi) const;  // the voxels [lo, hi) that cost
@@ -28,6 +34,8 @@ class VoxelWork {
 
  private:
   glm::uvec3 size_{0u};
+  void spreadToBlocks();
+
   std::vector<std::uint8_t> opaque_;  // per voxel, x fastest
 };
 

@@ -1,8 +1,8 @@
 // The balanced k-d decomposition: VoxelWork counts the voxels the transfer
 // function leaves visible, and Decompose(work, ...) moves the cuts of the
 // even tree so that every rank gets its share of that work; and
-// CropSceneToBrick with Balance::Voxels, which cuts again when the transfer
-// function changes enough.
+// CropSceneToBrick with Balance::Voxels or Blocks, which cuts again when the
+// transfer function changes enough.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -77,6 +77,22 @@ TEST(VoxelWork, countsTheVoxelsTheTransferFunctionShowsInEveryFormat) {
     layerHi[a] = lo[a] + 8;
     EXPECT_EQ(layers[7], visibleIn(layerLo, layerHi)) << "axis " << a;
   }
+}
+
+// By block, every voxel of a block that holds a visible voxel, or has one
+// within a voxel of it, counts: what empty-space skipping samples.
+TEST(VoxelWork, byBlockCountsTheBlocksEmptySpaceSkippingSamples) {
+  Texture t(Texture::Format::R8, 20, 16, 9);  // blocks 3 x 2 x 2, the last ones partial
+  t.Pixel(Color(1.0f), 8, 3, 2);               // in block (1, 0, 0), on its face to block (0, 0, 0)
+  t.Pixel(Color(1.0f), 19, 15, 8);             // in the corner block (2, 1, 1), 4 x 8 x 1, next to (2, 1, 0)
+  const VoxelWork voxels(t, transfer()), blocks(t, transfer(), VoxelWork::Unit::Block);
+  EXPECT_EQ(voxels.In(glm::uvec3(0), t.Size()), 2u);
+  EXPECT_EQ(blocks.In(glm::uvec3(0), t.Size()), 2u * 512u + 4u * 8u * 8u + 32u);
+  EXPECT_EQ(blocks.In({0, 0, 0}, {8, 8, 8}), 512u);   // one voxel beyond its face
+  EXPECT_EQ(blocks.In({8, 0, 0}, {16, 8, 8}), 512u);  // holds it
+  EXPECT_EQ(blocks.In({0, 8, 0}, {16, 16, 9}), 0u);
+  EXPECT_EQ(blocks.In({16, 8, 8}, {20, 16, 9}), 32u);
+  EXPECT_EQ(blocks.In({16, 8, 0}, {20, 16, 8}), 256u);
 }
 
 TEST(VoxelWork, mapsDataUnitsThroughTheTexturesValueRange) {
@@ -268,6 +284,9 @@ TEST(BalancedCrop, everyRankCropsItsBrickOfTheBalancedTree) {
       // Balance off keeps the even cuts whatever the transfer function.
       Replica even(whole, transfer());
       EXPECT_EQ(even.Cut(rank, n, Balance::Off).tree.Bricks(), Decompose(kSize, kSpacing, n).Bricks());
+      Replica blocks(whole, transfer());
+      EXPECT_EQ(blocks.Cut(rank, n, Balance::Blocks).tree.Bricks(),
+                Decompose(VoxelWork(*whole, transfer(), VoxelWork::Unit::Block), kSpacing, n).Bricks());
     }
   }
 }
