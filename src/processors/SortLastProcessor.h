@@ -28,7 +28,7 @@ class SortLastProcessor : public Processor {
 
   ClusterSession* session_ = nullptr;
   Order order_ = Order::Bsp;
-  Balance balance_ = Balance::Voxels;  // <SortLast balance>
+  Balance balance_ = Balance::Off;  // <SortLast balance>
   bool byDepth_ = false;  // the SortLast mode's strategy needs depth
   SamplingSettings sampling_;  // <Renderer sampling, slices>: the bricks' ghost voxels and sample distance
 };

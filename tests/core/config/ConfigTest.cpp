@@ -127,7 +127,7 @@ TEST(ConfigTest, defaultConfigFileHasTheDocumentedValues) {
   EXPECT_EQ(config.sortLast.mode, "binaryswap");
   EXPECT_TRUE(config.sortLast.premultiplied);
   EXPECT_EQ(config.sortLast.order, "bsp");
-  EXPECT_EQ(config.sortLast.balance, "voxels");
+  EXPECT_EQ(config.sortLast.balance, "off");
   EXPECT_EQ(config.sortLast.compose, "cpu");
   EXPECT_FALSE(config.performance.enabled);
   EXPECT_EQ(config.performance.interval, 1u);
@@ -183,7 +183,7 @@ TEST(ConfigTest, everyAttributeIsReadFromTheFile) {
       "            emptySpaceSkipping=\"off\" jitter=\"off\"\n"
       "            background=\"0.25 0.5  1\t0\"/>\n"
       "  <SortLast mode=\"directsend\" premultiplied=\"off\" order=\"centroid\" compose=\"gl\"\n"
-      "            balance=\"off\"/>\n"
+      "            balance=\"blocks\"/>\n"
       "  <Performance enabled=\"on\" interval=\"10\" output=\"perf/%s-100%%.csv\"/>\n"
       "</Aura>\n",
       "full.cfg");
@@ -220,7 +220,7 @@ TEST(ConfigTest, everyAttributeIsReadFromTheFile) {
   EXPECT_EQ(config.sortLast.mode, "directsend");
   EXPECT_FALSE(config.sortLast.premultiplied);
   EXPECT_EQ(config.sortLast.order, "centroid");
-  EXPECT_EQ(config.sortLast.balance, "off");
+  EXPECT_EQ(config.sortLast.balance, "blocks");
   EXPECT_EQ(config.sortLast.compose, "gl");
   EXPECT_TRUE(config.performance.enabled);
   EXPECT_EQ(config.performance.interval, 10u);
@@ -519,7 +519,7 @@ TEST(ConfigTest, badOverridesAreRejectedWithExactMessages) {
        "framebuffer, method, sampling, slices, shading, preIntegration, earlyTermination, "
        "emptySpaceSkipping, jitter, background)"},
       {"SortLast.balance=even",
-       "command line:0: SortLast.balance: bad value \"even\" (expected one of: off, voxels)"},
+       "command line:0: SortLast.balance: bad value \"even\" (expected one of: off, voxels, blocks)"},
       {"Renderer.framebuffer=rgba64",
        "command line:0: Renderer.framebuffer: bad value \"rgba64\" (expected one of: rgba8, "
        "rgba16f, rgba32f)"},
