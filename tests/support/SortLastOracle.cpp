@@ -27,7 +27,8 @@ std::string WriteSyntheticVolume(const std::string& dir, bool lopsided) {
     for (int y = 0; y < ny; ++y)
       for (int x = 0; x < nx; ++x) {
         const double v = 128 + 60 * std::sin(0.35 * x + 0.3 * z) * std::cos(0.3 * y) + 50 * std::cos(0.4 * z - 0.25 * x);
-        const auto u = lopsided && x >= 20 ? std::uint16_t(0) : std::uint16_t(std::clamp(std::lround(v * 257), 0L, 65535L));
+        const auto u =
+            lopsided && x >= 20 ? std::uint16_t(0) : std::uint16_t(std::clamp(std::lround(v * 257), 0L, 65535L));
         raw.put(char(u & 0xFF)).put(char(u >> 8));
       }
   std::ofstream mhd(dir + "/vol.mhd");
@@ -65,7 +66,8 @@ OracleScene WriteVolumeScene(const std::string& dir, const VolumeOracle& o) {
       << kViewports << "</Aura>\n";
   // Along -y, oblique, and close on the diagonal (volume radius 1).
   OracleScene scene{dir, dir + "/aura.cfg",
-                    {"aura-volume", "--volume", o.volume.empty() ? WriteSyntheticVolume(dir, o.lopsided) : o.volume, "--tf", o.tf,
+                    {"aura-volume", "--volume", o.volume.empty() ? WriteSyntheticVolume(dir, o.lopsided) : o.volume,
+                     "--tf", o.tf,
                      "--frames", std::to_string(kOracleFrames), "--eye", "0", "-3.5", "0", "--eye", "2.1", "-2.5",
                      "1.4", "--eye", "1.3", "1.15", "1.05"},
                     o.framebuffer,

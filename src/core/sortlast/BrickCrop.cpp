@@ -45,9 +45,11 @@ VoxelWork::Unit unitOf(Balance balance) {
   return balance == Balance::Blocks ? VoxelWork::Unit::Block : VoxelWork::Unit::Voxel;
 }
 
-// Fresh cuts of `whole`: balanced for tf's work, or even without tf.
+// Fresh cuts of `whole`: balanced for tf's work, or even without tf. Only
+// cuts that can move keep the whole texture (balance off frees it).
 BrickCuts cut(const std::shared_ptr<const Texture>& whole, const TransferFunction* tf, unsigned n, Balance balance) {
-  if (!tf) return {Decompose(whole->Size(), whole->Spacing(), n), whole, std::nullopt};
+  if (!tf)
+    return {Decompose(whole->Size(), whole->Spacing(), n), balance == Balance::Off ? nullptr : whole, std::nullopt};
   return {Decompose(VoxelWork(*whole, *tf, unitOf(balance)), whole->Spacing(), n), whole, *tf};
 }
 
@@ -58,7 +60,8 @@ std::optional<BrickCuts> recut(const BrickCuts& old, const TransferFunction* tf,
   if (!tf) return old.balancedFor ? std::optional(cut(old.whole, nullptr, n, balance)) : std::nullopt;
   if (old.balancedFor && *old.balancedFor == *tf) return std::nullopt;
   const VoxelWork work(*old.whole, *tf, unitOf(balance));
-  if (old.balancedFor && PredictedImbalance(old.tree, work) <= kRebalanceAbove) return BrickCuts{old.tree, old.whole, *tf};
+  if (old.balancedFor && PredictedImbalance(old.tree, work) <= kRebalanceAbove)
+    return BrickCuts{old.tree, old.whole, *tf};
   return BrickCuts{Decompose(work, old.whole->Spacing(), n), old.whole, *tf};
 }
 
@@ -185,7 +188,7 @@ std::vector<CroppedVolume> CropSceneToBrick(Scene& scene, unsigned rank, unsigne
       else fresh = std::move(moved);
     }
     const BrickCuts& cuts = fresh ? *fresh : brickCube->Cuts();
-    const glm::uvec3 size = cuts.whole->Size();
+    const glm::uvec3 size = cuts.tree.Size();
     CroppedVolume volume;
     volume.geometry = &geometry;
     volume.world = world;
@@ -194,7 +197,8 @@ std::vector<CroppedVolume> CropSceneToBrick(Scene& scene, unsigned rank, unsigne
     volume.brick = volume.tree.BrickOf(rank);
     volume.view = ViewOfBrick(whole, size, volume.brick, GhostVoxels(whole, size, settings));
     if (fresh) {
-      const std::shared_ptr<Texture> crop = CropToBrick(*fresh->whole, volume.view);
+      // A fresh volume's texture is whole; moved cuts crop the kept whole one.
+      const std::shared_ptr<Texture> crop = CropToBrick(cropped ? *fresh->whole : *texture, volume.view);
       shapes[index] = std::make_shared<BrickVolumeCube>(whole, volume.view, rank, worldSize, size, crop, settings,
                                                         std::move(*fresh));
       appearance->SetTexture(0, crop);

@@ -57,8 +57,8 @@ enum class Balance { Off, Voxels, Blocks };
 constexpr double kRebalanceAbove = 1.05;
 
 // The cuts a brick was made with: the tree, the whole texture it was cut
-// from (for cropping again when the cuts move) and the transfer function
-// whose work they divide (none: even cuts).
+// from (for cropping again when the cuts move; none with balance off) and
+// the transfer function whose work they divide (none: even cuts).
 struct BrickCuts {
   KdTree tree;
   std::shared_ptr<const Texture> whole;

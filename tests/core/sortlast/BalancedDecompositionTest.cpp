@@ -44,8 +44,8 @@ Texture volume(Texture::Format format = Texture::Format::R16) {
 }
 
 TransferFunction transfer() {
-  return TransferFunction({{0.0f, {0, 0, 0, 0}}, {0.3f, {0, 0, 0, 0}}, {0.5f, {1, 0.5f, 0, 0.3f}}, {1.0f, {1, 1, 1, 0.8f}}},
-                          true);
+  return TransferFunction(
+      {{0.0f, {0, 0, 0, 0}}, {0.3f, {0, 0, 0, 0}}, {0.5f, {1, 0.5f, 0, 0.3f}}, {1.0f, {1, 1, 1, 0.8f}}}, true);
 }
 
 std::uint64_t visibleIn(glm::uvec3 lo, glm::uvec3 hi) {
@@ -280,7 +280,8 @@ TEST(BalancedCrop, everyRankCropsItsBrickOfTheBalancedTree) {
       EXPECT_EQ(v.tree.Bricks(), expected.Bricks());
       EXPECT_EQ(v.brick, expected.BrickOf(rank));
       EXPECT_EQ(replica.Crop()->Size(), v.view.cropHi - v.view.cropLo);
-      EXPECT_EQ(replica.Crop()->Pixel(1, 2, 3), whole->Pixel(v.view.cropLo.x + 1, v.view.cropLo.y + 2, v.view.cropLo.z + 3));
+      const glm::uvec3 at = v.view.cropLo + glm::uvec3(1, 2, 3);
+      EXPECT_EQ(replica.Crop()->Pixel(1, 2, 3), whole->Pixel(at.x, at.y, at.z));
       // Balance off keeps the even cuts whatever the transfer function.
       Replica even(whole, transfer());
       EXPECT_EQ(even.Cut(rank, n, Balance::Off).tree.Bricks(), Decompose(kSize, kSpacing, n).Bricks());
