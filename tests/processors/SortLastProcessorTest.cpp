@@ -6,6 +6,7 @@
 #include "aura/Environment.h"
 #include "aura/Error.h"
 #include "aura/Scene.h"
+#include "aura/TransferFunction.h"
 #include "aura/Viewport.h"
 #include "aura/sdk/Frame.h"
 #include "support/LoopbackCluster.h"
@@ -15,9 +16,10 @@
 namespace aura {
 namespace {
 
-Config sortLastConfig(const Config& cluster, const std::string& mode = "binaryswap") {
+Config sortLastConfig(const Config& cluster, const std::string& mode, const std::string& balance) {
   Config config = cluster;
   config.sortLast.mode = mode;
+  config.sortLast.balance = balance;
   config.viewports = {ViewportConfig{"slave", {ProcessorConfig{"sort_last", {}, "test.cfg", 5}}, 0}};
   return config;
 }
@@ -28,9 +30,10 @@ struct TwoRanks {
   std::unique_ptr<net::Connection> master = cluster.ConnectMaster();
   std::unique_ptr<Environment> env[2];  // declared last: gone before the sessions they use
 
-  explicit TwoRanks(const std::string& mode = "binaryswap") {
+  explicit TwoRanks(const std::string& mode = "binaryswap", const std::string& balance = "off") {
     for (unsigned r = 0; r < 2; ++r)
-      env[r] = std::make_unique<Environment>(sortLastConfig(cluster.GetConfig(), mode), "slave", &cluster.Session(r));
+      env[r] = std::make_unique<Environment>(sortLastConfig(cluster.GetConfig(), mode, balance), "slave",
+                                             &cluster.Session(r));
   }
   void run(unsigned rank, Scene& scene) {
     Frame frame{scene, *env[rank], env[rank]->Target()};
@@ -67,6 +70,30 @@ TEST(SortLastProcessor, cropsTheVolumeToTheRanksBrickWithAGhostLayer) {
     EXPECT_EQ(test::CubeOf(*v.volume).GetBox(), expected[r]);
     EXPECT_EQ(v.texture().Size(), glm::uvec3(7, 4, 4));
   }
+}
+
+// <SortLast balance="voxels">: the cut moves to where the transfer function
+// shows the volume (values above 30/255: mostly high x); off keeps it halfway.
+TEST(SortLastProcessor, balanceVoxelsCutsWhereTheTransferFunctionShows) {
+  float cut[2] = {0.0f, 0.0f};
+  for (const std::string balance : {"off", "voxels"}) {
+    TwoRanks ranks("binaryswap", balance);
+    Box boxes[2];
+    for (unsigned r = 0; r < 2; ++r) {
+      Scene scene;
+      auto volume = test::VolumeGeometry("volume", 32, 4, 4, Box(-1, -1, -1, 1, 1, 1));
+      volume->GetAppearance()->SetTransferFunction(std::make_shared<TransferFunction>(
+          std::vector<TransferFunction::Point>{{0.0f, {1, 1, 1, 0}}, {30.0f / 255, {1, 1, 1, 0}}, {1.0f, {1, 1, 1, 1}}},
+          true));
+      scene.AddGraph(volume);
+      ranks.run(r, scene);
+      boxes[r] = test::CubeOf(*volume).GetBox();
+    }
+    EXPECT_EQ(boxes[0].max.x, boxes[1].min.x) << balance;
+    cut[balance == "voxels"] = boxes[0].max.x;
+  }
+  EXPECT_EQ(cut[0], 0.0f);
+  EXPECT_GT(cut[1], 0.2f);
 }
 
 TEST(SortLastProcessor, setsTheBackToFrontOrderOfTheBricksFromTheCamera) {
