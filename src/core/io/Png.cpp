@@ -32,9 +32,22 @@ std::uint8_t PremultipliedByte(std::uint8_t straight, std::uint8_t alpha) {
 
 // Classic libpng API throughout: the simplified one premultiplies 16-bit
 // ("linear") pixels with alpha on reading, which would change the values.
+//
+// The pixels go to PATH.part, which is renamed to PATH once complete: a
+// process killed while writing (a display stopped mid-frame) never leaves a
+// cut-off PNG under the frame's name, and a reader sees the old file or the
+// new one.
 void Image::WritePng(const std::string& path) const {
-  File f(std::fopen(path.c_str(), "wb"));
-  if (!f) throw FileError(path + ": cannot open for writing");
+  const std::string part = path + ".part";
+  File f(std::fopen(part.c_str(), "wb"));
+  if (!f) throw FileError(path + ": cannot open " + part + " for writing");
+  struct Remove {  // the partial file, unless it became PATH
+    const std::string& file;
+    bool keep = false;
+    ~Remove() {
+      if (!keep) std::remove(file.c_str());
+    }
+  } cleanup{part};
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
   png_infop info = png ? png_create_info_struct(png) : nullptr;
   if (!info) {
@@ -80,6 +93,11 @@ void Image::WritePng(const std::string& path) const {
   png_set_rows(png, info, pointers.data());
   png_write_png(png, info, PNG_TRANSFORM_IDENTITY, nullptr);
   png_destroy_write_struct(&png, &info);
+  // A full disk shows up at the flush or the close, not in libpng.
+  const bool written = std::fflush(f.get()) == 0 && !std::ferror(f.get());
+  if (std::fclose(f.release()) != 0 || !written) throw FileError(path + ": cannot write " + part);
+  if (std::rename(part.c_str(), path.c_str()) != 0) throw FileError(path + ": cannot rename " + part + " to it");
+  cleanup.keep = true;
 }
 
 Image Image::ReadPng(const std::string& path) {

@@ -2,6 +2,7 @@
 #include <png.h>
 
 #include <cstring>
+#include <filesystem>
 
 #include "aura/Error.h"
 #include "aura/Image.h"
@@ -22,6 +23,33 @@ TEST(Image, pngRoundTripKeepsPixelsAndOrientation) {
   EXPECT_EQ(back.At(0, 0), Color(1, 0, 0, 1));
   EXPECT_NEAR(back.At(4, 2).a, 128.0f / 255.0f, 1e-6);
   EXPECT_EQ(test::Compare(img, back).max, 0.0);
+}
+
+TEST(Image, writingAgainReplacesTheFileWholeAndLeavesNoPartialFile) {
+  const std::string path = test::TempDir("ImageTestReplace") + "/frame.png";
+  Image first(Image::Format::RGBA8, 4, 4), second(Image::Format::RGBA8, 4, 4);
+  first.Set(1, 1, Color(1, 0, 0, 1));
+  second.Set(2, 2, Color(0, 1, 0, 1));
+  first.WritePng(path);
+  second.WritePng(path);
+  EXPECT_EQ(test::Compare(Image::ReadPng(path), second).max, 0.0);
+  EXPECT_FALSE(std::filesystem::exists(path + ".part"));
+}
+
+TEST(Image, aWriteThatCannotStartNamesTheFilesAndKeepsThePreviousFrame) {
+  const std::string path = test::TempDir("ImageTestKeep") + "/frame.png";
+  Image first(Image::Format::RGBA8, 4, 4);
+  first.Set(1, 1, Color(1, 0, 0, 1));
+  first.WritePng(path);
+  std::filesystem::create_directory(path + ".part");  // where the pixels would go
+  try {
+    Image(Image::Format::RGBA8, 4, 4).WritePng(path);
+    FAIL() << "expected a FileError";
+  } catch (const FileError& e) {
+    EXPECT_STREQ(e.what(), (path + ": cannot open " + path + ".part for writing").c_str());
+  }
+  EXPECT_EQ(test::Compare(Image::ReadPng(path), first).max, 0.0);
+  EXPECT_TRUE(std::filesystem::is_directory(path + ".part"));
 }
 
 TEST(Image, floatImagesAreClampedWhenWritten) {
