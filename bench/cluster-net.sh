@@ -13,13 +13,9 @@
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 cd "$root"
-build=build
-for ((i = 1; i <= $#; i++)); do
-  [ "${!i}" != --build ] || { j=$((i + 1)); build=${!j}; }
-done
+source bench/lib.sh
+build=$(build_from_args "$@")
 reason=$(bash scripts/netns-cluster.sh check tc python3) || { echo "cluster-net: skipped: $reason"; exit 0; }
-for bin in aura-ars aura-volume aura-slave aura-display; do
-  [ -x "$build/apps/$bin" ] || { echo "cluster-net: $build/apps/$bin missing: build Aura first (scripts/build.sh)" >&2; exit 1; }
-done
+require_binaries cluster-net "$build" aura-ars aura-volume aura-slave aura-display
 [ -f data/ct-head.mhd ] || bash scripts/setup.sh
 exec python3 bench/cluster-net.py "$@"

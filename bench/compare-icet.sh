@@ -13,6 +13,7 @@
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 cd "$root"
+source bench/lib.sh
 
 ranks="2 4 8"
 sizes="512 1024"
@@ -39,9 +40,7 @@ command -v mpirun >/dev/null || { echo "compare-icet: skipped: mpirun is not ins
   echo "compare-icet: skipped: $build/bench/aura-bench-icet not built (needs IceT and MPI: bench/setup-paraview.sh, then re-run cmake)"
   exit 0
 }
-for bin in aura-launch aura-volume aura-slave aura-ars aura-display; do
-  [ -x "$build/apps/$bin" ] || { echo "compare-icet: $build/apps/$bin missing: build Aura first (scripts/build.sh)" >&2; exit 1; }
-done
+require_binaries compare-icet "$build" aura-launch aura-volume aura-slave aura-ars aura-display
 [ -f data/ct-head.mhd ] || bash scripts/setup.sh
 mkdir -p "$out"
 csv="$out/icet.csv"

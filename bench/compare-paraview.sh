@@ -14,6 +14,7 @@
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 cd "$root"
+source bench/lib.sh
 
 ranks="1 2 4"
 shadings="off on"
@@ -47,9 +48,7 @@ done
 # PIL for the side-by-side image: Debian's python3 (a python3 first in PATH may lack it).
 python=/usr/bin/python3
 "$python" -c "import PIL" 2>/dev/null || { echo "compare-paraview: skipped: $python has no PIL (python3-pil)"; exit 0; }
-for bin in aura-launch aura-volume aura-slave aura-ars aura-display; do
-  [ -x "$build/apps/$bin" ] || { echo "compare-paraview: $build/apps/$bin missing: build Aura first (scripts/build.sh)" >&2; exit 1; }
-done
+require_binaries compare-paraview "$build" aura-launch aura-volume aura-slave aura-ars aura-display
 [ -f data/ct-head.mhd ] || bash scripts/setup.sh
 mkdir -p "$out"
 

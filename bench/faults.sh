@@ -12,12 +12,8 @@
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 cd "$root"
-build=build
-for ((i = 1; i <= $#; i++)); do
-  [ "${!i}" != --build ] || { j=$((i + 1)); build=${!j}; }
-done
-for bin in aura-launch aura-ars aura-volume aura-slave aura-display; do
-  [ -x "$build/apps/$bin" ] || { echo "faults: $build/apps/$bin missing: build Aura first (scripts/build.sh)" >&2; exit 1; }
-done
+source bench/lib.sh
+build=$(build_from_args "$@")
+require_binaries faults "$build" aura-launch aura-ars aura-volume aura-slave aura-display
 [ -f data/mri-head.nii.gz ] || bash scripts/setup.sh
 exec python3 bench/faults.py "$@"
