@@ -65,7 +65,8 @@ int main(int argc, char** argv) {
                  "aura.cfg for every process (default: " + aura::DefaultConfigSearch() + ")");
   cli.add_option("--set", options.overrides,
                  "override a config value in every process (ARS, display, slaves, master): Tag.attribute=value "
-                 "(repeatable), e.g. --set SortLast.mode=pipeline --set Display.width=512");
+                 "(repeatable), e.g. --set SortLast.mode=pipeline --set Display.width=512; Display.mode goes to "
+                 "the display only (Display.mode=window is --window)");
   cli.add_flag("--display", options.display, "also start the display server aura-display");
   cli.add_option("--ars-port", options.arsPort, "port of the ARS (default 0: a free port)")
       ->check(CLI::Range(0, 65535));

@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <sstream>
 
 namespace aura {
@@ -19,6 +20,9 @@ bool isLocalHost(const std::string& host) { return host == "localhost" || host =
 bool isWildcard(const std::string& host) {
   return host.empty() || host == "0.0.0.0" || host == "::" || host == "[::]";
 }
+
+// A --set of Display.mode (Tag.attribute as ApplyOverride spells it).
+bool isDisplayMode(const std::string& set) { return set.rfind("Display.mode=", 0) == 0; }
 
 bool isExecutableFile(const fs::path& p) {
   std::error_code ec;
@@ -53,14 +57,25 @@ std::vector<ProcessSpec> BuildPlan(const LaunchOptions& o, const ArsEndpoint& ar
   if (!o.outDir.empty() && !o.display) throw LaunchError("--out needs --display (the display server writes the frames)");
   if (o.http && !o.display) throw LaunchError("--http needs --display (the display server serves the viewer)");
   if (o.window && !o.display) throw LaunchError("--window needs --display (the display server opens the window)");
+  // Display.mode is the display server's: on a slave or the master a window
+  // would open there too. The last --set of it wins, as in one process.
+  std::optional<std::string> displayMode;
+  for (const std::string& set : o.overrides)
+    if (isDisplayMode(set)) displayMode = set.substr(set.find('=') + 1);
+  if (displayMode && !o.display)
+    throw LaunchError("--set Display.mode=" + *displayMode + " needs --display (the display server's setting)");
+  if (o.window && displayMode && *displayMode != "window")
+    throw LaunchError("--window contradicts --set Display.mode=" + *displayMode);
+  const bool window = o.window || displayMode == "window";
   const auto n = unsigned(o.slaves);
   const std::string localArs = "Server.ars=" + ars.host + ":" + ars.port;
   const std::string remoteArs = "Server.ars=" + o.arsHost + ":" + ars.port;
   const std::pair<std::string, std::string> token{"AURA_TOKEN", o.token};
   std::vector<ProcessSpec> plan;
-  auto withOverrides = [&o](std::vector<std::string> argv) {
+  auto withOverrides = [&o](std::vector<std::string> argv, bool display = false) {
     std::vector<std::string> sets;
-    for (const std::string& set : o.overrides) sets.insert(sets.end(), {"--set", set});
+    for (const std::string& set : o.overrides)
+      if (display || !isDisplayMode(set)) sets.insert(sets.end(), {"--set", set});
     argv.insert(argv.begin() + 3, sets.begin(), sets.end());  // in the given order: a later one wins
     return argv;
   };
@@ -79,14 +94,15 @@ std::vector<ProcessSpec> BuildPlan(const LaunchOptions& o, const ArsEndpoint& ar
   const std::string remoteDisplay = "Server.display=" + o.arsHost + ":" + display.port;
   if (o.display) {
     ProcessSpec d{"display",
-                  withOverrides({"aura-display", "--config", o.config, "--port", "0", "--expect", std::to_string(n)}),
+                  withOverrides({"aura-display", "--config", o.config, "--port", "0", "--expect", std::to_string(n)},
+                                true),
                   {token},
                   ""};
     if (!o.hosts.empty()) d.argv.insert(d.argv.end(), {"--set", "Server.bind=0.0.0.0"});
     if (!o.outDir.empty()) d.argv.insert(d.argv.end(), {"--out", o.outDir});
     if (o.http) d.argv.insert(d.argv.end(), {"--http", std::to_string(*o.http)});
-    // The display's alone: a slave or master with it would open windows too.
-    if (o.window) d.argv.insert(d.argv.end(), {"--set", "Display.mode=window", "--set", "Renderer.context=glfw"});
+    // A window needs the glfw context (docs/config.md); the display's alone.
+    if (window) d.argv.insert(d.argv.end(), {"--set", "Display.mode=window", "--set", "Renderer.context=glfw"});
     plan.push_back(d);
   }
 

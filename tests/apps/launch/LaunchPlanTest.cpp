@@ -165,6 +165,44 @@ TEST(LaunchPlan, windowGoesToTheDisplayOnlyAndNeedsIt) {
   }
 }
 
+// The form: --set Display.mode=window reaches the display only, with
+// the glfw context a window needs; every other --set still reaches everyone.
+TEST(LaunchPlan, aSetOfDisplayModeGoesToTheDisplayOnly) {
+  LaunchOptions o = fourLocalSlaves();
+  o.overrides = {"Display.mode=window", "Display.width=64"};
+  try {
+    BuildPlan(o, kArs);
+    FAIL() << "no error";
+  } catch (const LaunchError& e) {
+    EXPECT_STREQ(e.what(), "--set Display.mode=window needs --display (the display server's setting)");
+  }
+  o.display = true;
+  const auto plan = BuildPlan(o, kArs, {"127.0.0.1", "7801"});
+  ASSERT_EQ(plan.size(), 7u);
+  for (const ProcessSpec& p : plan) {
+    const auto has = [&p](const std::string& arg) {
+      return std::find(p.argv.begin(), p.argv.end(), arg) != p.argv.end();
+    };
+    EXPECT_TRUE(has("Display.width=64")) << p.label;
+    EXPECT_EQ(has("Display.mode=window"), p.label == "display") << p.label;
+    EXPECT_EQ(has("Renderer.context=glfw"), p.label == "display") << p.label;
+  }
+  const std::vector<std::string> tail(plan[1].argv.end() - 4, plan[1].argv.end());
+  EXPECT_EQ(tail, (std::vector<std::string>{"--set", "Display.mode=window", "--set", "Renderer.context=glfw"}));
+
+  // A later --set wins, as in one process; headless gives no window.
+  o.overrides = {"Display.mode=window", "Display.mode=headless"};
+  for (const ProcessSpec& p : BuildPlan(o, kArs, {"127.0.0.1", "7801"}))
+    EXPECT_EQ(std::count(p.argv.begin(), p.argv.end(), "Renderer.context=glfw"), 0) << p.label;
+  o.window = true;
+  try {
+    BuildPlan(o, kArs);
+    FAIL() << "no error";
+  } catch (const LaunchError& e) {
+    EXPECT_STREQ(e.what(), "--window contradicts --set Display.mode=headless");
+  }
+}
+
 TEST(LaunchPlan, badSlaveCountAndMissingMasterAreErrors) {
   LaunchOptions o = fourLocalSlaves();
   o.slaves = 0;
