@@ -4,7 +4,7 @@
 # may include: base scene config perf
 target_sources(aura PRIVATE
   GL.cpp GLRenderTarget.cpp GLStateGuard.cpp PixelCanvas.cpp RenderContext.cpp
-  OSMesaContext.cpp EGLContext.cpp GlfwContext.cpp
+  OSMesaContext.cpp EGLContext.cpp GlfwContext.cpp Letterbox.cpp
   ShaderProgram.cpp View.cpp GpuCache.cpp SceneItems.cpp
   SceneRenderer.cpp MeshRenderer.cpp SliceRenderer.cpp VolumeSlicer.cpp
   VolumeProgram.cpp RaycastRenderer.cpp PreIntegration.cpp BlockGrid.cpp)

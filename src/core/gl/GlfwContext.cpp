@@ -1,17 +1,22 @@
 // A window through GLFW: rendering still goes into the FBO; Present() shows
 // an image in the window and swaps.
+#include <cmath>
 #include <memory>
 
 #include "aura/Error.h"
 #include "core/gl/RenderContext.h"
 #include "core/gl/GL.h"
 #include "core/gl/GLRenderTarget.h"
+#include "core/gl/Letterbox.h"
 
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
 
 namespace aura {
 namespace {
+
+// At the end of the file: Xlib's macros (None, Success, Bool) would break GL.h here.
+int x11ConnectionFd();
 
 std::string glfwErrorText() {
   const char* description = nullptr;
@@ -104,19 +109,33 @@ class GlfwContext final : public RenderContext {
 
   bool ShouldClose() const override { return glfwWindowShouldClose(window_) != 0; }
   void SetTitle(const std::string& title) override { glfwSetWindowTitle(window_, title.c_str()); }
+  int EventFd() const override { return x11ConnectionFd(); }
 
  private:
-  // The uploaded image, blitted to the whole window, and the swap.
+  // The uploaded image, blitted letterboxed into the window (black bars
+  // where the aspects differ, not a stretched frame), and the swap.
   void show() {
     int width = 0, height = 0;
     glfwGetFramebufferSize(window_, &width, &height);
+    const Letterbox box = Letterbox::Fit(presentWidth_, presentHeight_, width, height);
+    const GLint x0 = GLint(std::lround(box.x)), x1 = GLint(std::lround(box.x + box.width));
+    // GL's rows count from the bottom; the box is centred, so its bottom bar
+    // is as high as its top one.
+    const GLint y0 = GLint(std::lround(box.y)), y1 = GLint(std::lround(box.y + box.height));
     const GLboolean scissor = gl_.IsEnabled(GL_SCISSOR_TEST);
     gl_.Disable(GL_SCISSOR_TEST);
     gl_.BindFramebuffer(GL_READ_FRAMEBUFFER, presentFramebuffer_);
     gl_.BindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
+    if (x0 > 0 || y0 > 0 || x1 < width || y1 < height) {
+      GLfloat clear[4];
+      gl_.GetFloatv(GL_COLOR_CLEAR_VALUE, clear);
+      gl_.ClearColor(0, 0, 0, 1);
+      gl_.Clear(GL_COLOR_BUFFER_BIT);
+      gl_.ClearColor(clear[0], clear[1], clear[2], clear[3]);
+    }
     // Premultiplied colour over black is the colour itself: a plain copy.
-    gl_.BlitFramebuffer(0, 0, GLint(presentWidth_), GLint(presentHeight_), 0, 0, width, height,
-                        GL_COLOR_BUFFER_BIT, GL_LINEAR);
+    gl_.BlitFramebuffer(0, 0, GLint(presentWidth_), GLint(presentHeight_), x0, y0, x1, y1, GL_COLOR_BUFFER_BIT,
+                        GL_LINEAR);
     gl_.BindFramebuffer(GL_FRAMEBUFFER, target_->Framebuffer());
     if (scissor) gl_.Enable(GL_SCISSOR_TEST);
     CheckGLError(gl_, "glfw: presenting the image");
@@ -246,4 +265,20 @@ std::unique_ptr<RenderContext> CreateGlfwContext(const Config& config) {
   return std::make_unique<GlfwContext>(config);
 }
 
+}  // namespace aura
+
+// GLFW 3.3 on Debian is X11 only; ConnectionNumber reads the Display's fd
+// without linking libX11 here.
+#define GLFW_EXPOSE_NATIVE_X11
+#include <GLFW/glfw3native.h>
+
+namespace aura {
+namespace {
+
+int x11ConnectionFd() {
+  Display* display = glfwGetX11Display();
+  return display ? ConnectionNumber(display) : -1;
+}
+
+}  // namespace
 }  // namespace aura
