@@ -24,7 +24,8 @@ packages=(
   # viewer; its test drives chromium (puppeteer-core from npm, tests/browser).
   # The window's test (tests/displayserver/WindowViewerTest) runs Xvfb, drags
   # with xdotool, grabs the window with ImageMagick's import and closes it
-  # through libX11 as a window manager would.
+  # through libX11 as a window manager would; the window itself waits on
+  # its X connection's fd (GlfwContext, Xlib.h).
   libturbojpeg0-dev chromium nodejs xvfb xdotool imagemagick libx11-dev
   # The fuzz targets (tests/fuzz, scripts/fuzz.sh): libFuzzer, ASan, UBSan.
   clang-14 libclang-rt-14-dev

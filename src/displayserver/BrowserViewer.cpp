@@ -14,6 +14,7 @@
 
 #include "core/base/Bytes.h"
 #include "core/net/Handshake.h"
+#include "displayserver/HeldButtons.h"
 #include "displayserver/JpegFrame.h"
 #include "displayserver/ViewerInput.h"
 #include "displayserver/ViewerPage.h"
@@ -70,8 +71,7 @@ struct BrowserViewer::Impl {
   std::atomic<std::size_t> connections{0};  // sockets open, authenticated or not
   // Io thread only: the authenticated viewers, oldest (the one steering) first.
   std::vector<std::shared_ptr<ViewerSocket>> viewers;
-  unsigned held = 0;      // io thread: the steerer's pressed buttons, one bit each
-  double heldX = 0, heldY = 0;  // and its pointer's last position
+  HeldButtons held;  // io thread: the steerer's
   std::atomic<std::size_t> viewerCount{0};
   Bytes latest;  // the newest frame message, for a viewer that joins while others watch
   std::thread thread;
@@ -307,27 +307,12 @@ bool BrowserViewer::Impl::steers(const ViewerSocket* viewer) const {
 }
 
 void BrowserViewer::Impl::steer(const InputEvent& e) {
-  if (e.kind == InputEvent::Kind::MouseButton)
-    held = e.action ? held | (1u << e.key) : held & ~(1u << e.key);
-  if (e.kind == InputEvent::Kind::MouseButton || e.kind == InputEvent::Kind::MouseMove) {
-    heldX = e.x;
-    heldY = e.y;
-  }
+  held.Track(e);
   input({e});
 }
 
 void BrowserViewer::Impl::releaseHeld() {
-  std::vector<InputEvent> releases;
-  for (int button = 0; held != 0; ++button, held >>= 1) {
-    if (!(held & 1u)) continue;
-    InputEvent e;
-    e.kind = InputEvent::Kind::MouseButton;
-    e.key = button;
-    e.x = heldX;
-    e.y = heldY;
-    e.time = InputClock();
-    releases.push_back(e);
-  }
+  std::vector<InputEvent> releases = held.Release();
   if (!releases.empty()) input(std::move(releases));
 }
 

@@ -3,8 +3,10 @@ target_sources(aura PRIVATE
   DisplayCompositing.cpp
   DisplayServer.cpp
   FrameAssembly.cpp
+  HeldButtons.cpp
   JpegFrame.cpp
   StencilCompositor.cpp
+  Ticker.cpp
   ViewerInput.cpp
   ViewerPage.cpp
   WindowViewer.cpp)

@@ -1,7 +1,9 @@
 #include "displayserver/WindowViewer.h"
 
+#include <algorithm>
 #include <cstdio>
 
+#include "core/gl/Letterbox.h"
 #include "core/gl/RenderContext.h"
 
 namespace aura {
@@ -39,12 +41,13 @@ void WindowViewer::Show(std::uint64_t frame, const Image& image) {
   restoreContext();
 }
 
-std::vector<InputEvent> WindowViewer::Poll() {
+std::vector<InputEvent> WindowViewer::Poll(double seenAt) {
   if (closed_) return {};
   std::vector<InputEvent> out;
   std::vector<InputEvent> events = context_->PollEvents();  // may show the last frame again
   restoreContext();
   for (InputEvent e : events) {
+    if (seenAt > 0) e.time = std::min(e.time, seenAt);
     switch (e.kind) {
       case InputEvent::Kind::Resize:
         if (e.x > 0 && e.y > 0) {
@@ -54,11 +57,13 @@ std::vector<InputEvent> WindowViewer::Poll() {
         continue;
       case InputEvent::Kind::MouseButton:
       case InputEvent::Kind::MouseMove:
-        e.x *= imageWidth_ / windowWidth_;
-        e.y *= imageHeight_ / windowHeight_;
+        Letterbox::Fit(imageWidth_, imageHeight_, windowWidth_, windowHeight_)
+            .ToImage(imageWidth_, imageHeight_, e.x, e.y);
+        held_.Track(e);
         break;
       case InputEvent::Kind::Close:
         closed_ = true;
+        for (const InputEvent& release : held_.Release()) out.push_back(release);
         break;
       default:
         break;
@@ -68,6 +73,8 @@ std::vector<InputEvent> WindowViewer::Poll() {
   }
   return out;
 }
+
+int WindowViewer::EventFd() const { return context_->EventFd(); }
 
 void WindowViewer::restoreContext() {
   if (restore_) restore_->MakeCurrent();

@@ -12,6 +12,7 @@
 #include "aura/Config.h"
 #include "aura/Event.h"
 #include "aura/Image.h"
+#include "displayserver/HeldButtons.h"
 
 namespace aura {
 
@@ -32,12 +33,18 @@ class WindowViewer {
 
   // One texture upload and one blit, scaled to the window; no vsync wait.
   void Show(std::uint64_t frame, const Image& image);
-  // The events since the last poll, each stamped when GLFW delivered it.
-  // Pointer positions are in image pixels from the top left, as the browser
-  // viewer sends them; a resize stays here (the master's viewport is the
-  // image). Closing the window gives a Close event, once.
-  std::vector<InputEvent> Poll();
+  // The events since the last poll, each stamped when GLFW delivered it or
+  // at `seenAt` (InputClock), when input was seen waiting since the last
+  // poll (EventFd readable), if that is earlier. Pointer positions are in
+  // image pixels from the top left, as the browser viewer sends them, mapped
+  // through the letterbox (Letterbox.h: over a bar, clamped to the image's
+  // edge); a resize stays here (the master's viewport is the image).
+  // Closing the window gives a release of each button still held, then a
+  // Close event, once.
+  std::vector<InputEvent> Poll(double seenAt = 0);
   bool Closed() const { return closed_; }
+  // Readable when input waits for Poll (the X connection); -1 if unknown.
+  int EventFd() const;
 
  private:
   using Clock = std::chrono::steady_clock;
@@ -49,6 +56,7 @@ class WindowViewer {
   std::string title_;
   double windowWidth_, windowHeight_;  // the window's size, as its resizes say
   double imageWidth_, imageHeight_;    // the newest frame's size
+  HeldButtons held_;  // released before the Close: no drag outlives the window
   bool closed_ = false;
   // fps: the frames shown since `since_`, over at least half a second.
   Clock::time_point since_ = Clock::now();

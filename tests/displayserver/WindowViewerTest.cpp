@@ -7,145 +7,25 @@
 
 #include <chrono>
 #include <cmath>
-#include <csignal>
 #include <cstdlib>
-#include <filesystem>
-#include <fstream>
-#include <regex>
 #include <thread>
 
 #include "aura/Image.h"
 #include "displayserver/WindowViewer.h"
-#include "support/TestSupport.h"
-
-#include <X11/Xlib.h>  // last: its macros (None, Success, ...) break the headers above
+#include "support/XvfbSupport.h"  // last: Xlib's macros
 
 namespace aura {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+using test::ShownWindow;
+using test::WhereIs;
+using test::Xvfb;
 
 const char* const kTitle = "AuraWindowTest";
 
-std::string whereIs(const std::string& program) {
-  std::string path = test::RunCommand("command -v " + program).output;
-  while (!path.empty() && (path.back() == '\n' || path.back() == ' ')) path.pop_back();
-  return path;
-}
-
-// An X server of its own; -displayfd makes it pick a free display number
-// and write it once it accepts clients.
-class Xvfb {
- public:
-  Xvfb(const std::string& program, const std::string& dir)
-      : process_({program, "-displayfd", "1", "-screen", "0", "1024x768x24", "-noreset", "-nolisten", "tcp"},
-                 dir + "/xvfb.log") {}
-  ~Xvfb() {
-    process_.Kill(SIGTERM);
-    process_.Wait(5);
-  }
-  // ":N", or "" if it did not come up within `seconds`.
-  std::string DisplayName(double seconds) const {
-    const std::regex number("(^|\n)([0-9]+)\n");
-    const auto end = Clock::now() + std::chrono::duration<double>(seconds);
-    while (Clock::now() < end) {
-      std::smatch m;
-      const std::string log = process_.Log();
-      if (std::regex_search(log, m, number)) return ":" + m[2].str();
-      std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    }
-    return "";
-  }
-  std::string Log() const { return process_.Log(); }
-
- private:
-  test::Process process_;
-};
-
-// A 24x20x16 volume with structure, as MetaImage (as the cluster tests).
-std::string writeVolume(const std::string& dir) {
-  std::ofstream raw(dir + "/vol.raw", std::ios::binary);
-  for (int z = 0; z < 16; ++z)
-    for (int y = 0; y < 20; ++y)
-      for (int x = 0; x < 24; ++x) raw.put(char((x * 7 + y * 5 + z * 11) % 256));
-  std::ofstream(dir + "/vol.mhd") << "ObjectType = Image\nNDims = 3\nDimSize = 24 20 16\nElementType = MET_UCHAR\n"
-                                     "ElementSpacing = 1 1 1.5\nElementDataFile = vol.raw\n";
-  return dir + "/vol.mhd";
-}
-
-std::string writeConfig(const std::string& dir) {
-  std::ofstream(dir + "/aura.cfg")
-      << "<Aura>\n  <Display width=\"128\" height=\"128\" title=\"" << kTitle << "\"/>\n"
-      << "  <Server timeoutMs=\"10000\" framesInFlight=\"2\"/>\n  <Renderer slices=\"32\"/>\n"
-      << "  <SortLast mode=\"binaryswap\"/>\n"
-      << "  <Performance enabled=\"on\" output=\"" << dir << "/perf-%s.csv\"/>\n"
-      << "  <Viewport type=\"remote\"><Processor name=\"transmit\"/></Viewport>\n"
-         "  <Viewport type=\"slave\"><Processor name=\"receive\"/><Processor name=\"forward\"/>"
-         "<Processor name=\"sort_last\"/><Processor name=\"opengl\"/><Processor name=\"send_buffer\"/></Viewport>\n"
-         "</Aura>\n";
-  return dir + "/aura.cfg";
-}
-
-// What a window manager sends when the user closes a window.
-bool requestClose(const std::string& display, unsigned long window) {
-  Display* x = XOpenDisplay(display.c_str());
-  if (!x) return false;
-  XEvent e{};
-  e.xclient.type = ClientMessage;
-  e.xclient.window = window;
-  e.xclient.message_type = XInternAtom(x, "WM_PROTOCOLS", False);
-  e.xclient.format = 32;
-  e.xclient.data.l[0] = long(XInternAtom(x, "WM_DELETE_WINDOW", False));
-  e.xclient.data.l[1] = CurrentTime;
-  const bool sent = XSendEvent(x, window, False, NoEventMask, &e) != 0;
-  XCloseDisplay(x);  // flushes
-  return sent;
-}
-
-class ShownWindow {
- public:
-  ShownWindow(std::string display, std::string id) : display_(std::move(display)), id_(std::move(id)) {}
-  const std::string& Id() const { return id_; }
-  test::CommandResult X(const std::string& command) const {
-    return test::RunCommand("DISPLAY=" + display_ + " timeout 20 " + command + " 2>&1");
-  }
-  // The frame its title names, -1 if none; fps, as the title says.
-  long long Frame(double* fps = nullptr) const {
-    const std::string name = X("xdotool getwindowname " + id_).output;
-    std::smatch m;
-    if (!std::regex_search(name, m, std::regex(std::string(kTitle) + ": frame ([0-9]+), ([0-9.]+) fps"))) return -1;
-    if (fps) *fps = std::stod(m[2].str());
-    return std::stoll(m[1].str());
-  }
-  // Waits up to `seconds` for a title frame above `frame`; the one seen.
-  long long FrameAfter(long long frame, double seconds) const {
-    const auto end = Clock::now() + std::chrono::duration<double>(seconds);
-    long long shown = Frame();
-    while (shown <= frame && Clock::now() < end) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(50));
-      shown = Frame();
-    }
-    return shown;
-  }
-
- private:
-  std::string display_, id_;
-};
-
-// The last "camera: frame N eye X Y Z" line of the master in `log`.
-bool lastCamera(const std::string& log, long long* frame, double eye[3]) {
-  const std::regex line("camera: frame ([0-9]+) eye (\\S+) (\\S+) (\\S+)\n");
-  bool found = false;
-  for (auto it = std::sregex_iterator(log.begin(), log.end(), line); it != std::sregex_iterator(); ++it) {
-    *frame = std::stoll((*it)[1].str());
-    for (int i = 0; i < 3; ++i) eye[i] = std::stod((*it)[2 + i].str());
-    found = true;
-  }
-  return found;
-}
-
 TEST(WindowViewer, aDragOrbitsTheCameraTheWindowShowsTheFrameAndClosingEndsTheSession) {
-  const std::string xvfb = whereIs("Xvfb"), xdotool = whereIs("xdotool"), import = whereIs("import");
+  const std::string xvfb = WhereIs("Xvfb"), xdotool = WhereIs("xdotool"), import = WhereIs("import");
   if (xvfb.empty() || xdotool.empty() || import.empty())
     GTEST_SKIP() << "needs Xvfb, xdotool and ImageMagick's import (scripts/setup.sh installs them)";
   const std::string dir = test::TempDir("WindowViewer");
@@ -154,7 +34,7 @@ TEST(WindowViewer, aDragOrbitsTheCameraTheWindowShowsTheFrameAndClosingEndsTheSe
   ASSERT_FALSE(display.empty()) << "Xvfb did not report a display within 15 s:\n" << server.Log();
 
   test::Process launch({test::Program("aura-launch"), "-n", "2", "--display", "--window", "--out", dir + "/frames",
-                        "--config", writeConfig(dir), "--", "aura-volume", "--volume", writeVolume(dir), "--tf",
+                        "--config", test::WriteWindowConfig(dir, kTitle), "--", "aura-volume", "--volume", test::WriteWindowVolume(dir), "--tf",
                         "grayscale", "--frames", "1000000", "--eye", "0", "-3.6", "1", "--print-camera", "--quiet"},
                        dir + "/launch.log", {"DISPLAY=" + display});
   struct Stop {  // a failed check leaves no session behind
@@ -165,10 +45,9 @@ TEST(WindowViewer, aDragOrbitsTheCameraTheWindowShowsTheFrameAndClosingEndsTheSe
     }
   } stop{launch};
 
-  const ShownWindow probe(display, "");
-  const test::CommandResult found = probe.X("xdotool search --sync --name '^" + std::string(kTitle) + ":'");
+  test::CommandResult found;
+  const ShownWindow window = ShownWindow::Find(display, kTitle, ":", &found);
   ASSERT_EQ(found.status, 0) << "no window within 20 s: " << found.output << "\n" << launch.Log();
-  const ShownWindow window(display, found.output.substr(0, found.output.find('\n')));
   ASSERT_GE(window.FrameAfter(2, 30), 3) << "the window's title names no frame after 2:\n" << launch.Log();
 
   // 40 pixels right at 0.01 rad per pixel: the eye turns by -0.4 rad about z.
@@ -179,16 +58,9 @@ TEST(WindowViewer, aDragOrbitsTheCameraTheWindowShowsTheFrameAndClosingEndsTheSe
   ASSERT_EQ(drag.status, 0) << drag.output;
   const double expected[3] = {3.6 * std::sin(-0.4), -3.6 * std::cos(-0.4), 1};
   long long moved = -1;
-  double eye[3] = {0, 0, 0};
-  const auto end = Clock::now() + std::chrono::seconds(20);
-  auto close = [&] {
-    return std::abs(eye[0] - expected[0]) < 1e-3 && std::abs(eye[1] - expected[1]) < 1e-3 &&
-           std::abs(eye[2] - expected[2]) < 1e-3;
-  };
-  while (!(lastCamera(launch.Log(), &moved, eye) && close()) && Clock::now() < end)
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  ASSERT_TRUE(close()) << "the master's camera is not at " << expected[0] << " " << expected[1] << " "
-                       << expected[2] << ":\n" << launch.Log();
+  ASSERT_TRUE(test::CameraReaches(launch, expected, 20, &moved))
+      << "the master's camera is not at " << expected[0] << " " << expected[1] << " " << expected[2] << ":\n"
+      << launch.Log();
 
   // A frame the turned camera rendered (frame `moved` on), in the window and
   // in the display's PNG. The title names a frame just before its swap: the
@@ -227,7 +99,7 @@ TEST(WindowViewer, aDragOrbitsTheCameraTheWindowShowsTheFrameAndClosingEndsTheSe
   std::printf("window: camera turned in frame %lld, screenshot = frame %lld (max diff %.4f), %.1f fps\n", moved,
               match, best.max, fps);
 
-  ASSERT_TRUE(requestClose(display, std::stoul(window.Id())));
+  ASSERT_TRUE(test::RequestClose(display, std::stoul(window.Id())));
   ASSERT_EQ(launch.Wait(30), 0) << launch.Log();
   const std::string log = launch.Log();
   EXPECT_NE(log.find("aura-display: the window was closed; ending the session"), std::string::npos) << log;
@@ -237,19 +109,19 @@ TEST(WindowViewer, aDragOrbitsTheCameraTheWindowShowsTheFrameAndClosingEndsTheSe
 
 // Closed before any master came: the display ends at once, with status 0.
 TEST(WindowViewer, closingTheWindowOfADisplayWithoutAMasterEndsIt) {
-  const std::string xvfb = whereIs("Xvfb"), xdotool = whereIs("xdotool");
+  const std::string xvfb = WhereIs("Xvfb"), xdotool = WhereIs("xdotool");
   if (xvfb.empty() || xdotool.empty()) GTEST_SKIP() << "needs Xvfb and xdotool (scripts/setup.sh installs them)";
   const std::string dir = test::TempDir("WindowViewerAlone");
   Xvfb server(xvfb, dir);
   const std::string display = server.DisplayName(15);
   ASSERT_FALSE(display.empty()) << server.Log();
-  test::Process aura({test::Program("aura-display"), "--config", writeConfig(dir), "--set", "Display.mode=window",
-                      "--set", "Renderer.context=glfw"},
+  test::Process aura({test::Program("aura-display"), "--config", test::WriteWindowConfig(dir, kTitle), "--set",
+                      "Display.mode=window", "--set", "Renderer.context=glfw"},
                      dir + "/display.log", {"DISPLAY=" + display});
-  const test::CommandResult found = ShownWindow(display, "").X("xdotool search --sync --name '^" +
-                                                              std::string(kTitle) + ": waiting for the first frame'");
+  test::CommandResult found;
+  ShownWindow::Find(display, kTitle, ": waiting for the first frame", &found);
   ASSERT_EQ(found.status, 0) << found.output << aura.Log();
-  ASSERT_TRUE(requestClose(display, std::stoul(found.output)));
+  ASSERT_TRUE(test::RequestClose(display, std::stoul(found.output)));
   EXPECT_EQ(aura.Wait(10), 0) << aura.Log();
   EXPECT_NE(aura.Log().find("aura-display: the window was closed; ending the session"), std::string::npos)
       << aura.Log();
@@ -267,11 +139,13 @@ std::vector<InputEvent> pollFor(WindowViewer& viewer, InputEvent::Kind kind) {
   return seen;
 }
 
-// The viewer alone, in this process: a 64x32 frame scaled to the 128x128
-// window, the pointer in image pixels, the last frame again after the window
-// was unmapped and mapped, and the close.
-TEST(WindowViewer, scalesTheFrameAndThePointerRedrawsAndCloses) {
-  const std::string xvfb = whereIs("Xvfb"), xdotool = whereIs("xdotool"), import = whereIs("import");
+// The viewer alone, in this process: a 64x32 frame letterboxed in the
+// 128x128 window (scaled by 2, black bars of 32 rows above and below), the
+// pointer in image pixels (over a bar: at the image's edge), the last frame
+// again after the window was unmapped and mapped, and the close, which
+// releases the button still held.
+TEST(WindowViewer, letterboxesTheFrameMapsThePointerRedrawsAndReleasesOnClose) {
+  const std::string xvfb = WhereIs("Xvfb"), xdotool = WhereIs("xdotool"), import = WhereIs("import");
   if (xvfb.empty() || xdotool.empty() || import.empty())
     GTEST_SKIP() << "needs Xvfb, xdotool and ImageMagick's import (scripts/setup.sh installs them)";
   const std::string dir = test::TempDir("WindowViewerUnit");
@@ -295,30 +169,35 @@ TEST(WindowViewer, scalesTheFrameAndThePointerRedrawsAndCloses) {
   for (unsigned y = 0; y < 32; ++y)  // rows bottom-up: the top half blue, the bottom red
     for (unsigned x = 0; x < 64; ++x) frame.Set(x, y, y >= 16 ? Color(0, 0, 1, 1) : Color(1, 0, 0, 1));
   viewer.Show(5, frame);
-  const test::CommandResult found =
-      ShownWindow(display, "").X("xdotool search --sync --name '^AuraViewerUnit: frame 5, 0.0 fps$'");
+  test::CommandResult found;
+  const ShownWindow window = ShownWindow::Find(display, "AuraViewerUnit", ": frame 5, 0.0 fps$", &found);
   ASSERT_EQ(found.status, 0) << found.output;
-  const ShownWindow window(display, found.output.substr(0, found.output.find('\n')));
   const std::string shot = dir + "/window.png";
   auto grab = [&] {
     const test::CommandResult r = window.X(import + " -window " + window.Id() + " png24:" + shot);
     EXPECT_EQ(r.status, 0) << r.output;
     return Image::ReadPng(shot);
   };
-  auto shownRight = [](const Image& s) {  // away from the blended middle rows
-    return s.Width() == 128 && s.Height() == 128 && s.At(10, 10) == Color(1, 0, 0, 1) &&
-           s.At(120, 50) == Color(1, 0, 0, 1) && s.At(10, 120) == Color(0, 0, 1, 1) &&
-           s.At(120, 80) == Color(0, 0, 1, 1);
+  auto shownRight = [](const Image& s) {  // rows bottom-up, away from the blended ones
+    const Color black(0, 0, 0, 1), red(1, 0, 0, 1), blue(0, 0, 1, 1);
+    return s.Width() == 128 && s.Height() == 128 && s.At(10, 10) == black && s.At(120, 28) == black &&
+           s.At(10, 36) == red && s.At(120, 58) == red && s.At(10, 70) == blue && s.At(120, 92) == blue &&
+           s.At(10, 100) == black && s.At(64, 127) == black;
   };
   EXPECT_TRUE(shownRight(grab()));
 
-  ASSERT_EQ(window.X("xdotool mousemove --window " + window.Id() + " 64 96").status, 0);
+  ASSERT_EQ(window.X("xdotool mousemove --window " + window.Id() + " 64 80").status, 0);
   const std::vector<InputEvent> moved = pollFor(viewer, InputEvent::Kind::MouseMove);
   ASSERT_FALSE(moved.empty());
   EXPECT_EQ(moved.back().kind, InputEvent::Kind::MouseMove);
   EXPECT_EQ(moved.back().x, 32);  // 64 of 128 window pixels: 32 of 64 image pixels
-  EXPECT_EQ(moved.back().y, 24);  // 96 of 128: 24 of 32
+  EXPECT_EQ(moved.back().y, 24);  // 80 - 32 of the bar above, halved
   for (const InputEvent& e : moved) EXPECT_NE(e.kind, InputEvent::Kind::Resize);
+  ASSERT_EQ(window.X("xdotool mousemove --window " + window.Id() + " 10 5").status, 0);
+  const std::vector<InputEvent> overBar = pollFor(viewer, InputEvent::Kind::MouseMove);
+  ASSERT_FALSE(overBar.empty());
+  EXPECT_EQ(overBar.back().x, 5);
+  EXPECT_EQ(overBar.back().y, 0);  // over the bar above: the image's top row
 
   ASSERT_EQ(window.X("xdotool windowunmap --sync " + window.Id() + " windowmap --sync " + window.Id()).status, 0);
   bool redrawn = false;
@@ -328,10 +207,22 @@ TEST(WindowViewer, scalesTheFrameAndThePointerRedrawsAndCloses) {
   }
   EXPECT_TRUE(redrawn) << "the remapped window did not show the frame again";
 
-  ASSERT_TRUE(requestClose(display, std::stoul(window.Id())));
+  // A drag in progress when the window closes: the release comes first.
+  ASSERT_EQ(window.X("xdotool mousedown 1").status, 0);
+  const std::vector<InputEvent> pressed = pollFor(viewer, InputEvent::Kind::MouseButton);
+  ASSERT_FALSE(pressed.empty());
+  EXPECT_EQ(pressed.back().action, 1);
+  ASSERT_TRUE(test::RequestClose(display, std::stoul(window.Id())));
   const std::vector<InputEvent> closing = pollFor(viewer, InputEvent::Kind::Close);
-  ASSERT_FALSE(closing.empty());
+  ASSERT_GE(closing.size(), 2u);
   EXPECT_EQ(closing.back().kind, InputEvent::Kind::Close);
+  const InputEvent& release = closing[closing.size() - 2];
+  EXPECT_EQ(release.kind, InputEvent::Kind::MouseButton);
+  EXPECT_EQ(release.key, 0);  // GLFW's left button
+  EXPECT_EQ(release.action, 0);
+  EXPECT_EQ(release.x, 5);  // where the pointer was
+  EXPECT_EQ(release.y, 0);
+  EXPECT_GE(release.time, pressed.back().time);
   EXPECT_TRUE(viewer.Closed());
   EXPECT_TRUE(viewer.Poll().empty());
 }

@@ -267,10 +267,11 @@ std::unique_ptr<RenderContext> CreateGlfwContext(const Config& config) {
 
 }  // namespace aura
 
-// GLFW 3.3 on Debian is X11 only; ConnectionNumber reads the Display's fd
-// without linking libX11 here.
-#define GLFW_EXPOSE_NATIVE_X11
-#include <GLFW/glfw3native.h>
+// GLFW 3.3 on Debian is X11 only. Its glfw3native.h wants Xrandr's headers
+// too, so the one function is declared here; ConnectionNumber reads the
+// Display's fd without linking libX11 here.
+#include <X11/Xlib.h>
+extern "C" Display* glfwGetX11Display(void);
 
 namespace aura {
 namespace {

@@ -35,6 +35,9 @@ class RenderContext {
   virtual std::vector<InputEvent> PollEvents() { return {}; }
   virtual bool ShouldClose() const { return false; }
   virtual void SetTitle(const std::string& title) { (void)title; }
+  // Where a window's input arrives (the X connection's socket), for a
+  // caller that waits on it rather than polling; -1 for headless contexts.
+  virtual int EventFd() const { return -1; }
 };
 
 // The back ends behind RenderContext::Create, one per file (OSMesaContext.cpp,
