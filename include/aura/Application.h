@@ -41,10 +41,10 @@ class Application {
   // Reactors see every event, in the order added, before React(); what they
   // change in the scene goes out with the frame's delta.
   void AddReactor(std::shared_ptr<Reactor> reactor);
-  // After this frame's chain has run, its image (if this process has one:
-  // Server mode="local") is written next to Display output as
-  // screenshot_NNNN.png, NNNN the frame number; in the cluster the display
-  // server holds the image, and a line says so.
+  // This frame's picture is written next to Display output as
+  // screenshot_NNNN.png, NNNN the frame number: by this process after the
+  // chain has run (Server mode="local"), or in the cluster by the display
+  // server, which has the composited frame (the transmit processor asks it).
   void RequestScreenshot() { screenshot_ = true; }
 
   Scene& GetScene() { return scene_; }

@@ -2,26 +2,25 @@
 
 #include <algorithm>
 #include <atomic>
-#include <condition_variable>
 #include <csignal>
 #include <cstdio>
 #include <deque>
 #include <filesystem>
 #include <map>
-#include <mutex>
 #include <set>
 #include <system_error>
-#include <thread>
 
 #include "aura/Config.h"
 #include "aura/Error.h"
 #include "core/cluster/ConnectAs.h"
 #include "core/cluster/FramePackets.h"
+#include "core/io/Screenshot.h"
 #include "core/perf/PerformanceMonitor.h"
 #include "core/net/Server.h"
 #include "displayserver/BrowserViewer.h"
 #include "displayserver/DisplayCompositing.h"
 #include "displayserver/FrameAssembly.h"
+#include "displayserver/Ticker.h"
 #include "displayserver/WindowViewer.h"
 
 namespace aura {
@@ -52,8 +51,8 @@ net::ServerOptions serverOptions(const Config& config, std::uint16_t port, Perfo
   return o;
 }
 
-// With a window the tick also polls its events: this often, at the latest,
-// they go to the master.
+// With a window the tick also polls its events. Input wakes it at once
+// (Ticker); this catches what Xlib read into its queue behind the socket.
 constexpr Ms kWindowTick{8};
 
 }  // namespace
@@ -107,10 +106,12 @@ struct DisplayServer::Impl {
   void onMessage(const net::SessionPtr& session, net::Message m) {
     const net::Role role = session->PeerHello().role;
     if (m.type == net::MessageType::FrameInput && role == net::Role::Master) return onFrameInput(session, m);
+    if (m.type == net::MessageType::Screenshot && role == net::Role::Master) return onScreenshot(session, m);
     const bool tiles = m.type == net::MessageType::DisplayTiles || m.type == net::MessageType::DisplayTilesLz4;
     if (!tiles || role != net::Role::Slave)
       return reject(session, "unexpected " + net::TypeName(m.type) + " message from a " + net::RoleName(role) +
-                                 " (the display takes DisplayTiles from slaves, FrameInput from the master)");
+                                 " (the display takes DisplayTiles from slaves, FrameInput and Screenshot from the "
+                                 "master)");
     // The display's frame runs from the first piece to a present, then from
     // one present to the next.
     if (!performance.InFrame()) performance.BeginFrame();
@@ -160,6 +161,16 @@ struct DisplayServer::Impl {
     } catch (const DecodeError& e) {
       reject(session, e.what());
     }
+  }
+
+  // Sent before the frame's SceneUpdate, so before any rank delivers it.
+  void onScreenshot(const net::SessionPtr& session, const net::Message& m) {
+    if (!m.payload.empty()) return reject(session, "malformed Screenshot message: a payload of " +
+                                                       std::to_string(m.payload.size()) + " bytes (expected none)");
+    if (m.frame < nextFrame)
+      return server.Log("screenshot: frame " + std::to_string(m.frame) + " was shown already; none written");
+    screenshots.insert(m.frame);
+    if (screenshots.size() > kMaxInputFrames) screenshots.erase(screenshots.begin());
   }
 
   void recordLatency(const std::vector<double>& times, double shownAt) {
@@ -217,7 +228,10 @@ struct DisplayServer::Impl {
   }
 
   void present(std::uint64_t frame, const Image& image) {
-    if (window) window->Show(frame, image);
+    if (window) {
+      window->Show(frame, image);
+      pollWindow();  // the swap may have read input into Xlib's queue, where the socket does not show it
+    }
     if (viewer) {
       try {
         viewer->Publish(frame, image);
@@ -226,6 +240,10 @@ struct DisplayServer::Impl {
       }
     }
     if (writePngs) writePng(frame, image);
+    // Frames before this one that asked for a screenshot were dropped.
+    const bool shot = screenshots.count(frame) != 0;
+    screenshots.erase(screenshots.begin(), screenshots.upper_bound(frame));
+    if (shot) server.Log(WriteScreenshot(image, pattern, frame));
     acknowledge(frame);
   }
 
@@ -267,7 +285,7 @@ struct DisplayServer::Impl {
   // the master's loop ends on the Close, and it leaves as after its last frame.
   void pollWindow() {
     if (!window || window->Closed()) return;
-    std::vector<InputEvent> events = window->Poll();
+    std::vector<InputEvent> events = window->Poll(ticker ? ticker->TakeSeen() : 0);
     if (window->Closed()) {
       server.Log("the window was closed; ending the session");
       ending = true;
@@ -302,15 +320,6 @@ struct DisplayServer::Impl {
     server.Stop();
   }
 
-  // The server has no timer of its own: this thread posts a tick.
-  void runTicker() {
-    std::unique_lock lock(tickerMutex);
-    while (!tickerStop) {
-      if (tickerWake.wait_for(lock, tick, [this] { return tickerStop; })) break;
-      server.Post([this] { onTick(); });
-    }
-  }
-
   std::string pattern;
   bool writePngs;
   GlCompositing gl;  // before the assembly, which composites with it
@@ -328,12 +337,11 @@ struct DisplayServer::Impl {
   std::deque<std::uint64_t> pendingAcks;
   std::map<std::uint64_t, std::vector<double>> inputOf;  // frame -> times of the display's events it applies
   std::map<std::uint64_t, double> presentedAt;           // the newest frames' present times (InputClock)
+  std::set<std::uint64_t> screenshots;                   // frames the master asked a screenshot of
   std::atomic<std::uint64_t> presented{0}, dropped{0};
   PerformanceMonitor performance;  // <Performance>: aura-perf-display.csv
 
-  std::mutex tickerMutex;
-  std::condition_variable tickerWake;
-  bool tickerStop = false;
+  std::unique_ptr<Ticker> ticker;  // while Run() runs
 
   net::Server server;  // destroyed after the viewer, which posts to it
   std::unique_ptr<WindowViewer> window;  // Display mode="window"; on the server thread
@@ -355,23 +363,14 @@ void DisplayServer::StopOnSignals() {
 }
 
 void DisplayServer::Run() {
-  {
-    std::lock_guard lock(impl_->tickerMutex);
-    impl_->tickerStop = false;
-  }
+  Impl& impl = *impl_;
+  impl.ticker = std::make_unique<Ticker>(impl.tick, impl.window ? impl.window->EventFd() : -1,
+                                         [&impl] { impl.server.Post([&impl] { impl.onTick(); }); });
   // Joins the ticker however Run() ends, so no tick is posted after it.
-  struct Ticker {
-    Impl* impl;
-    std::thread thread{[this] { impl->runTicker(); }};
-    ~Ticker() {
-      {
-        std::lock_guard lock(impl->tickerMutex);
-        impl->tickerStop = true;
-      }
-      impl->tickerWake.notify_all();
-      thread.join();
-    }
-  } ticker{impl_.get()};
+  struct Stop {
+    Impl& impl;
+    ~Stop() { impl.ticker.reset(); }
+  } stop{impl};
   impl_->server.Run();
   const PerformanceMonitor::Latency latency = impl_->performance.InputLatency();
   if (latency.count > 0) {

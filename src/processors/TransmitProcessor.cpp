@@ -72,6 +72,11 @@ void TransmitProcessor::doProcess(Frame& frame) {
     display_->Send(PackFrameInput(inputTimes_, frame.number));
     inputTimes_.clear();
   }
+  // The display has the composited frame: it writes the screenshot.
+  if (display_ && frame.screenshot) {
+    display_->Send(net::Message{net::MessageType::Screenshot, frame.number, {}});
+    frame.screenshot = false;
+  }
   onRankZero([&] { connection_->Send(message); });
   if (updateBytes_.empty()) {
     initialSendMs_ = msSince(start);

@@ -24,6 +24,10 @@ struct Frame {
   double dt = 0.0;              // seconds since the previous frame
   std::vector<InputEvent> events;  // input of this frame
   std::optional<Image> image;   // the read-back colour buffer, once a processor has read it
+  // Application::RequestScreenshot() asked for this frame's picture. The
+  // transmit processor hands it to the display server (which has the
+  // composited frame) and clears it; otherwise the app writes frame.image.
+  bool screenshot = false;
   // Set by a processor when the session is over (the master said goodbye):
   // no later processor runs and the process shuts down.
   bool endSession = false;

@@ -29,7 +29,8 @@ class NetError : public std::runtime_error {
 };
 
 inline constexpr std::uint32_t kMagic = 0x41525541;  // the bytes "AURA"
-inline constexpr std::uint16_t kProtocolVersion = 3;  // 3: the token is proven, not sent; input carries its time
+// 3: the token is proven, not sent; input carries its time. 4: Screenshot.
+inline constexpr std::uint16_t kProtocolVersion = 4;
 inline constexpr std::size_t kHeaderSize = 24;
 // The limit of every message before the hello completes (Hello, Welcome,
 // Refuse), so an unauthenticated peer cannot make us allocate maxMessageBytes.
@@ -60,6 +61,7 @@ enum class MessageType : std::uint16_t {
   DisplayTilesLz4 = 201, // the same payload as an LZ4 block (SortLast compress="lz4", core/base/Lz4.h)
   DisplayInput = 202,    // display -> master: input events taken at the display (docs/interactive.md)
   FrameInput = 203,      // master -> display: the times of the display's events the frame in the header applies
+  Screenshot = 204,      // master -> display, empty: write the frame in the header as a screenshot once shown
 };
 
 bool IsKnownType(std::uint16_t type);

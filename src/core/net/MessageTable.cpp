@@ -32,6 +32,7 @@ constexpr std::array kMessages{
     MessageInfo{MessageType::DisplayTilesLz4, "DisplayTilesLz4"},
     MessageInfo{MessageType::DisplayInput, "DisplayInput"},
     MessageInfo{MessageType::FrameInput, "FrameInput"},
+    MessageInfo{MessageType::Screenshot, "Screenshot"},
 };
 
 const MessageInfo* find(std::uint16_t type) {

@@ -14,6 +14,7 @@
 #include "aura/Error.h"
 #include "aura/Viewport.h"
 #include "aura/sdk/Frame.h"
+#include "core/io/Screenshot.h"
 #include "core/perf/PerformanceMonitor.h"
 #include "core/runtime/CommandLine.h"
 
@@ -39,22 +40,15 @@ void Application::AddReactor(std::shared_ptr<Reactor> reactor) {
 
 namespace {
 
+// With a display server the transmit processor has handed the request on
+// (and cleared it); a local app writes its own image.
 void writeScreenshot(const Frame& frame, const std::string& program) {
   if (!frame.image) {
-    std::cerr << program << ": screenshot: this process has no image (the display server shows the frames)\n";
+    std::cerr << program << ": screenshot: this process has no image and no display server to write it\n";
     return;
   }
-  char name[64];
-  std::snprintf(name, sizeof name, "screenshot_%04llu.png", static_cast<unsigned long long>(frame.number));
-  const std::filesystem::path folder =
-      std::filesystem::path(frame.environment.GetConfig().display.output).parent_path();
-  const std::string path = (folder / name).string();
-  try {
-    frame.image->WritePng(path);
-    std::cerr << program << ": screenshot: " << path << "\n";
-  } catch (const FileError& e) {  // a failed screenshot does not end the session
-    std::cerr << program << ": screenshot: " << e.what() << "\n";
-  }
+  const std::string line = WriteScreenshot(*frame.image, frame.environment.GetConfig().display.output, frame.number);
+  std::cerr << (program + ": " + line + "\n");
 }
 
 }  // namespace
@@ -134,9 +128,10 @@ int RunApplication(Application& app, int argc, char** argv) {
         }
         app.Step(frame.dt);
       }
+      frame.screenshot = app.screenshot_;
+      app.screenshot_ = false;
       env.GetViewport().Run(frame);
-      if (app.screenshot_) {
-        app.screenshot_ = false;
+      if (frame.screenshot) {
         writeScreenshot(frame, program);
       }
       frameMs.push_back(std::chrono::duration<double, std::milli>(Clock::now() - start).count());

@@ -189,7 +189,7 @@ TEST(MessageCodec, malformedHeadersAreRejectedWithTheReason) {
   const BadHeader cases[] = {
       {"magic", 0, "GET ", MalformedReason::BadMagic, "bad magic 0x20544547 (expected 0x41525541, \"AURA\")", ""},
       {"version", 4, std::string("\x02\x00", 2), MalformedReason::BadVersion,
-       "unsupported protocol version 2 (this side speaks 3)", ""},
+       "unsupported protocol version 2 (this side speaks 4)", ""},
       {"type", 6, std::string("\x39\x00", 2), MalformedReason::UnknownType, "unknown message type 57", ""},
       {"zero type", 6, std::string("\x00\x00", 2), MalformedReason::UnknownType, "unknown message type 0", ""},
       {"size", 8, std::string("\xD0\x07\x00\x00", 4), MalformedReason::Oversized,
@@ -348,7 +348,7 @@ TEST(MessageCodec, helloCheckNamesTheReason) {
   // Another version's Hello is not read past its role.
   Message v2 = Pack(Hello{2, Role::Master, "", "m"});
   v2.payload.resize(7);
-  EXPECT_EQ(refusal(two, v2), "unsupported protocol version 2 (this side speaks 3)");
+  EXPECT_EQ(refusal(two, v2), "unsupported protocol version 2 (this side speaks 4)");
   EXPECT_EQ(refusal(two, Pack(Register{"h", 1, -1})), "expected Hello, got Register");
   EXPECT_EQ(refusal(two, Message{MessageType::Hello, 0, bytesOf("x")}),
             "malformed Hello message: version: truncated (need 2 bytes, 1 left)");
