@@ -5,7 +5,8 @@
 # SAMPLES times a second apart), the display's median frame time and the
 # input-to-display latency over the drags' events; "present" is the
 # display's present_ms (the window's upload, blit and swap, and the ack; no
-# PNGs are written).
+# PNGs are written); "median / frame" the latency in display frame times
+# (the issue's target: at most 1.5).
 # Usage: bench/window-session.sh [BUILD_DIR] (env: SIZE=512 COUNTS="2 4" MODE=binaryswap DRAGS=4 SAMPLES=5
 #        IN_FLIGHT=1 VOLUME=: a small synthetic volume, or a file such as data/ct-head.mhd)
 set -euo pipefail
@@ -39,8 +40,8 @@ median() {
   awk -F, -v name="$2" 'NR==1 { for (i = 1; i <= NF; ++i) if ($i == name) c = i; next } c { print $c }' "$1" |
     sort -g | awk '{ v[NR] = $1 } END { if (NR) print v[int((NR + 1) / 2)] }'
 }
-echo "| n | size | events | latency median ms | p95 ms | window fps (title, median of ${SAMPLES:-5}) | display frame ms | present ms |"
-echo "|---|------|--------|-------------------|--------|-----------------------------|------------------|------------|"
+echo "| n | size | events | latency median ms | p95 ms | window fps (title, median of ${SAMPLES:-5}) | display frame ms | present ms | median / frame |"
+echo "|---|------|--------|-------------------|--------|-----------------------------|------------------|------------|----------------|"
 for n in ${COUNTS:-2 4}; do
   run=$work/n$n
   mkdir -p "$run"
@@ -75,6 +76,7 @@ EOF
   read -r events median p95 < <(sed 's/latency over \([0-9]*\) events: median \([0-9.]*\) ms, p95 \([0-9.]*\) ms/\1 \2 \3/' <<<"$line")
   frame=$(median "$run/perf-display.csv" frame_ms)
   present=$(median "$run/perf-display.csv" present_ms)
-  printf '| %s | %s² | %s | %.1f | %.1f | %s | %.1f | %.2f |\n' "$n" "$size" "$events" "$median" "$p95" "${fps:-?}" \
-    "${frame:-0}" "${present:-0}"
+  ratio=$(awk -v m="$median" -v f="${frame:-0}" 'BEGIN { printf "%.2f", (f > 0 ? m / f : 0) }')
+  printf '| %s | %s² | %s | %.1f | %.1f | %s | %.1f | %.2f | %s |\n' "$n" "$size" "$events" "$median" "$p95" \
+    "${fps:-?}" "${frame:-0}" "${present:-0}" "$ratio"
 done
