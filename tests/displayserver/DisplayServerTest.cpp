@@ -192,6 +192,28 @@ TEST(DisplayServer, wrongTokenIsRefusedWhileTheSessionGoesOn) {
   EXPECT_TRUE(std::filesystem::exists(display.FramePath(0)));
 }
 
+// The master's Screenshot names a frame: the display writes that composited
+// frame next to its frames, and no other; one with a payload is refused.
+TEST(DisplayServer, aScreenshotIsTheCompositedFrameTheMasterNamed) {
+  Display display("screenshot");
+  auto master = display.Connect(net::Role::Master, "master");
+  auto ranks = connectRanks(display, 2);
+  master->Send(net::Message{net::MessageType::Screenshot, 1, {}});
+  for (std::uint64_t frame = 0; frame < 2; ++frame) {
+    sendStrips(ranks, frame);
+    EXPECT_EQ(receiveFrameDone(*master), frame);
+  }
+  const std::string shot = display.Frames() + "/screenshot_0001.png";
+  EXPECT_NE(display.Log().find("aura-display: screenshot: " + shot + "\n"), std::string::npos) << display.Log();
+  EXPECT_EQ(test::Compare(Image::ReadPng(shot), Image::ReadPng(display.FramePath(1))).max, 0);
+  EXPECT_FALSE(std::filesystem::exists(display.Frames() + "/screenshot_0000.png"));
+
+  master->Send(net::Message{net::MessageType::Screenshot, 2, std::vector<std::byte>(3, std::byte{1})});
+  EXPECT_TRUE(display.Process().WaitForLog(
+      "(master): malformed Screenshot message: a payload of 3 bytes (expected none); closing the session", 2))
+      << display.Log();
+}
+
 TEST(DisplayServer, badPieceClosesOnlyItsSession) {
   Display display("bad-piece");
   auto master = display.Connect(net::Role::Master, "master");

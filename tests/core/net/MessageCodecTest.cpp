@@ -93,7 +93,7 @@ void expectSame(const std::vector<Message>& a, const std::vector<Message>& b) {
 
 TEST(MessageCodec, headerIsTwentyFourLittleEndianBytes) {
   const auto b = Encode(Message{MessageType::SceneUpdate, 0x0102030405060708ull, bytesOf("xyz")});
-  const std::vector<std::byte> expected = bytesOf(std::string("AURA") + std::string("\x03\x00\x14\x00\x03\x00\x00\x00", 8) +
+  const std::vector<std::byte> expected = bytesOf(std::string("AURA") + std::string("\x04\x00\x14\x00\x03\x00\x00\x00", 8) +
                                                   std::string("\x08\x07\x06\x05\x04\x03\x02\x01", 8) +
                                                   std::string("\x00\x00\x00\x00", 4) + "xyz");
   EXPECT_EQ(b, expected);
