@@ -35,6 +35,15 @@ find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 find_package(Boost 1.74 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
+# The MPI transport for compositing (<SortLast transport="mpi">): on where
+# MPI is found (Debian: libopenmpi-dev), off otherwise; the rest of Aura
+# needs no MPI.
+set(MPI_CXX_SKIP_MPICXX ON)  # the C API only
+find_package(MPI COMPONENTS CXX QUIET)
+option(AURA_WITH_MPI "Build the MPI transport for compositing (needs MPI, e.g. libopenmpi-dev)" ${MPI_CXX_FOUND})
+if(AURA_WITH_MPI AND NOT MPI_CXX_FOUND)
+  message(FATAL_ERROR "AURA_WITH_MPI is on but no MPI was found (apt-get install libopenmpi-dev openmpi-bin)")
+endif()
 
 # Headers made at build time (the embedded shaders), included as "core/...".
 set(AURA_GENERATED_DIR ${PROJECT_BINARY_DIR}/generated)

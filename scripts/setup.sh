@@ -16,9 +16,10 @@ packages=(
   libgdcm-dev dcmtk nlohmann-json3-dev
   invesalius-examples mricron-data libvolpack1-dev
   # The cross-host tests (scripts/netns-cluster.sh, tests/apps/MultiHostTest):
-  # namespaces, an sshd per emulated host, and mpirun. libopenmpi-dev too,
-  # although nothing links MPI: with mpicc but no mpi.h, bench/'s
-  # find_package(MPI) fails the configure.
+  # namespaces, an sshd per emulated host, and mpirun. libopenmpi-dev (mpi.h,
+  # libmpi) and openmpi-bin (mpirun) for the MPI transport of compositing
+  # (<SortLast transport="mpi">, AURA_WITH_MPI) and its tests, which run
+  # the slaves under mpirun.
   iproute2 openssh-server openssh-client openmpi-bin libopenmpi-dev
   # The interactive display (docs/interactive.md): JPEG frames for the browser
   # viewer; its test drives chromium (puppeteer-core from npm, tests/browser).

@@ -24,6 +24,14 @@ target_link_libraries(aura
   PUBLIC glm::glm CLI11::CLI11
   PRIVATE aura_warnings PkgConfig::OSMESA PkgConfig::EGL PkgConfig::GLFW PkgConfig::TINYXML2 PkgConfig::LZ4
           PkgConfig::TURBOJPEG PNG::PNG ZLIB::ZLIB OpenSSL::Crypto Boost::headers Threads::Threads ${CMAKE_DL_LIBS})
+# 1 where the MPI transport is built: the config rules reject
+# transport="mpi" without it.
+if(AURA_WITH_MPI)
+  target_link_libraries(aura PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(aura PRIVATE AURA_WITH_MPI=1 OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)
+else()
+  target_compile_definitions(aura PRIVATE AURA_WITH_MPI=0)
+endif()
 
 # Aura::sdk, for processor plugins: libaura, and only the plugin's entry
 # point (AURA_PLUGIN marks it) visible from the module.

@@ -44,14 +44,14 @@ add_library(fuzz_io STATIC ${root}/src/core/io/VolumeIO.cpp ${root}/src/core/io/
   ${root}/src/core/io/FieldText.cpp ${root}/src/core/io/DicomSlice.cpp ${root}/src/core/io/DicomSeries.cpp)
 target_link_libraries(fuzz_io PUBLIC fuzz_scene gdcmMSFF z)
 
-# Compositing without its GL and TCP parts, the perf timers it reports to,
+# Compositing without its GL, TCP and MPI parts (the config built as without MPI), the perf timers it reports to,
 # the config that names its strategies, and the PNG file's alpha bytes.
 file(GLOB compositing_src ${root}/src/core/compositing/*.cpp)
-list(FILTER compositing_src EXCLUDE REGEX "/(Gl|Tcp)[A-Za-z]*\\.cpp$")
+list(FILTER compositing_src EXCLUDE REGEX "/(Gl|Tcp|Mpi)[A-Za-z]*\\.cpp$")
 file(GLOB config_src ${root}/src/core/config/*.cpp)
 add_library(fuzz_compositing STATIC ${compositing_src} ${config_src} ${root}/src/core/perf/PerformanceMonitor.cpp
   ${root}/src/core/io/Png.cpp)
-target_compile_definitions(fuzz_compositing PRIVATE AURA_DATA_FROM_LIB="../share/aura")
+target_compile_definitions(fuzz_compositing PRIVATE AURA_DATA_FROM_LIB="../share/aura" AURA_WITH_MPI=0)
 find_package(PNG REQUIRED)
 target_link_libraries(fuzz_compositing PUBLIC fuzz_net PkgConfig::TINYXML2 PNG::PNG ${CMAKE_DL_LIBS})
 

@@ -5,6 +5,10 @@
 
 #include "core/cluster/Advertise.h"
 #include "core/cluster/ConnectAs.h"
+#include "core/compositing/TcpCommunicator.h"
+#if AURA_WITH_MPI
+#include "core/compositing/MpiCommunicator.h"
+#endif
 
 namespace aura {
 namespace {
@@ -42,6 +46,12 @@ std::unique_ptr<ClusterSession> ClusterSession::Join(const Config& config, int r
   s->listener_ = std::make_unique<net::Listener>(
       config.server.bind, 0, HelloAs(config, net::Role::Slave, "slave"), std::vector<net::Role>{net::Role::Master, net::Role::Slave},
       timeout, config.server.maxMessageBytes);
+  // Before the ARS counts this slave in: a build without MPI, or no mpirun.
+  const bool mpi = config.sortLast.transport == "mpi";
+  if (mpi) CheckConfigRules(config);
+#if AURA_WITH_MPI
+  if (mpi) MpiCommunicator::RequireMpiLaunch();
+#endif
   // The compositing listener is bound before registering: its port goes
   // in the session table, so every rank can reach every other directly.
   TcpCommunicator::Options peerOptions;
@@ -49,14 +59,23 @@ std::unique_ptr<ClusterSession> ClusterSession::Join(const Config& config, int r
   peerOptions.token = config.server.token;
   peerOptions.timeout = timeout;
   peerOptions.maxMessageBytes = config.server.maxMessageBytes;
-  auto pixelListener = TcpCommunicator::ListenForPeers(peerOptions);
+  std::unique_ptr<net::Listener> pixelListener;
+  if (!mpi) pixelListener = TcpCommunicator::ListenForPeers(peerOptions);
   s->registration_ = ArsClient::Register(config, AdvertisedHost(config), s->listener_->Port(), rankHint,
-                                         std::nullopt, pixelListener->Port());
+                                         std::nullopt, pixelListener ? pixelListener->Port() : 0);
   s->rank_ = s->registration_.rank;
   s->table_ = s->registration_.table;
-  s->peers_ = std::make_unique<TcpCommunicator>(int(s->rank_), int(s->WorldSize()), peerOptions,
-                                                std::move(pixelListener));
-  s->peers_->SetPeers(s->registration_.pixels);
+  if (mpi) {
+#if AURA_WITH_MPI
+    s->peers_ = std::make_unique<MpiCommunicator>(int(s->rank_), int(s->WorldSize()),
+                                                  MpiCommunicator::Options{timeout, config.server.maxMessageBytes});
+#endif
+  } else {
+    auto tcp = std::make_unique<TcpCommunicator>(int(s->rank_), int(s->WorldSize()), peerOptions,
+                                                 std::move(pixelListener));
+    tcp->SetPeers(s->registration_.pixels);
+    s->peers_ = std::move(tcp);
+  }
   const std::string self = "slave " + std::to_string(s->rank_);
 
   // Children first, then upstream: the tree is wired bottom-up, so when

@@ -14,7 +14,7 @@
 #include "aura/Config.h"
 #include "core/cluster/FramePackets.h"
 #include "core/cluster/ArsClient.h"
-#include "core/compositing/TcpCommunicator.h"
+#include "core/compositing/Communicator.h"
 #include "core/net/Connection.h"
 
 namespace aura {
@@ -45,7 +45,10 @@ class ClusterSession {
   // (rank hint -1: any), waits for the session table, connects to its children and
   // accepts its upstream: the master for rank 0, the parent slave otherwise.
   // Peers that fail the hello are logged and refused meanwhile. NetError on
-  // any failure or timeout.
+  // any failure or timeout. With SortLast transport="mpi" the compositing
+  // peers are MPI's ranks instead (no second port): this process must run
+  // under mpirun, and its MPI rank must be the ARS's (aura-slave passes MPI's
+  // rank as the hint), else a NetError says which.
   static std::unique_ptr<ClusterSession> Join(const Config& config, int rankHint);
 
   unsigned Rank() const { return rank_; }
@@ -100,7 +103,7 @@ class ClusterSession {
   std::unique_ptr<net::Connection> upstream_;
   std::unique_ptr<net::Connection> display_;
   std::vector<Child> children_;
-  std::unique_ptr<TcpCommunicator> peers_;
+  std::unique_ptr<Communicator> peers_;  // TcpCommunicator or MpiCommunicator
   net::Message current_;
   bool peeked_ = false;  // current_ is the next message, not yet received
   std::uint64_t replicaHash_ = 0;

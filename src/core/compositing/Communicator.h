@@ -1,7 +1,7 @@
 // How compositing strategies reach the other ranks: tagged byte messages
 // between ranks, blocking receives with a timeout. Two implementations: an
-// in-process group (InProcessGroup.h: n ranks as threads, for tests) and
-// TCP (TcpCommunicator.h). docs/compositing/common.md describes the wire
+// in-process group (InProcessGroup.h: n ranks as threads, for tests), TCP
+// (TcpCommunicator.h) and MPI (MpiCommunicator.h, with AURA_WITH_MPI). docs/compositing/common.md describes the wire
 // format.
 #pragma once
 
@@ -16,8 +16,9 @@ namespace aura {
 class PerformanceMonitor;
 
 // Spare capacity a send buffer should have (PackRegion's spareCapacity) so
-// that the TCP communicator appends its trailer without copying the pixels.
-inline constexpr std::size_t kSendSpare = 8;
+// that the TCP (8 bytes) and MPI (12 bytes) communicators append their
+// trailers without copying the pixels.
+inline constexpr std::size_t kSendSpare = 16;
 
 // One rank's end. Not thread-safe: one thread at a time calls Send and
 // Receive (the TCP implementation's own threads only fill its mailbox).

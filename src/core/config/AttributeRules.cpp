@@ -201,6 +201,7 @@ const std::vector<AttributeRule>& attributeRules() {
       {"SortLast", "compose", choice(&C::sortLast, &C::SortLast::compose, {"cpu", "gl"})},
       {"SortLast", "sparse", sparse()},
       {"SortLast", "compress", compress()},
+      {"SortLast", "transport", choice(&C::sortLast, &C::SortLast::transport, {"tcp", "mpi"})},
 
       {"Performance", "enabled", onOff(&C::performance, &C::Performance::enabled)},
       {"Performance", "interval",

@@ -50,6 +50,12 @@ void CheckConfigRules(const Config& config) {
                       "Renderer context=\"glfw\" for a window (it is \"" + config.renderer.context +
                           "\", which renders off-screen); or mode=\"headless\"");
   }
+  if (config.sortLast.transport == "mpi" && !AURA_WITH_MPI) {
+    const Where w = whereSet(config, "SortLast.transport");
+    throw ConfigError(w.file, w.line, "SortLast.transport", "mpi",
+                      "\"tcp\": this Aura was built without MPI (install libopenmpi-dev and configure with "
+                      "-DAURA_WITH_MPI=ON)");
+  }
   // The render target holds RGBA32F for rgba8 and rgba32f (GLRenderTarget).
   const std::uint64_t bytesPerPixel = config.renderer.framebuffer == "rgba16f" ? 8 : 16;
   const std::uint64_t bytes = std::uint64_t(config.display.width) * config.display.height * bytesPerPixel;
