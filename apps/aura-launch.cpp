@@ -86,6 +86,9 @@ int main(int argc, char** argv) {
                "with --display: the display shows the frames in a window and sends its input to the master; "
                "closing it ends the session");
   cli.add_option("--dump", options.dumpDir, "every slave also writes its rendered frames to DIR/rank<R>-frame_NNNN.png");
+  cli.add_flag("--mpirun", options.mpirun,
+               "start the slaves under mpirun -np N on this machine, compositing over MPI "
+               "(--set SortLast.transport=mpi; Aura built with MPI)");
   cli.add_flag("--dry-run", dryRun, "print every command (with its environment) instead of running it");
   cli.footer(kFooter);
   try {
@@ -111,6 +114,7 @@ int main(int argc, char** argv) {
     options.token = token ? token : aura::NewSessionToken();
     if (const char* lp = std::getenv("LP_NUM_THREADS")) options.lpNumThreads = lp;
     options.cores = aura::AvailableCores();
+    options.asRoot = ::geteuid() == 0;
     options.arsTimeout = std::chrono::milliseconds(std::llround(timeoutS * 1000.0));
 
     if (dryRun) {

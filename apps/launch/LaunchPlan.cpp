@@ -25,6 +25,25 @@ bool isExecutableFile(const fs::path& p) {
   return fs::is_regular_file(p, ec) && ::access(p.c_str(), X_OK) == 0;
 }
 
+// One mpirun for the n local slaves; MPI gives each its rank, which
+// aura-slave passes to the ARS as its hint.
+ProcessSpec mpirunSlaves(const LaunchOptions& o, std::vector<std::string> slave, const std::string& display) {
+  slave.insert(slave.end(), {"--set", "SortLast.transport=mpi"});
+  if (!display.empty()) slave.insert(slave.end(), {"--set", display});
+  if (!o.dumpDir.empty()) slave.insert(slave.end(), {"--dump", fs::absolute(o.dumpDir).lexically_normal().string()});
+  const auto n = unsigned(o.slaves);
+  std::vector<std::string> argv = {"mpirun", "-np", std::to_string(n), "--oversubscribe"};
+  if (o.asRoot) argv.push_back("--allow-run-as-root");
+  // Passed on explicitly, as mpirun does not for ranks on other nodes.
+  argv.insert(argv.end(), {"-x", "AURA_TOKEN", "-x", "LP_NUM_THREADS"});
+  ProcessSpec spec{"slaves", argv, {{"AURA_TOKEN", o.token}}, ""};
+  spec.inner = spec.argv.size();
+  spec.argv.insert(spec.argv.end(), slave.begin(), slave.end());
+  spec.env.emplace_back("LP_NUM_THREADS", o.lpNumThreads.empty() ? std::to_string(std::max(1u, o.cores / n))
+                                                                  : o.lpNumThreads);
+  return spec;
+}
+
 }  // namespace
 
 std::optional<ArsEndpoint> ParseArsAddress(const std::string& hostPort) {
@@ -53,6 +72,9 @@ std::vector<ProcessSpec> BuildPlan(const LaunchOptions& o, const ArsEndpoint& ar
   if (!o.outDir.empty() && !o.display) throw LaunchError("--out needs --display (the display server writes the frames)");
   if (o.http && !o.display) throw LaunchError("--http needs --display (the display server serves the viewer)");
   if (o.window && !o.display) throw LaunchError("--window needs --display (the display server opens the window)");
+  if (o.mpirun && !o.hosts.empty())
+    throw LaunchError("--mpirun starts the slaves on this machine; across hosts run mpirun with its own host file "
+                      "(docs/launching.md)");
   const auto n = unsigned(o.slaves);
   const std::string localArs = "Server.ars=" + ars.host + ":" + ars.port;
   const std::string remoteArs = "Server.ars=" + o.arsHost + ":" + ars.port;
@@ -111,7 +133,9 @@ std::vector<ProcessSpec> BuildPlan(const LaunchOptions& o, const ArsEndpoint& ar
   // ARS by --ars-host, so the ARS records the address it comes from, which
   // its peers on the other hosts reach too (docs/ars.md).
   const bool spread = std::any_of(slaveHost.begin(), slaveHost.end(), [](const auto& h) { return !h.empty(); });
-  for (unsigned i = 0; i < n; ++i) {
+  if (o.mpirun) plan.push_back(mpirunSlaves(o, withOverrides({"aura-slave", "--config", o.config, "--set", localArs}),
+                                            o.display ? localDisplay : ""));
+  for (unsigned i = 0; i < n && !o.mpirun; ++i) {
     const bool remote = !slaveHost[i].empty();
     std::vector<std::string> argv = {remote ? remoteSlave : "aura-slave", "--config", remote ? remoteConfig : o.config,
                                      "--set", spread ? remoteArs : localArs};
@@ -152,15 +176,19 @@ void ResolvePrograms(std::vector<ProcessSpec>& plan, const std::string& binDir) 
   const std::string where = binDir.empty() ? "PATH" : binDir + " and PATH";
   for (auto& spec : plan) {
     if (!spec.host.empty()) continue;
-    std::string& program = spec.argv[0];
-    if (program.find('/') != std::string::npos) {
-      if (!isExecutableFile(program)) throw LaunchError("cannot find " + program);
-      continue;
+    std::vector<std::size_t> programs{0};
+    if (spec.inner) programs.push_back(spec.inner);
+    for (const std::size_t i : programs) {
+      std::string& program = spec.argv[i];
+      if (program.find('/') != std::string::npos) {
+        if (!isExecutableFile(program)) throw LaunchError("cannot find " + program);
+        continue;
+      }
+      const auto found = std::find_if(dirs.begin(), dirs.end(),
+                                      [&](const fs::path& d) { return isExecutableFile(d / program); });
+      if (found == dirs.end()) throw LaunchError("cannot find " + program + " (looked in " + where + ")");
+      program = (*found / program).string();
     }
-    const auto found = std::find_if(dirs.begin(), dirs.end(),
-                                    [&](const fs::path& d) { return isExecutableFile(d / program); });
-    if (found == dirs.end()) throw LaunchError("cannot find " + program + " (looked in " + where + ")");
-    program = (*found / program).string();
   }
 }
 

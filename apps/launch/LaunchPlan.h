@@ -29,6 +29,8 @@ struct LaunchOptions {
   std::string arsHost;                    // this machine's name as remote slaves reach it
   std::string remoteBinDir;               // remote aura-slave path prefix; "": the remote PATH
   std::vector<std::string> master;        // the master command: program, then arguments
+  bool mpirun = false;                    // --mpirun: the slaves under mpirun, compositing over MPI
+  bool asRoot = false;                    // aura-launch runs as root (mpirun refuses it unless told)
   std::string dumpDir;                    // --dump: slaves write their frames here ("": not)
   std::string outDir;                     // --out: the display writes the final frames here ("": its config's)
   std::optional<unsigned> http;           // --http: the display's browser viewer port
@@ -60,6 +62,9 @@ ArsEndpoint ExpectedArsEndpoint(const LaunchOptions& options, const std::string&
 
 // The processes in start order: ARS, display (if asked: --port 0 --expect n;
 // slaves and master get Server.display from `display`), slaves 0..n-1, master.
+// With mpirun one "slaves" process stands for the n slaves: mpirun -np n
+// --oversubscribe aura-slave ... --set SortLast.transport=mpi (each slave's
+// rank hint is then MPI's rank).
 // Local slaves get LP_NUM_THREADS = max(1, cores / local slaves) unless the user
 // set it; remote ones max(1, cores / slaves on that host). Programs are bare
 // names (master: as given) until ResolvePrograms(). Throws LaunchError for n < 1
@@ -67,8 +72,8 @@ ArsEndpoint ExpectedArsEndpoint(const LaunchOptions& options, const std::string&
 std::vector<ProcessSpec> BuildPlan(const LaunchOptions& options, const ArsEndpoint& ars,
                                    const ArsEndpoint& display = {"127.0.0.1", "<display-port>"});
 
-// Replaces argv[0] of every local process by the program found in binDir, else
-// in PATH; a name with a '/' is used as it is. Remote processes keep theirs.
+// Replaces argv[0] (and argv[inner]) of every local process by the program
+// found in binDir, else in PATH; a name with a '/' is used as it is. Remote processes keep theirs.
 // Throws LaunchError "cannot find NAME (looked in DIR and PATH)".
 void ResolvePrograms(std::vector<ProcessSpec>& plan, const std::string& binDir);
 

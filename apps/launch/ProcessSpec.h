@@ -2,6 +2,7 @@
 // this machine, or over ssh on a remote host.
 #pragma once
 
+#include <cstddef>
 #include <string>
 #include <utility>
 #include <vector>
@@ -18,6 +19,7 @@ struct ProcessSpec {
   std::vector<std::pair<std::string, std::string>> env;     // added to the inherited environment
   std::string host;                                         // "": this machine
   bool master = false;                                      // its exit ends the run
+  std::size_t inner = 0;  // argv index of a second program to look up (mpirun's aura-slave); 0: none
   bool operator==(const ProcessSpec&) const = default;
 };
 

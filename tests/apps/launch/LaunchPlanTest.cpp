@@ -255,6 +255,46 @@ TEST(LaunchPlan, localhostInTheHostFileRunsWithoutSsh) {
   EXPECT_EQ(plan[1].env.back().second, "4");  // 8 cores over the 2 local slaves
 }
 
+TEST(LaunchPlan, mpirunStartsTheSlavesAsOneProcessOverMpi) {
+  LaunchOptions o = fourLocalSlaves();
+  o.mpirun = true;
+  o.display = true;
+  o.overrides = {"SortLast.mode=pipeline"};
+  const auto plan = BuildPlan(o, kArs, {"127.0.0.1", "555"});
+  ASSERT_EQ(plan.size(), 4u);  // ars, display, the slaves, master
+  ProcessSpec slaves{"slaves",
+                     {"mpirun", "-np", "4", "--oversubscribe", "-x", "AURA_TOKEN", "-x", "LP_NUM_THREADS",
+                      "aura-slave", "--config", "cfg/aura.cfg", "--set", "SortLast.mode=pipeline", "--set",
+                      "Server.ars=127.0.0.1:4321", "--set", "SortLast.transport=mpi", "--set",
+                      "Server.display=127.0.0.1:555"},
+                     {{"AURA_TOKEN", "tok123"}, {"LP_NUM_THREADS", "2"}},
+                     "",
+                     false};
+  slaves.inner = 8;
+  EXPECT_EQ(plan[2], slaves);
+  EXPECT_TRUE(plan[3].master);
+  o.asRoot = true;
+  EXPECT_EQ(BuildPlan(o, kArs)[2].argv[4], "--allow-run-as-root");
+  o.hosts = {{"node1", 2}};
+  EXPECT_THROW(BuildPlan(o, kArs), LaunchError);
+}
+
+TEST(LaunchResolvePrograms, mpirunsSlaveIsLookedUpToo) {
+  const std::string dir = test::TempDir("ResolveMpirun");
+  const std::string pathDir = test::TempDir("ResolveMpirunPath");
+  writeScript(dir, "aura-slave", "exit 0");
+  writeScript(pathDir, "mpirun", "exit 0");
+  PathGuard path(pathDir + ":/bin");
+  LaunchOptions o = fourLocalSlaves();
+  o.mpirun = true;
+  o.master = {"/bin/true"};
+  auto plan = BuildPlan(o, kArs);
+  plan.erase(plan.begin());  // the ARS, not written here
+  ResolvePrograms(plan, dir);
+  EXPECT_EQ(plan[0].argv[0], pathDir + "/mpirun");
+  EXPECT_EQ(plan[0].argv[plan[0].inner], dir + "/aura-slave");
+}
+
 TEST(LaunchArsAddress, parsesHostAndPortAndMapsWildcardsToLoopback) {
   EXPECT_EQ(ParseArsAddress("127.0.0.1:4321")->host, "127.0.0.1");
   EXPECT_EQ(ParseArsAddress("127.0.0.1:4321")->port, "4321");
