@@ -15,7 +15,8 @@ function(aura_add_test file)
   target_compile_definitions(${name} PRIVATE
     AURA_TEST_DATA_DIR="${AURA_TEST_DATA_DIR}"
     AURA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    AURA_BINARY_DIR="${PROJECT_BINARY_DIR}")
+    AURA_BINARY_DIR="${PROJECT_BINARY_DIR}"
+    AURA_WITH_MPI=$<BOOL:${AURA_WITH_MPI}>)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endfunction()
 
@@ -117,6 +118,17 @@ aura_add_test(core/compositing/CompositorTest.cpp)
 aura_add_test(core/compositing/SparseCodecTest.cpp)
 aura_add_test(core/compositing/StrategyTableTest.cpp)
 aura_add_test(core/compositing/StrategyOracleTest.cpp)
+# Two real MPI processes: mpirun starts them, each runs every test.
+if(AURA_WITH_MPI)
+  add_executable(MpiCommunicatorTest core/compositing/MpiCommunicatorTest.cpp)
+  target_include_directories(MpiCommunicatorTest PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  target_link_libraries(MpiCommunicatorTest PRIVATE aura aura_warnings GTest::gtest MPI::MPI_CXX)
+  target_compile_definitions(MpiCommunicatorTest PRIVATE OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)
+  add_test(NAME MpiCommunicatorTest COMMAND ${MPIEXEC_EXECUTABLE} -np 2 --oversubscribe $<TARGET_FILE:MpiCommunicatorTest>)
+  # Root (CI's containers) needs Open MPI's consent; no effect otherwise.
+  set_tests_properties(MpiCommunicatorTest PROPERTIES TIMEOUT 60
+    ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+endif()
 aura_add_test(core/compositing/SwapPlanTest.cpp)
 aura_add_test(core/compositing/BinarySwapTest.cpp)
 aura_add_test(core/compositing/GlCompositorTest.cpp)

@@ -88,10 +88,16 @@ using MultiHostMpirun = MultiHost;
 
 // Four slaves, two per host, started by Open MPI over ssh; the ARS and the
 // display on fixed ports of the head's address, as docs/launching.md does.
+// A mode with "+mpi" also composites over MPI (SortLast transport="mpi"),
+// which then crosses the hosts' links.
 TEST_P(MultiHostMpirun, slavesStartedByMpirunOnTwoHostsEqualOneProcess) {
   ASSERT_NO_FATAL_FAILURE(build({"mpirun"}));
   if (IsSkipped()) return;
-  const test::OracleScene scene = sceneFor(GetParam(), test::TempDir("MultiHostMpirun-" + GetParam()), "rgba32f");
+  const std::string mode = GetParam().substr(0, GetParam().find('+'));
+  const bool mpi = mode != GetParam();
+  if (mpi && !AURA_WITH_MPI) GTEST_SKIP() << "built without MPI (AURA_WITH_MPI=OFF)";
+  const test::OracleScene scene =
+      sceneFor(mode, test::TempDir("MultiHostMpirun-" + mode + (mpi ? "-mpi" : "")), "rgba32f");
   ASSERT_NO_FATAL_FAILURE(test::RenderReference(scene));
   const std::string hosts = writeHostFile(scene.dir, *cluster_, {2, 2});
   const std::string head = cluster_->Head();
@@ -109,7 +115,7 @@ TEST_P(MultiHostMpirun, slavesStartedByMpirunOnTwoHostsEqualOneProcess) {
   test::Process mpirun({"/usr/bin/env", "mpirun", "--allow-run-as-root", "-np", "4", "--hostfile", hosts, "--mca",
                         "plm_rsh_agent", cluster_->Ssh(), "-x", "AURA_TOKEN", "-x", "LP_NUM_THREADS=1",
                         kBin + "/aura-slave", "--config", scene.config, "--set", ars, "--set", display, "--set",
-                        "Server.bind=0.0.0.0"},
+                        "Server.bind=0.0.0.0", "--set", std::string("SortLast.transport=") + (mpi ? "mpi" : "tcp")},
                        scene.dir + "/mpirun.log", env);
   std::vector<std::string> master = scene.app;
   master[0] = kBin + "/" + master[0];
@@ -133,6 +139,8 @@ TEST_P(MultiHostMpirun, slavesStartedByMpirunOnTwoHostsEqualOneProcess) {
 
 INSTANTIATE_TEST_SUITE_P(EveryMode, MultiHostMpirun,
                          ::testing::Values("normal", "binaryswap", "directsend", "pipeline", "stencil"));
+INSTANTIATE_TEST_SUITE_P(MpiTransport, MultiHostMpirun,
+                         ::testing::Values("normal+mpi", "binaryswap+mpi", "directsend+mpi", "pipeline+mpi"));
 
 // Host 2 (ranks 2 and 3) loses its link while frames flow: a slave on host 1
 // names the rank it lost within timeoutMs + 1 s, aura-launch fails, and no

@@ -24,7 +24,7 @@ void checkOracle(const test::VolumeOracle& o, int ranks) {
   const std::string dir = test::TempDir("SortLastOracle-" + o.method + "-" + o.mode + "-" + std::to_string(ranks) +
                                         "-" + o.framebuffer + (o.volume.empty() ? "" : "-ct") +
                                         (o.premultiplied ? "" : "-straight") + "-" + o.sparse + "-" + o.compress +
-                                        (o.lopsided ? "-lopsided-" : "-") + o.balance);
+                                        (o.lopsided ? "-lopsided-" : "-") + o.balance + "-" + o.transport);
   const test::OracleScene scene = test::WriteVolumeScene(dir, o);
   ASSERT_NO_FATAL_FAILURE(test::RenderReference(scene));
   ASSERT_NO_FATAL_FAILURE(test::RenderOnRanks(scene, ranks, "sortlast"));
@@ -137,6 +137,41 @@ INSTANTIATE_TEST_SUITE_P(EvenCuts, SortLastOracleLopsided,
                          ::testing::Combine(::testing::Values("binaryswap"), ::testing::Values(3, 8),
                                             ::testing::Values("off")),
                          lopsidedName);
+
+// The slaves under mpirun, compositing over MPI (transport="mpi"): every
+// mode at n = 1..4, the same frames as over TCP.
+class SortLastOracleMpi : public ::testing::TestWithParam<std::tuple<std::string, int>> {};
+
+TEST_P(SortLastOracleMpi, nRanksCompositeToTheOneRankImage) {
+  if (!AURA_WITH_MPI) GTEST_SKIP() << "built without MPI (AURA_WITH_MPI=OFF)";
+  test::VolumeOracle o;
+  o.mode = std::get<0>(GetParam());
+  o.transport = "mpi";
+  checkOracle(o, std::get<1>(GetParam()));
+}
+
+INSTANTIATE_TEST_SUITE_P(EveryMode, SortLastOracleMpi,
+                         ::testing::Combine(::testing::Values("normal", "binaryswap", "directsend", "pipeline"),
+                                            ::testing::Values(1, 2, 3, 4)),
+                         [](const auto& info) {
+                           return std::get<0>(info.param) + "_" + std::to_string(std::get<1>(info.param));
+                         });
+
+// transport="mpi" with slaves that mpirun did not start: each slave stops
+// before it registers, saying why (or, built without MPI, that it is not).
+TEST(SortLastTransportMpi, withoutMpirunIsAnErrorNamingIt) {
+  test::VolumeOracle o;
+  o.transport = "mpi";
+  const std::string dir = test::TempDir("SortLastOracle-mpi-without-mpirun");
+  const test::OracleScene scene = test::WriteVolumeScene(dir, o);
+  std::vector<std::string> launch = {test::Program("aura-launch"), "-n", "2", "--config", scene.config,
+                                     "--display", "--out", dir + "/out", "--"};
+  launch.insert(launch.end(), scene.app.begin(), scene.app.end());
+  test::Process p(launch, dir + "/launch.log");
+  EXPECT_NE(p.Wait(60), 0) << p.Log();
+  EXPECT_NE(p.Log().find(AURA_WITH_MPI ? "not started by mpirun" : "built without MPI"), std::string::npos)
+      << p.Log();
+}
 
 // The CT head at 256x256 with 4 ranks, every mode.
 class SortLastOracleCt : public ::testing::TestWithParam<std::string> {};

@@ -62,7 +62,8 @@ OracleScene WriteVolumeScene(const std::string& dir, const VolumeOracle& o) {
       // transparent background keeps every pixel's alpha in the comparison.
       << "\" earlyTermination=\"1\" background=\"0 0 0 0\"/>\n"
       << "  <SortLast mode=\"" << o.mode << "\" order=\"bsp\" premultiplied=\"" << (o.premultiplied ? "on" : "off")
-      << "\" sparse=\"" << o.sparse << "\" compress=\"" << o.compress << "\" balance=\"" << o.balance << "\"/>\n"
+      << "\" sparse=\"" << o.sparse << "\" compress=\"" << o.compress << "\" balance=\"" << o.balance
+      << "\" transport=\"" << o.transport << "\"/>\n"
       << kViewports << "</Aura>\n";
   // Along -y, oblique, and close on the diagonal (volume radius 1).
   OracleScene scene{dir, dir + "/aura.cfg",
@@ -72,7 +73,8 @@ OracleScene WriteVolumeScene(const std::string& dir, const VolumeOracle& o) {
                      "1.4", "--eye", "1.3", "1.15", "1.05"},
                     o.framebuffer,
                     false,
-                    !o.volume.empty()};
+                    !o.volume.empty(),
+                    o.transport == "mpi"};
   return scene;
 }
 
@@ -98,7 +100,9 @@ void RenderReference(const OracleScene& scene) {
 
 void RenderOnRanks(const OracleScene& scene, int ranks, const std::string& out) {
   std::vector<std::string> launch = {Program("aura-launch"), "-n", std::to_string(ranks), "--config", scene.config,
-                                     "--display", "--out", scene.dir + "/" + out, "--"};
+                                     "--display", "--out", scene.dir + "/" + out};
+  if (scene.mpirun) launch.push_back("--mpirun");
+  launch.push_back("--");
   launch.insert(launch.end(), scene.app.begin(), scene.app.end());
   Process p(launch, scene.dir + "/" + out + ".log");
   ASSERT_EQ(p.Wait(120), 0) << p.Log();

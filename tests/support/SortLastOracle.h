@@ -29,6 +29,7 @@ struct OracleScene {
   std::string framebuffer;  // rgba8 or rgba32f
   bool exact = false;       // stencil: byte for byte; else the volume tolerances
   bool scan = false;        // a real scan, not the synthetic volume: its rgba8 bound allows rare outliers
+  bool mpirun = false;      // the slaves under mpirun (aura-launch --mpirun), compositing over MPI
 };
 
 struct VolumeOracle {
@@ -42,6 +43,7 @@ struct VolumeOracle {
   std::string sparse = "off";      // SortLast sparse
   std::string compress = "off";    // SortLast compress
   std::string balance = "voxels";  // SortLast balance
+  std::string transport = "tcp";   // SortLast transport; mpi: the slaves under mpirun
   bool lopsided = false;           // the synthetic volume 48x24x16, clear (0) but for x < 20
 };
 

@@ -54,6 +54,17 @@ TEST(ConfigRules, aWindowNeedsGlfwAndTheErrorNamesTheLastOfTheTwoSettings) {
   EXPECT_EQ(ruleError(c).rfind("win.cfg:3: Display.mode: bad value \"window\"", 0), 0u) << ruleError(c);
 }
 
+// transport="mpi" needs a build with MPI; the error names the line.
+TEST(ConfigRules, theMpiTransportNeedsABuildWithMpi) {
+  const Config c = ParseConfig("<Aura>\n<SortLast transport=\"mpi\"/>\n</Aura>\n", "mpi.cfg");
+  if (AURA_WITH_MPI) {
+    EXPECT_NO_THROW(CheckConfigRules(c));
+  } else {
+    EXPECT_EQ(ruleError(c), "mpi.cfg:2: SortLast.transport: bad value \"mpi\" (expected \"tcp\": this Aura was built "
+                            "without MPI (install libopenmpi-dev and configure with -DAURA_WITH_MPI=ON))");
+  }
+}
+
 TEST(ConfigRules, aFrameGlCannotAllocateIsAConfigError) {
   Config c;
   ApplyOverride(c, "Display.width=16384");

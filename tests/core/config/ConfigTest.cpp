@@ -77,6 +77,7 @@ void expectSameSettings(const Config& a, const Config& b) {
   EXPECT_EQ(a.sortLast.compose, b.sortLast.compose);
   EXPECT_EQ(a.sortLast.sparse, b.sortLast.sparse);
   EXPECT_EQ(a.sortLast.compress, b.sortLast.compress);
+  EXPECT_EQ(a.sortLast.transport, b.sortLast.transport);
   EXPECT_EQ(a.performance.enabled, b.performance.enabled);
   EXPECT_EQ(a.performance.interval, b.performance.interval);
   EXPECT_EQ(a.performance.output, b.performance.output);
@@ -627,6 +628,10 @@ TEST(Config, addressesAndSparseFormsAreParsedOnce) {
   EXPECT_EQ(Config().sortLast.sparse, Sparse::Off);
   EXPECT_EQ(Config().sortLast.compress, Compress::Off);
   EXPECT_EQ(ParseConfig("<Aura><SortLast compress=\"lz4\"/></Aura>", "aura.cfg").sortLast.compress, Compress::Lz4);
+  EXPECT_EQ(Config().sortLast.transport, "tcp");
+  EXPECT_EQ(ParseConfig("<Aura><SortLast transport=\"mpi\"/></Aura>", "aura.cfg").sortLast.transport, "mpi");
+  EXPECT_EQ(parseError("<Aura><SortLast transport=\"ib\"/></Aura>"),
+            "aura.cfg:1: SortLast.transport: bad value \"ib\" (expected one of: tcp, mpi)");
   EXPECT_EQ(parseError("<Aura><SortLast compress=\"zstd\"/></Aura>"),
             "aura.cfg:1: SortLast.compress: bad value \"zstd\" (expected one of: off, lz4)");
   EXPECT_EQ(parseError("<Aura><SortLast sparse=\"RLE\"/></Aura>"),
