@@ -4,7 +4,8 @@
 # orbit frame with n sort-last slaves (config/sortlast.cfg) and dumps each
 # slave's brick image and the visibility order; then aura-bench-icet
 # composites them under mpirun, IceT over MPI's shared memory (vader) and
-# over TCP, Aura over its loopback TcpCommunicator. Writes OUT/icet.csv and
+# over TCP, Aura over its loopback TcpCommunicator and over MPI
+# (MpiCommunicator, the same MPI transport as IceT's). Writes OUT/icet.csv and
 # OUT/icet.md. Benchmark-only: without mpirun or aura-bench-icet (built when
 # IceT and MPI are installed, bench/setup-paraview.sh) it says so and exits 0.
 #
@@ -70,8 +71,8 @@ for size in $sizes; do
     for transport in vader tcp; do
       btl=(--mca btl "$transport,self")
       [ "$transport" = vader ] || btl+=(--mca btl_tcp_if_include lo)
-      extra=()
-      [ "$transport" = vader ] || extra=(--skip-aura)  # Aura uses its own TCP either way: timed once
+      extra=(--aura tcp mpi)
+      [ "$transport" = vader ] || extra=(--aura mpi)  # Aura's own TCP is the same either way: timed once
       bench=("${mpi[@]}" "${btl[@]}" -np "$n" "$build/bench/aura-bench-icet" --images "$images" --frames "$frames"
              --warmup "$warmup" --csv "$csv" --transport "$transport" --out "$out/final-$n-$size-$transport" "${extra[@]}")
       echo "compare-icet: n=$n ${size}x${size}: compositing, MPI over $transport"
@@ -92,7 +93,7 @@ cpu=$(sed -n 's/^model name\s*: //p' /proc/cpuinfo | head -1)
   echo "from the sequential back-to-front composite of the inputs."
   echo
   echo "Commands (the last of each pair is the TCP run; the vader run differs in --mca btl vader,self and"
-  echo "times Aura too):"
+  echo "times Aura's own TCP too: --aura tcp mpi):"
   echo
   for c in "${commands[@]}"; do echo "    $c"; done
 } >"$out/icet.md"

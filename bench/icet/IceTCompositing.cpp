@@ -6,9 +6,10 @@
 //   mpirun -np 4 --mca pml ob1 --mca btl vader,self build/bench/aura-bench-icet --images DIR --csv out.csv
 // IceT composites over MPI (ordered blending, one tile displayed on rank 0,
 // each of its strategies). Aura's strategies run in the same processes over
-// their own TcpCommunicator on loopback; for them MPI only starts the
-// processes and tells each rank the others' ports (their frames are
-// bracketed by a barrier over that communicator, IceT's by MPI_Barrier).
+// their own TcpCommunicator on loopback (MPI only starts the processes and
+// tells each rank the others' ports) and over the MpiCommunicator, on the
+// MPI transport IceT has (their frames are bracketed by a barrier over that
+// communicator, IceT's by MPI_Barrier).
 // A frame's time is the slowest rank's, from the barrier to the end of its
 // part; the table gives the median over --frames frames after --warmup.
 // Two results are timed: the final image on rank 0 (IceT collects its
@@ -44,6 +45,7 @@
 #include "core/compositing/CpuCompositor.h"
 #include "core/compositing/OverKernels.h"
 #include "core/compositing/SwapPlan.h"
+#include "core/compositing/MpiCommunicator.h"
 #include "core/compositing/TcpCommunicator.h"
 #include "displayserver/FrameAssembly.h"
 
@@ -61,7 +63,7 @@ struct Options {
   std::string csv;
   std::string out;
   std::string transport = "default";
-  bool skipAura = false;
+  std::vector<std::string> auraTransports{"tcp", "mpi"};  // Aura's transports to time
 };
 
 struct IceTConfig {
@@ -292,18 +294,9 @@ Image gatherTiles(aura::Communicator& comm, aura::CompositeResult result, unsign
   return aura::AssembleFinalImage(width, height, Image::Format::RGBA8, tiles, aura::CpuCompositor());
 }
 
-void runAura(const Options& o, const Image& mine, const std::vector<int>& order, Report& report) {
-  aura::TcpCommunicator::Options options;
-  options.token = "aura-bench-icet";
-  options.timeout = std::chrono::milliseconds(60000);  // eight ranks on two cores can stall for a while
-  aura::TcpCommunicator comm(worldRank(), worldSize(), options);
-  const int port = comm.Port();
-  std::vector<int> ports(static_cast<std::size_t>(worldSize()));
-  MPI_Allgather(&port, 1, MPI_INT, ports.data(), 1, MPI_INT, MPI_COMM_WORLD);
-  std::vector<aura::Endpoint> peers;
-  for (const int p : ports) peers.push_back({"127.0.0.1", std::uint16_t(p)});
-  comm.SetPeers(std::move(peers));
-
+// Aura's strategies over `comm`; `library` names the transport in the CSV.
+void runAura(const Options& o, aura::Communicator& comm, const std::string& library, const Image& mine,
+             const std::vector<int>& order, Report& report) {
   // The k-d tree's pairing when the order comes from it (the bsp order does), else one from the order.
   aura::SwapPlan plan;
   std::string planName = "tree plan";
@@ -331,9 +324,29 @@ void runAura(const Options& o, const Image& mine, const std::vector<int>& order,
             aura::CompositeResult result = strategy->Composite(std::move(work), context);
             if (gather) final = gatherTiles(comm, std::move(result), mine.Width(), mine.Height());
           });
-      report.Add("aura", std::string(info.name), info.usesSwapPlan ? planName : "", ms, gather ? &final : nullptr);
+      report.Add(library, std::string(info.name), info.usesSwapPlan ? planName : "", ms, gather ? &final : nullptr);
     }
   }
+}
+
+void runAuraTcp(const Options& o, const Image& mine, const std::vector<int>& order, Report& report) {
+  aura::TcpCommunicator::Options options;
+  options.token = "aura-bench-icet";
+  options.timeout = std::chrono::milliseconds(60000);  // eight ranks on two cores can stall for a while
+  aura::TcpCommunicator comm(worldRank(), worldSize(), options);
+  const int port = comm.Port();
+  std::vector<int> ports(static_cast<std::size_t>(worldSize()));
+  MPI_Allgather(&port, 1, MPI_INT, ports.data(), 1, MPI_INT, MPI_COMM_WORLD);
+  std::vector<aura::Endpoint> peers;
+  for (const int p : ports) peers.push_back({"127.0.0.1", std::uint16_t(p)});
+  comm.SetPeers(std::move(peers));
+  runAura(o, comm, "aura", mine, order, report);
+}
+
+// Over the MpiCommunicator: the same MPI transport as IceT's run.
+void runAuraMpi(const Options& o, const Image& mine, const std::vector<int>& order, Report& report) {
+  aura::MpiCommunicator comm(worldRank(), worldSize(), {std::chrono::milliseconds(60000), 512u << 20});
+  runAura(o, comm, "aura-mpi", mine, order, report);
 }
 
 int run(const Options& o) {
@@ -351,7 +364,10 @@ int run(const Options& o) {
   if (!o.out.empty() && worldRank() == 0) reference.WritePng((std::filesystem::path(o.out) / "sequential.png").string());
   Report report(o, mine.Width(), mine.Height(), std::move(reference));
   runIceT(o, mine, order, report);
-  if (!o.skipAura) runAura(o, mine, order, report);
+  for (const std::string& transport : o.auraTransports) {
+    if (transport == "tcp") runAuraTcp(o, mine, order, report);
+    else runAuraMpi(o, mine, order, report);
+  }
   return 0;
 }
 
@@ -372,7 +388,10 @@ int main(int argc, char** argv) {
   cli.add_option("--out", o.out, "write the final images (rank 0) to this folder");
   cli.add_option("--transport", o.transport, "label of the MPI transport for the CSV (e.g. vader, tcp)")
       ->capture_default_str();
-  cli.add_flag("--skip-aura", o.skipAura, "time IceT only (e.g. a second MPI transport)");
+  cli.add_option("--aura", o.auraTransports, "Aura's transports to time: tcp (its own, loopback), mpi (MpiCommunicator); none: IceT only")
+      ->check(CLI::IsMember({"tcp", "mpi"}))
+      ->expected(0, 2)
+      ->capture_default_str();
   int status = 0;
   try {
     cli.parse(argc, argv);

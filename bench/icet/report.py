@@ -5,7 +5,10 @@ normal (every rank's whole image to rank 0) with IceT's direct strategy;
 binaryswap with IceT's binary swap; directsend with IceT's radix-k, whose
 k (ICET_MAGIC_K, 8 by default) is at least the rank count here, so it runs
 one round in which every rank receives 1/n of the image from all others,
-i.e. direct send; pipeline, which IceT lacks, with IceT's automatic choice."""
+i.e. direct send; pipeline, which IceT lacks, with IceT's automatic choice.
+Aura runs over its own loopback TCP (library aura) and over MPI (aura-mpi,
+on the MPI transport of the row's run): Aura/IceT is given for both, the
+latter on the same transport."""
 import collections
 import csv
 import sys
@@ -25,7 +28,7 @@ def main():
     transports = []
     for r in rows:
         key = (int(r['ranks']), int(r['width']), r['library'], r['strategy'], r['result'])
-        transport = r['transport'] if r['library'] == 'icet' else 'tcp-loopback'
+        transport = 'tcp-loopback' if r['library'] == 'aura' else r['transport']
         if r['library'] == 'icet' and transport not in transports:
             transports.append(transport)
         ms[key + (transport,)] = float(r['median_ms'])
@@ -38,7 +41,7 @@ def main():
         print('#### %s: median ms per frame\n' % title.capitalize())
         head = ['n', 'size', 'Aura strategy', 'Aura ms', 'IceT strategy']
         for t in transports:
-            head += ['IceT ms (%s)' % t, 'Aura/IceT (%s)' % t]
+            head += ['IceT ms (%s)' % t, 'Aura/IceT (%s)' % t, 'Aura-MPI ms (%s)' % t, 'Aura-MPI/IceT (%s)' % t]
         if result == 'image':
             head += ['max diff from sequential: Aura, IceT', 'max diff Aura-IceT']
         print('| ' + ' | '.join(head) + ' |')
@@ -53,7 +56,9 @@ def main():
                 cells = [str(n), '%d²' % size, aura, '%.2f' % a, icet]
                 for t in transports:
                     i = ms.get((n, size, 'icet', icet, result, t))
+                    m = ms.get((n, size, 'aura-mpi', aura, result, t))
                     cells += ['%.2f' % i, '%.2f' % (a / i)] if i else ['-', '-']
+                    cells += ['%.2f' % m, '%.2f' % (m / i)] if i and m else ['-', '-']
                 if result == 'image':
                     cells.append('%s, %s' % (diff[(n, size, 'aura', aura, result, 'tcp-loopback')],
                                              diff.get((n, size, 'icet', icet, result, transports[0]), '-')))
