@@ -161,6 +161,7 @@ INSTANTIATE_TEST_SUITE_P(EveryMode, SortLastOracleMpi,
 // before it registers, saying why (or, built without MPI, that it is not).
 TEST(SortLastTransportMpi, withoutMpirunIsAnErrorNamingIt) {
   test::VolumeOracle o;
+  o.mode = "binaryswap";
   o.transport = "mpi";
   const std::string dir = test::TempDir("SortLastOracle-mpi-without-mpirun");
   const test::OracleScene scene = test::WriteVolumeScene(dir, o);
