@@ -96,7 +96,21 @@ struct MpiCommunicator::Impl {
         continue;
       }
       std::vector<std::byte> bytes(std::size_t(count), std::byte{0});
-      check(MPI_Mrecv(bytes.data(), count, MPI_BYTE, &message, MPI_STATUS_IGNORE), "receive from " + RankText(source));
+      MPI_Request request;
+      check(MPI_Imrecv(bytes.data(), count, MPI_BYTE, &message, &request), "receive from " + RankText(source));
+      // The data of a long message comes once the sender's MPI moves it.
+      const auto deadline = Clock::now() + options.timeout;
+      for (int done = 0;;) {
+        check(MPI_Test(&request, &done, MPI_STATUS_IGNORE), "receive from " + RankText(source));
+        if (done) break;
+        if (Clock::now() >= deadline) {
+          MPI_Cancel(&request);
+          MPI_Request_free(&request);
+          throw net::NetError(who + ": receive from " + RankText(source) + ": a message of " + std::to_string(count) +
+                              " bytes did not complete within " + std::to_string(options.timeout.count()) + " ms");
+        }
+        std::this_thread::sleep_for(kPollInterval);
+      }
       if (monitor) monitor->AddBytesReceived(std::uint64_t(count));
       std::uint32_t tag = 0;
       std::uint64_t frame = 0;
@@ -213,7 +227,21 @@ void MpiCommunicator::doSend(int rank, std::uint32_t tag, std::vector<std::byte>
     throw net::NetError(Who() + ": send to " + RankText(rank) + ": " + mpiText(code));
   }
   if (impl_->monitor) impl_->monitor->AddBytesSent(std::uint64_t(count));
-  impl_->reap();
+  // Until it went: over a network MPI moves a long message only while the
+  // sender calls into it, and after its last send a rank may not call MPI
+  // again this frame. Receiving meanwhile, so partners that send to each
+  // other at once both get on.
+  const auto deadline = Clock::now() + Timeout();
+  for (int done = 0;;) {
+    impl_->check(MPI_Test(&p.request, &done, MPI_STATUS_IGNORE), "send to " + RankText(rank));
+    if (done) break;
+    if (Clock::now() >= deadline)
+      throw net::NetError(Who() + ": send to " + RankText(rank) + " did not complete within " +
+                          std::to_string(Timeout().count()) + " ms (tag " + std::to_string(tag) + ")");
+    impl_->drain();
+    std::this_thread::sleep_for(kPollInterval);
+  }
+  impl_->pending.pop_back();
 }
 
 bool MpiCommunicator::doReceive(int rank, std::uint32_t tag, std::chrono::milliseconds timeout,

@@ -14,9 +14,11 @@
 
 namespace aura {
 
-// MPI has no timeouts, so nothing here blocks in MPI: sends are MPI_Isend
-// (the buffer is kept until MPI_Test says it went), receives poll
-// MPI_Improbe until the deadline. Every message carries one tag of our own
+// MPI has no timeouts, so nothing here blocks in MPI: a send is MPI_Isend,
+// polled with MPI_Test until MPI moved it (receiving meanwhile, so partners
+// that send to each other at once both get on; unlike TCP's, a long send
+// so waits for the receiver to reach MPI), receives poll MPI_Improbe and
+// MPI_Imrecv, each wait until the deadline. Every message carries one tag of our own
 // and a trailer with the Communicator tag and frame; what arrives goes into
 // a mailbox as the TCP path's does, so the strategies' tags and the frames
 // need no MPI tag range. Not thread-safe (one thread at a time, as
