@@ -6,16 +6,22 @@ add_subdirectory(api)
 # with a message when it is missing.
 set(AURA_TEST_DATA_DIR "${PROJECT_SOURCE_DIR}/data")
 
+# What every test links, support/TestSupport.cpp compiled once rather than
+# into each test (CI builds the suite twice, plain and with
+# sanitizers).
+add_library(aura_test_support STATIC support/TestSupport.cpp)
+target_include_directories(aura_test_support PUBLIC ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(aura_test_support PUBLIC aura aura_warnings GTest::gtest_main
+                      PkgConfig::OSMESA PkgConfig::EGL PkgConfig::TINYXML2 PkgConfig::TURBOJPEG ZLIB::ZLIB PNG::PNG Boost::headers Threads::Threads)
+target_compile_definitions(aura_test_support PUBLIC
+  AURA_TEST_DATA_DIR="${AURA_TEST_DATA_DIR}"
+  AURA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  AURA_BINARY_DIR="${PROJECT_BINARY_DIR}")
+
 function(aura_add_test file)
   get_filename_component(name ${file} NAME_WE)
-  add_executable(${name} ${file} support/TestSupport.cpp)
-  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(${name} PRIVATE aura aura_warnings GTest::gtest_main
-                        PkgConfig::OSMESA PkgConfig::EGL PkgConfig::TINYXML2 PkgConfig::TURBOJPEG ZLIB::ZLIB PNG::PNG Boost::headers Threads::Threads)
-  target_compile_definitions(${name} PRIVATE
-    AURA_TEST_DATA_DIR="${AURA_TEST_DATA_DIR}"
-    AURA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    AURA_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  add_executable(${name} ${file})
+  target_link_libraries(${name} PRIVATE aura_test_support)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endfunction()
 
