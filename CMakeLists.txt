@@ -13,6 +13,15 @@ include(GNUInstallDirs)
 option(AURA_WERROR "Treat warnings in Aura's own code as errors" OFF)
 option(AURA_BUILD_TESTS "Build the test suite" ON)
 option(AURA_BUILD_BENCH "Build the benchmarks" ON)
+option(AURA_SANITIZE "Build everything with ASan and UBSan (scripts/test.sh's second build)" OFF)
+
+# Everything, tests and plugins included, so that a fault is caught wherever
+# it happens; a UBSan finding stops the process like an ASan one.
+if(AURA_SANITIZE)
+  set(aura_sanitize -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_compile_options(${aura_sanitize})
+  add_link_options(${aura_sanitize})
+endif()
 
 # Our warnings apply to our targets only (aura_warnings), not to dependencies.
 add_library(aura_warnings INTERFACE)
