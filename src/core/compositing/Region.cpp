@@ -101,6 +101,7 @@ void UnpackRegion(std::span<const std::byte> bytes, const Region& region, Image&
   AURA_ASSERT(bytes.size() == expected, "aura::UnpackRegion(): " + std::to_string(bytes.size()) +
                                             " bytes for region " + region.ToString() + ", expected " +
                                             std::to_string(expected));
+  if (region.Empty()) return;  // the bytes may then be null, which memcpy may not get
   const std::size_t bpp = image.BytesPerPixel();
   const std::size_t rowBytes = std::size_t(region.w) * bpp;
   for (unsigned r = 0; r < region.h; ++r)
@@ -111,6 +112,7 @@ void UnpackRegion(std::span<const std::byte> bytes, const Region& region, Image&
 Image CopyRegion(const Image& image, const Region& region) {
   CheckInside(image, region, "aura::CopyRegion()");
   Image out(image.GetFormat(), region.w, region.h);
+  if (region.Empty()) return out;  // out.Data() is null
   const std::size_t bpp = image.BytesPerPixel();
   const std::size_t rowBytes = std::size_t(region.w) * bpp;
   for (unsigned r = 0; r < region.h; ++r)

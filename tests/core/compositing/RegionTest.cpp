@@ -6,6 +6,7 @@
 
 #include <cstring>
 #include <random>
+#include <span>
 #include <utility>
 #include <vector>
 
@@ -42,6 +43,22 @@ TEST(Region, regionsPackAndUnpackToTheSamePixels) {
       PasteRegion(copy, r, pasted);
       EXPECT_EQ(std::memcmp(pasted.Data(), dst.Data(), dst.ByteSize()), 0) << r.ToString();
     }
+}
+
+TEST(Region, emptyRegionsMoveNoBytesFromOrToANullPointer) {
+  // An empty region's bytes and copy have no storage (null data); the
+  // sanitizer build (UBSan: memcpy's arguments are nonnull) checks that
+  // nothing is copied from or to them.
+  for (const Region r : {Region{3, 0, 0, 5}, Region{0, 4, 7, 0}}) {
+    const Image src = test::Patterned(Image::Format::RGBA8, 7, 5, 1);
+    Image dst = src;
+    UnpackRegion(std::span<const std::byte>(), r, dst);
+    const Image copy = CopyRegion(src, r);
+    EXPECT_EQ(copy.Width(), r.w);
+    EXPECT_EQ(copy.Height(), r.h);
+    PasteRegion(copy, r, dst);
+    EXPECT_EQ(std::memcmp(dst.Data(), src.Data(), src.ByteSize()), 0) << r.ToString();
+  }
 }
 
 TEST(Region, regionsOutsideTheImageAreRejected) {
