@@ -2,16 +2,28 @@
 10,000) with 4 slaves at 128x128 through aura-launch, the session of
 bench/faults.py without a fault. Every `interval` seconds it samples the RSS
 (VmRSS) and the open file descriptors (/proc/PID/fd) of every process of the
-session; at the end it prints, per process, the first, last and largest of
-each, checks that aura-launch exited 0 and that every frame was written.
+session, with the frames written so far, into OUT/samples.csv. At the end it
+prints, per process, RSS and fds at the first sample, at 10% of the frames
+and at the last sample, and whether they stayed flat: from the 10% sample
+(start-up, the GL context and Mesa's warm-up are done by then) to the last,
+RSS may grow by at most FLAT_RSS_MIB and the fd count not at all. It passes
+when aura-launch exits 0, every process is flat and every frame 0..N-1 is
+written, whole and equal to frame 0 (the camera is fixed).
 """
 
 import argparse
 import os
+import re
+import signal
+import subprocess
 import sys
 import time
 
-from faults import ROOT, Session
+from faults import ROOT, Session, png_pixels
+
+# 4 MiB over the 9,000 frames after the 10% mark of the default soak: a leak
+# of 470 bytes a frame fails; malloc's arena noise (about 1 MiB) passes.
+FLAT_RSS_MIB = 4.0
 
 
 def sample(pid):
@@ -24,6 +36,49 @@ def sample(pid):
         return None
 
 
+def frames_written(session):
+    """Frame files so far (a cheap count: no PNG is read)."""
+    d = os.path.join(session.out, "frames")
+    try:
+        return sum(1 for f in os.scandir(d) if f.name.endswith(".png"))
+    except OSError:
+        return 0
+
+
+def check_frames(session, frames):
+    """The reasons the frames are not exactly 0..frames-1, whole and alike (an empty list when they are)."""
+    names = session.frames()
+    indices = sorted(int(m.group(1)) for m in (re.fullmatch(r"frame_(\d+)\.png", n) for n in names) if m)
+    reasons = []
+    missing = sorted(set(range(frames)) - set(indices))
+    if missing or len(indices) != frames or len(names) != frames:
+        reasons.append(f"{len(names)} frame files for {frames} frames; missing {missing[:5]}{'...' if len(missing) > 5 else ''}")
+    reference = png_pixels(os.path.join(session.out, "frames", names[0])) if names else None
+    bad = [n for n in names if reference is None or png_pixels(os.path.join(session.out, "frames", n)) != reference]
+    if bad:
+        reasons.append(f"{len(bad)} frames not whole or not frame 0's image: {', '.join(bad[:3])}")
+    return reasons
+
+
+def report(samples, frames):
+    """Prints the table and returns the roles that are not flat."""
+    print(f"\n| process | samples | RSS MiB start / 10% / end | fds start / 10% / end | flat |\n|---|---|---|---|---|")
+    grown = []
+    for role in sorted(samples):
+        rows = samples[role]
+        # The first sample taken once 10% of the frames are written, or the last one if none is.
+        mark = next((r for r in rows if r[0] >= frames / 10), rows[-1])
+        # The last sample before the last frame: after it the processes close their links and exit.
+        first, last = rows[0], next((r for r in reversed(rows) if r[0] < frames), rows[-1])
+        flat = (last[1] - mark[1]) / 1024 <= FLAT_RSS_MIB and last[2] <= mark[2]
+        if not flat:
+            grown.append(role)
+        print(f"| {role} | {len(rows)} | {first[1] / 1024:.1f} / {mark[1] / 1024:.1f} / {last[1] / 1024:.1f} | "
+              f"{first[2]} / {mark[2]} / {last[2]} | {'yes' if flat else 'NO'} |")
+    print(f"\nflat: RSS at the end at most {FLAT_RSS_MIB:g} MiB over the sample at 10% of the frames, fds not more")
+    return grown
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--frames", type=int, default=10000, help="frames of the session (default 10000)")
@@ -33,26 +88,48 @@ def main():
     p.add_argument("--out", default=os.path.join(ROOT, "out", "soak"))
     args = p.parse_args()
     session = Session(args.build, args.out, 5000, args.volume, args.frames)
-    samples = {}  # role -> [(rss, fds)]
+    # SIGINT or SIGTERM ends the session early and reports what was sampled (the run then fails).
+    stopped = []
+    for signum in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(signum, lambda *_: stopped.append(frames_written(session)) if not stopped else None)
+    samples = {}  # role -> [(frames written, RSS KiB, fds)]
     start = time.monotonic()
-    while session.proc.poll() is None:
-        for role, pid in session.processes().items():
-            s = sample(pid)
-            if s:
-                samples.setdefault(role, []).append(s)
-        time.sleep(args.interval)
-    status = session.proc.wait()
+    with open(os.path.join(args.out, "samples.csv"), "w") as csv:
+        csv.write("seconds,frames,process,rss_kib,fds\n")
+        while session.proc.poll() is None:
+            written = frames_written(session)
+            for role, pid in session.processes().items():
+                s = sample(pid)
+                if s:
+                    samples.setdefault(role, []).append((written,) + s)
+                    csv.write(f"{time.monotonic() - start:.1f},{written},{role},{s[0]},{s[1]}\n")
+            csv.flush()
+            if stopped:
+                os.killpg(session.proc.pid, signal.SIGTERM)
+                break
+            time.sleep(args.interval)
+    try:
+        status = session.proc.wait(timeout=30)
+    except subprocess.TimeoutExpired:
+        os.killpg(session.proc.pid, signal.SIGKILL)
+        status = session.proc.wait()
     session.reader.join(timeout=5)
     seconds = time.monotonic() - start
-    written = len(session.frames())
-    print(f"soak: {args.frames} frames in {seconds:.0f} s, {written} written, aura-launch exited with {status}")
-    print("\n| process | samples | RSS MiB first / last / max | fds first / last / max |\n|---|---|---|---|")
-    for role in sorted(samples):
-        rss = [s[0] / 1024 for s in samples[role]]
-        fds = [s[1] for s in samples[role]]
-        print(f"| {role} | {len(rss)} | {rss[0]:.1f} / {rss[-1]:.1f} / {max(rss):.1f} | "
-              f"{fds[0]} / {fds[-1]} / {max(fds)} |")
-    return 0 if status == 0 and written == args.frames else 1
+    reasons = check_frames(session, args.frames)
+    print(f"soak: {args.frames} frames in {seconds:.0f} s, {len(session.frames())} written, "
+          f"aura-launch exited with {status}; samples in {os.path.join(args.out, 'samples.csv')}")
+    grown = report(samples, args.frames) if samples else ["no process sampled"]
+    if stopped:
+        reasons.insert(0, f"stopped by a signal at {stopped[0]} of {args.frames} frames (the table's end is that point)")
+    if status != 0:
+        reasons.append(f"aura-launch exited with {status}")
+    if grown:
+        reasons.append("not flat: " + ", ".join(grown))
+    for reason in reasons:
+        print(f"soak: FAIL {reason}")
+    if not reasons:
+        print("soak: PASS")
+    return 1 if reasons else 0
 
 
 if __name__ == "__main__":
