@@ -163,12 +163,6 @@ def run_once(args, role, kind, index, rng):
             if all(session.named(t0, p, r) for p, r in needs) and not frozen_ars:
                 break
             time.sleep(0.02)
-        for prefix, pattern in needs:
-            t = session.named(t0, prefix, pattern)
-            if frozen_ars:
-                continue
-            if t is None or t - t0 > limit:
-                reasons.append(f"no '{prefix}' line matching /{pattern}/ within {limit:.1f} s")
         if frozen_ars:
             if len(session.frames()) <= frames_before:
                 reasons.append("the frames stopped with the ARS frozen")
@@ -179,6 +173,14 @@ def run_once(args, role, kind, index, rng):
             reasons.append("aura-launch did not exit")
             os.killpg(session.proc.pid, signal.SIGKILL)
             status = session.proc.wait()
+        # Judged once aura-launch is gone, so that a late line gives its delay.
+        session.reader.join(timeout=5)
+        for prefix, pattern in [] if frozen_ars else needs:
+            t = session.named(t0, prefix, pattern)
+            if t is None:
+                reasons.append(f"no '{prefix}' line matching /{pattern}/")
+            elif t - t0 > limit:
+                reasons.append(f"'{prefix}' named the victim after {t - t0:.1f} s, over {limit:.1f} s")
         expected = 143 if frozen_ars else None
         if expected is not None and status != expected:
             reasons.append(f"aura-launch exited with {status}, expected {expected}")
