@@ -1,8 +1,11 @@
 #!/usr/bin/env bash
 # Soak: one sort-last session of --frames frames (default 10,000) with 4
 # slaves at 128x128; samples the RSS and open fds of every process every
-# --interval seconds (default 3) and prints first/last/max per process;
-# fails unless the session ends with 0 and every frame was written.
+# --interval seconds (default 3) into OUT/samples.csv and prints, per
+# process, both at start, at 10% of the frames and at the end, and "flat":
+# RSS at the end at most 4 MiB over the 10% sample, fds not more. Fails
+# unless the session ends with 0, every process is flat and every frame
+# 0..N-1 is written whole. SIGINT or SIGTERM stops it early, with a report.
 #
 #   bench/soak.sh [--frames 10000] [--interval 3] [--build build] [--out out/soak]
 set -euo pipefail
