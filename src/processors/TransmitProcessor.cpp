@@ -73,11 +73,14 @@ void TransmitProcessor::doProcess(Frame& frame) {
     inputTimes_.clear();
   }
   onRankZero([&] { connection_->Send(message); });
-  if (updateBytes_.empty()) {
+  if (!sentAny_) {
+    sentAny_ = true;
+    initialBytes_ = message.payload.size();
     initialSendMs_ = msSince(start);
     initialTextureBytes_ = stats.textureBytes;
+  } else {
+    deltaBytes_.Add(message.payload.size());
   }
-  updateBytes_.push_back(message.payload.size());
   // Input that has come meanwhile, for the next frame, even while frames in
   // flight leave no ack to wait for.
   while (display_ && pendingDisplay_.empty()) {
@@ -154,15 +157,15 @@ void TransmitProcessor::doFinish() {
   while (!inFlight_.empty()) awaitAck();
   connection_->Close();
   if (display_) display_->Close();
-  if (updateBytes_.empty()) return;
-  std::vector<std::size_t> deltas(updateBytes_.begin() + 1, updateBytes_.end());
+  if (!sentAny_) return;
+  std::vector<std::size_t> deltas = deltaBytes_.Values();
   std::sort(deltas.begin(), deltas.end());
-  std::cout << "transmit: " << worldSize_ << " slaves; initial scene " << updateBytes_.front() << " bytes ("
+  std::cout << "transmit: " << worldSize_ << " slaves; initial scene " << initialBytes_ << " bytes ("
             << initialTextureBytes_ << " of texture), sent in " << initialSendMs_ << " ms, done on every slave after "
             << initialAckMs_ << " ms";
   if (!deltas.empty())
-    std::cout << "; per-frame delta: median " << deltas[deltas.size() / 2] << " bytes, max " << deltas.back()
-              << " bytes over " << deltas.size() << " frames";
+    std::cout << "; per-frame delta: median " << deltas[deltas.size() / 2] << " bytes, max " << deltaBytes_.Max()
+              << " bytes over " << deltaBytes_.Count() << " frames";
   if (verify_) std::cout << "; " << acked_ << " frames verified: every replica equals the master";
   std::cout << "\n";
 }

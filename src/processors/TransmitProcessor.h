@@ -11,6 +11,7 @@
 #include "aura/sdk/Processor.h"
 #include "core/cluster/SceneCodec.h"
 #include "core/net/Message.h"
+#include "core/perf/RecentSamples.h"
 
 namespace aura {
 
@@ -61,8 +62,10 @@ class TransmitProcessor : public Processor {
   Environment* environment_ = nullptr;
   std::vector<double> inputTimes_;  // of the display's events queued for the next frame
   std::deque<net::Message> pendingDisplay_;  // display messages read while polling for input
-  // For the summary: bytes of each update, and frame 0's timings.
-  std::vector<std::size_t> updateBytes_;
+  // For the summary: bytes of frame 0's update and of the newest others, and frame 0's timings.
+  bool sentAny_ = false;
+  std::size_t initialBytes_ = 0;
+  RecentSamples<std::size_t> deltaBytes_;
   std::size_t initialTextureBytes_ = 0;
   double initialSendMs_ = 0, initialAckMs_ = 0;
   std::uint64_t acked_ = 0;

@@ -15,6 +15,7 @@
 #include "aura/Viewport.h"
 #include "aura/sdk/Frame.h"
 #include "core/perf/PerformanceMonitor.h"
+#include "core/perf/RecentSamples.h"
 #include "core/runtime/CommandLine.h"
 
 namespace aura {
@@ -115,7 +116,7 @@ int RunApplication(Application& app, int argc, char** argv) {
     progress.Show(frames ? "frame 1/" + std::to_string(frames) + " (uploading the scene)" : "frame 1 (uploading the scene)");
 
     using Clock = std::chrono::steady_clock;
-    std::vector<double> frameMs;
+    RecentSamples<double> frameMs;  // bounded: a window session may run for days
     auto last = Clock::now();
     PerformanceMonitor& performance = env.Performance();
     for (std::uint64_t n = 0; !env.ShouldClose() && (frames == 0 || n < frames); ++n) {
@@ -139,7 +140,7 @@ int RunApplication(Application& app, int argc, char** argv) {
         app.screenshot_ = false;
         writeScreenshot(frame, program);
       }
-      frameMs.push_back(std::chrono::duration<double, std::milli>(Clock::now() - start).count());
+      frameMs.Add(std::chrono::duration<double, std::milli>(Clock::now() - start).count());
       performance.EndFrame(n);
       progress.Frame(n + 1, frames);
     }
@@ -147,7 +148,7 @@ int RunApplication(Application& app, int argc, char** argv) {
     performance.Flush();
     progress.Done();
     if (!quiet)
-      std::cout << program << ": " << frameMs.size() << " frames, median " << median(frameMs)
+      std::cout << program << ": " << frameMs.Count() << " frames, median " << median(frameMs.Values())
                 << " ms per frame\n";
   } catch (const std::exception& e) {
     // One write: a launcher that stops the session when a peer fails must
