@@ -2,6 +2,7 @@
 // session shows what arrived and sends the acknowledgements.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <iostream>
 #include <thread>
 
@@ -242,6 +243,10 @@ TEST(TransmitProcessor, displayInputReachesTheNextFrameAndItsLatencyIsMeasured) 
   const FrameUpdate third = UnpackFrameUpdate(master.slave.ReceiveFromUpstream());
   ASSERT_EQ(third.events.size(), 1u);
   EXPECT_EQ(third.events[0].time, drag.time);
+  // The display presents frame 2 on its own thread, which the master's acks do not wait for.
+  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while (display.server.InputLatency().count == 0 && std::chrono::steady_clock::now() < end)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
   const PerformanceMonitor::Latency latency = display.server.InputLatency();
   EXPECT_EQ(latency.count, 1u);
   EXPECT_GE(latency.medianMs, 250.0);
