@@ -28,6 +28,8 @@ packages=(
   libturbojpeg0-dev chromium nodejs xvfb xdotool imagemagick libx11-dev
   # The fuzz targets (tests/fuzz, scripts/fuzz.sh): libFuzzer, ASan, UBSan.
   clang-14 libclang-rt-14-dev
+  # bench/'s fault and soak scripts, and the test of the soak's verdicts.
+  python3
 )
 # Debian's npm, unless the installed nodejs brings its own (it then conflicts).
 command -v npm >/dev/null || packages+=(npm)

@@ -25,6 +25,12 @@ add_test(NAME CheckLayers COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-layer
 add_test(NAME CheckLayersCatchesBrokenRules
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/CheckLayersTest.sh ${PROJECT_SOURCE_DIR})
 
+# bench/soak.py's verdicts (flat, every frame whole) on made-up samples and frames.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME SoakVerdict COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/scripts/SoakVerdictTest.py)
+endif()
+
 aura_add_test(core/base/EndpointTest.cpp)
 aura_add_test(core/scene/SceneGraphTest.cpp)
 aura_add_test(core/scene/TextureTest.cpp)
