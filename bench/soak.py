@@ -4,9 +4,10 @@ bench/faults.py without a fault. Every `interval` seconds it samples the RSS
 (VmRSS) and the open file descriptors (/proc/PID/fd) of every process of the
 session, with the frames written so far, into OUT/samples.csv. At the end it
 prints, per process, RSS and fds at the first sample, at 10% of the frames
-and at the last sample, and whether they stayed flat: from the 10% sample
-(start-up, the GL context and Mesa's warm-up are done by then) to the last,
-RSS may grow by at most FLAT_RSS_MIB and the fd count not at all. It passes
+and at the end, and whether they stayed flat: from 10% (start-up, the GL
+context and Mesa's warm-up are done by then) to the end, RSS may grow by at
+most FLAT_RSS_MIB and the fd count not at all (at 10% and at the end, each
+the least of WINDOW samples: a transient fd is no leak). It passes
 when aura-launch exits 0, every process is flat and every frame 0..N-1 is
 written, whole and equal to frame 0 (the camera is fixed).
 """
@@ -24,6 +25,8 @@ from faults import ROOT, Session, png_pixels
 # 4 MiB over the 9,000 frames after the 10% mark of the default soak: a leak
 # of 470 bytes a frame fails; malloc's arena noise (about 1 MiB) passes.
 FLAT_RSS_MIB = 4.0
+# Samples (at --interval) of which the least is taken at 10% and at the end.
+WINDOW = 5
 
 
 def sample(pid):
@@ -66,16 +69,20 @@ def report(samples, frames):
     grown = []
     for role in sorted(samples):
         rows = samples[role]
-        # The first sample taken once 10% of the frames are written, or the last one if none is.
-        mark = next((r for r in rows if r[0] >= frames / 10), rows[-1])
-        # The last sample before the last frame: after it the processes close their links and exit.
-        first, last = rows[0], next((r for r in reversed(rows) if r[0] < frames), rows[-1])
-        flat = (last[1] - mark[1]) / 1024 <= FLAT_RSS_MIB and last[2] <= mark[2]
+        # The samples from the first one at 10% of the frames, and those before the last frame
+        # (after it the processes close their links and exit).
+        at = next((i for i, r in enumerate(rows) if r[0] >= frames / 10), len(rows) - 1)
+        before = [r for r in rows[at:] if r[0] < frames] or rows[at:]
+        # Each the least of WINDOW samples: a leak stays, a file open for one frame's PNG does not.
+        mark = [min(r[k] for r in rows[at:at + WINDOW]) for k in (1, 2)]
+        end = [min(r[k] for r in before[-WINDOW:]) for k in (1, 2)]
+        flat = (end[0] - mark[0]) / 1024 <= FLAT_RSS_MIB and end[1] <= mark[1]
         if not flat:
             grown.append(role)
-        print(f"| {role} | {len(rows)} | {first[1] / 1024:.1f} / {mark[1] / 1024:.1f} / {last[1] / 1024:.1f} | "
-              f"{first[2]} / {mark[2]} / {last[2]} | {'yes' if flat else 'NO'} |")
-    print(f"\nflat: RSS at the end at most {FLAT_RSS_MIB:g} MiB over the sample at 10% of the frames, fds not more")
+        print(f"| {role} | {len(rows)} | {rows[0][1] / 1024:.1f} / {mark[0] / 1024:.1f} / {end[0] / 1024:.1f} | "
+              f"{rows[0][2]} / {mark[1]} / {end[1]} | {'yes' if flat else 'NO'} |")
+    print(f"\nflat: RSS at the end at most {FLAT_RSS_MIB:g} MiB over RSS at 10% of the frames, fds not more; "
+          f"each the least of {WINDOW} samples")
     return grown
 
 

@@ -3,7 +3,8 @@
 # slaves at 128x128; samples the RSS and open fds of every process every
 # --interval seconds (default 3) into OUT/samples.csv and prints, per
 # process, both at start, at 10% of the frames and at the end, and "flat":
-# RSS at the end at most 4 MiB over the 10% sample, fds not more. Fails
+# RSS at the end at most 4 MiB over RSS at 10%, fds not more (each the
+# least of 5 samples, so that a file open for one frame is no leak). Fails
 # unless the session ends with 0, every process is flat and every frame
 # 0..N-1 is written whole. SIGINT or SIGTERM stops it early, with a report.
 #

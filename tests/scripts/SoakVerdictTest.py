@@ -1,5 +1,6 @@
 """bench/soak.py's verdicts must be able to fail: a process whose RSS grows
-past the bound or whose fd count grows is not flat, and a missing, cut or
+past the bound or whose fd count grows is not flat (one sample's transient
+fd or buffer is no growth), and a missing, cut or
 different frame is reported, on samples and frames made up here."""
 
 import atexit
@@ -44,14 +45,23 @@ def expect(what, got, want):
 
 def main():
     mib = 1024
-    warm = [(0, 70 * mib, 20), (1, 120 * mib, 40)]  # start-up: below the 10% mark, not judged
+    warm = [(0, 70 * mib, 20), (1, 120 * mib, 40)]  # start-up: before the 10% mark, not judged
+
+    def run(end_rss, end_fds, after=()):
+        """Warm-up, 5 samples at 10% (120 MiB, 40 fds), 5 at the end, then those after the last frame."""
+        return warm + [(100 + i, 120 * mib, 40) for i in range(5)] + \
+            [(990 + i, rss, fds) for i, (rss, fds) in enumerate(zip(end_rss, end_fds))] + list(after)
+
+    bound = 120 * mib + int(soak.FLAT_RSS_MIB * mib)
     samples = {
-        "flat": warm + [(f, 120 * mib + mib, 40) for f in range(100, 1000, 100)],
-        "at the bound": warm + [(100, 120 * mib, 40), (999, 120 * mib + int(soak.FLAT_RSS_MIB * mib), 40)],
-        "rss grows": warm + [(100, 120 * mib, 40), (999, 120 * mib + int(soak.FLAT_RSS_MIB * mib) + 1, 40)],
-        "fds grow": warm + [(100, 120 * mib, 40), (999, 120 * mib, 41)],
-        # After the last frame the processes close their links: the last sample before it is the end.
-        "closing": warm + [(100, 120 * mib, 40), (999, 120 * mib, 40), (1000, 200 * mib, 4)],
+        "flat": run([121 * mib] * 5, [40] * 5),
+        "at the bound": run([bound] * 5, [40] * 5),
+        "rss grows": run([bound + 1] * 5, [40] * 5),
+        "fds grow": run([120 * mib] * 5, [41] * 5),
+        # A PNG being written at one sample, a buffer held for one frame: no leak.
+        "transient": run([120 * mib] * 4 + [200 * mib], [40, 41, 40, 40, 40]),
+        # After the last frame the processes close their links and exit: not judged.
+        "closing": run([120 * mib] * 5, [40] * 5, after=[(1000, 200 * mib, 4)]),
     }
     expect("not flat", soak.report(samples, 1000), ["fds grow", "rss grows"])
 
