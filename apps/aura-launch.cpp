@@ -26,7 +26,7 @@ constexpr const char* kFooter = R"(MASTER:
 
 ENVIRONMENT:
   AURA_TOKEN      session token for every process (default: a random one)
-  LP_NUM_THREADS  llvmpipe threads per slave (default: cores / slaves per host)
+  LP_NUM_THREADS  llvmpipe threads per slave (default: every core)
 
 EXIT STATUS:
   0 when the master exits with 0; the master's status when it fails; 1 when

@@ -76,8 +76,8 @@ shade=()
 [ "$shading" = on ] && shade=(--shade)
 for k in $ranks; do
   tag="$k-shading$shading"
-  # llvmpipe threads per process: the cores shared out, as aura-launch does for its slaves.
-  lp=$((cores / k)); ((lp >= 1)) || lp=1
+  # llvmpipe threads per process: every core, as aura-launch gives its slaves.
+  lp=$cores
   pv_cmd=(env LP_NUM_THREADS="$lp" DISPLAY=":$display" "${mpi[@]}" -np "$k" -x LP_NUM_THREADS -x DISPLAY
           pvbatch --force-offscreen-rendering bench/paraview/ct_orbit.py --volume data/ct-head.mhd --tf ct-bone
           --frames "$frames" --warmup "$warmup" --size "${size}x${size}" --json "$out/paraview-$tag.json"

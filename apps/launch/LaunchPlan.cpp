@@ -6,7 +6,6 @@
 #include <cctype>
 #include <cstdlib>
 #include <filesystem>
-#include <map>
 #include <optional>
 #include <sstream>
 
@@ -43,7 +42,7 @@ ProcessSpec mpirunSlaves(const LaunchOptions& o, std::vector<std::string> slave,
   ProcessSpec spec{"slaves", argv, {{"AURA_TOKEN", o.token}}, ""};
   spec.inner = spec.argv.size();
   spec.argv.insert(spec.argv.end(), slave.begin(), slave.end());
-  spec.env.emplace_back("LP_NUM_THREADS", o.lpNumThreads.empty() ? std::to_string(std::max(1u, o.cores / n))
+  spec.env.emplace_back("LP_NUM_THREADS", o.lpNumThreads.empty() ? std::to_string(std::max(1u, o.cores))
                                                                   : o.lpNumThreads);
   return spec;
 }
@@ -132,11 +131,9 @@ std::vector<ProcessSpec> BuildPlan(const LaunchOptions& o, const ArsEndpoint& ar
   std::vector<std::string> slotHosts;
   for (const auto& h : o.hosts) slotHosts.insert(slotHosts.end(), h.slots, h.host);
   std::vector<std::string> slaveHost(n);
-  std::map<std::string, unsigned> perHost;
   for (unsigned i = 0; i < n; ++i) {
     const std::string host = slotHosts.empty() ? "" : slotHosts[i % slotHosts.size()];
     if (!isLocalHost(host)) slaveHost[i] = host;
-    ++perHost[slaveHost[i]];
   }
   // Remote configs and programs are found on the remote host, whose shell
   // starts in $HOME.
@@ -163,11 +160,12 @@ std::vector<ProcessSpec> BuildPlan(const LaunchOptions& o, const ArsEndpoint& ar
       s.argv.push_back("--dump");
       s.argv.push_back(remote ? o.dumpDir : fs::absolute(o.dumpDir).lexically_normal().string());
     }
-    // llvmpipe uses every core for one context: share them among the slaves of a host.
+    // Every core for every slave, not cores / slaves: a slave whose brick is
+    // done leaves its cores to the others (docs/launching.md, measured).
     if (!o.lpNumThreads.empty()) {
       if (remote) s.env.emplace_back("LP_NUM_THREADS", o.lpNumThreads);
     } else {
-      s.env.emplace_back("LP_NUM_THREADS", std::to_string(std::max(1u, o.cores / perHost[slaveHost[i]])));
+      s.env.emplace_back("LP_NUM_THREADS", std::to_string(std::max(1u, o.cores)));
     }
     plan.push_back(s);
   }

@@ -65,8 +65,8 @@ ArsEndpoint ExpectedArsEndpoint(const LaunchOptions& options, const std::string&
 // With mpirun one "slaves" process stands for the n slaves: mpirun -np n
 // --oversubscribe aura-slave ... --set SortLast.transport=mpi (each slave's
 // rank hint is then MPI's rank).
-// Local slaves get LP_NUM_THREADS = max(1, cores / local slaves) unless the user
-// set it; remote ones max(1, cores / slaves on that host). Programs are bare
+// Every slave gets LP_NUM_THREADS = max(1, cores) unless the user set it (the
+// cores of this machine, also for remote ones). Programs are bare
 // names (master: as given) until ResolvePrograms(). Throws LaunchError for n < 1
 // or a missing master command.
 std::vector<ProcessSpec> BuildPlan(const LaunchOptions& options, const ArsEndpoint& ars,

@@ -53,7 +53,7 @@ TEST_F(AuraLaunch, dryRunPrintsEveryCommandWithItsEnvironment) {
   const Result r = run("-u LP_NUM_THREADS AURA_TOKEN=tok",
                        "-n 2 --config " + kConfig + " --bin-dir " + bin_ + " --dry-run -- master --frames 2");
   ASSERT_EQ(r.status, 0) << r.output;
-  const std::string threads = std::to_string(std::max(1u, AvailableCores() / 2));
+  const std::string threads = std::to_string(std::max(1u, AvailableCores()));
   const std::string ars = "'Server.ars=127.0.0.1:<ars-port>'";
   EXPECT_EQ(r.output,
             "AURA_TOKEN=tok " + bin_ + "/aura-ars --config " + kConfig + " --expect 2 --port 0\n"

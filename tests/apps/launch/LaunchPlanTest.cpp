@@ -43,7 +43,7 @@ TEST(LaunchPlan, fourLocalSlavesGetRankHintsThreadsAndTheArsAddress) {
     EXPECT_EQ(plan[1 + i], (ProcessSpec{"slave " + std::to_string(i),
                                         {"aura-slave", "--config", "cfg/aura.cfg", "--set",
                                          "Server.ars=127.0.0.1:4321", "--rank-hint", std::to_string(i)},
-                                        {{"AURA_TOKEN", "tok123"}, {"LP_NUM_THREADS", "2"}},
+                                        {{"AURA_TOKEN", "tok123"}, {"LP_NUM_THREADS", "8"}},
                                         "",
                                         false}));
   EXPECT_EQ(plan[5], (ProcessSpec{"master",
@@ -54,13 +54,15 @@ TEST(LaunchPlan, fourLocalSlavesGetRankHintsThreadsAndTheArsAddress) {
                                   true}));
 }
 
-TEST(LaunchPlan, localSlavesShareTheCoresWithAtLeastOneThreadEach) {
+// Not cores / slaves: with every core, a slave whose brick is done first
+// leaves its cores to the others' llvmpipe threads (docs/launching.md).
+TEST(LaunchPlan, everyLocalSlaveGetsEveryCoreAndAtLeastOneThread) {
   struct Case {
     unsigned cores;
     int slaves;
     const char* threads;
   };
-  for (const Case c : {Case{1, 4, "1"}, Case{2, 4, "1"}, Case{8, 4, "2"}, Case{9, 4, "2"}, Case{16, 3, "5"},
+  for (const Case c : {Case{0, 4, "1"}, Case{1, 4, "1"}, Case{2, 4, "2"}, Case{8, 4, "8"}, Case{16, 3, "16"},
                        Case{4, 1, "4"}}) {
     LaunchOptions o = fourLocalSlaves();
     o.cores = c.cores;
@@ -233,11 +235,11 @@ TEST(LaunchPlan, hostFileStartsSlavesOverSshRoundRobinOverTheSlots) {
   ASSERT_EQ(plan.size(), 7u);
   EXPECT_EQ(plan[0].argv, (std::vector<std::string>{"aura-ars", "--config", "/etc/aura.cfg", "--expect", "5",
                                                     "--port", "0", "--set", "Server.bind=0.0.0.0"}));
-  // Slots a a b, cycled: a a b a a. Host a gets 4 slaves (6/4 -> 1 thread), b one (6).
+  // Slots a a b, cycled: a a b a a. Every slave gets this machine's 6 cores.
   const char* hostOf[] = {"a", "a", "b", "a", "a"};
   for (int i = 0; i < 5; ++i) EXPECT_EQ(plan[1 + i].host, hostOf[i]) << i;
   EXPECT_EQ(CommandLine(plan[1]),
-            "ssh -o BatchMode=yes a IFS= read -r AURA_TOKEN '&&' export AURA_TOKEN '&&' exec env LP_NUM_THREADS=1 aura-slave --config /etc/aura.cfg "
+            "ssh -o BatchMode=yes a IFS= read -r AURA_TOKEN '&&' export AURA_TOKEN '&&' exec env LP_NUM_THREADS=6 aura-slave --config /etc/aura.cfg "
             "--set Server.ars=head:4321 --set Server.bind=0.0.0.0 --rank-hint 0");
   EXPECT_EQ(CommandLine(plan[3]),
             "ssh -o BatchMode=yes b IFS= read -r AURA_TOKEN '&&' export AURA_TOKEN '&&' exec env LP_NUM_THREADS=6 aura-slave --config /etc/aura.cfg "
@@ -290,7 +292,7 @@ TEST(LaunchPlan, localhostInTheHostFileRunsWithoutSsh) {
     EXPECT_EQ(plan[i].argv[6], "Server.bind=0.0.0.0") << i;
   }
   EXPECT_EQ(plan[1].argv[0], "aura-slave");
-  EXPECT_EQ(plan[1].env.back().second, "4");  // 8 cores over the 2 local slaves
+  EXPECT_EQ(plan[1].env.back().second, "8");  // all 8 cores, also with a second local slave
 }
 
 TEST(LaunchPlan, mpirunStartsTheSlavesAsOneProcessOverMpi) {
@@ -305,7 +307,7 @@ TEST(LaunchPlan, mpirunStartsTheSlavesAsOneProcessOverMpi) {
                       "aura-slave", "--config", "cfg/aura.cfg", "--set", "SortLast.mode=pipeline", "--set",
                       "Server.ars=127.0.0.1:4321", "--set", "SortLast.transport=mpi", "--set",
                       "Server.display=127.0.0.1:555"},
-                     {{"AURA_TOKEN", "tok123"}, {"LP_NUM_THREADS", "2"}},
+                     {{"AURA_TOKEN", "tok123"}, {"LP_NUM_THREADS", "8"}},
                      "",
                      false};
   slaves.inner = 8;
