@@ -28,6 +28,11 @@ bool isExecutableFile(const fs::path& p) {
   return fs::is_regular_file(p, ec) && ::access(p.c_str(), X_OK) == 0;
 }
 
+// llvmpipe threads of a slave when the user set none: every core, not cores /
+// slaves, so a slave whose brick is done leaves its cores to the others
+// (docs/launching.md, measured).
+std::string defaultThreads(const LaunchOptions& o) { return std::to_string(std::max(1u, o.cores)); }
+
 // One mpirun for the n local slaves; MPI gives each its rank, which
 // aura-slave passes to the ARS as its hint.
 ProcessSpec mpirunSlaves(const LaunchOptions& o, std::vector<std::string> slave, const std::string& display) {
@@ -42,8 +47,7 @@ ProcessSpec mpirunSlaves(const LaunchOptions& o, std::vector<std::string> slave,
   ProcessSpec spec{"slaves", argv, {{"AURA_TOKEN", o.token}}, ""};
   spec.inner = spec.argv.size();
   spec.argv.insert(spec.argv.end(), slave.begin(), slave.end());
-  spec.env.emplace_back("LP_NUM_THREADS", o.lpNumThreads.empty() ? std::to_string(std::max(1u, o.cores))
-                                                                  : o.lpNumThreads);
+  spec.env.emplace_back("LP_NUM_THREADS", o.lpNumThreads.empty() ? defaultThreads(o) : o.lpNumThreads);
   return spec;
 }
 
@@ -160,12 +164,11 @@ std::vector<ProcessSpec> BuildPlan(const LaunchOptions& o, const ArsEndpoint& ar
       s.argv.push_back("--dump");
       s.argv.push_back(remote ? o.dumpDir : fs::absolute(o.dumpDir).lexically_normal().string());
     }
-    // Every core for every slave, not cores / slaves: a slave whose brick is
-    // done leaves its cores to the others (docs/launching.md, measured).
+    // A local slave inherits the user's LP_NUM_THREADS; ssh passes on no environment.
     if (!o.lpNumThreads.empty()) {
       if (remote) s.env.emplace_back("LP_NUM_THREADS", o.lpNumThreads);
     } else {
-      s.env.emplace_back("LP_NUM_THREADS", std::to_string(std::max(1u, o.cores)));
+      s.env.emplace_back("LP_NUM_THREADS", defaultThreads(o));
     }
     plan.push_back(s);
   }
