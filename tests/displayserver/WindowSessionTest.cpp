@@ -53,13 +53,7 @@ TEST(WindowSession, theIssuesCommandWithFourSlavesOrbitsAndTheDisplayTakesTheScr
                         "--volume", test::WriteWindowVolume(dir), "--tf", "grayscale", "--frames", "1000000", "--eye",
                         "0", "-3.6", "1", "--print-camera", "--quiet"},
                        dir + "/launch.log", {"DISPLAY=" + display});
-  struct Stop {  // a failed check leaves no session behind
-    test::Process& p;
-    ~Stop() {
-      p.Kill(SIGTERM);
-      p.Wait(15);
-    }
-  } stop{launch};
+  const test::StopOnExit stop{launch};
 
   test::CommandResult found;
   const ShownWindow window = ShownWindow::Find(display, kTitle, ":", &found);

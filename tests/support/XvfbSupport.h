@@ -54,6 +54,17 @@ class Xvfb {
   Process process_;
 };
 
+// Ends an aura-launch session however the test ends: SIGTERM, so that the
+// launcher stops its children (Process's own destructor would SIGKILL it
+// alone), and a failed check leaves no session behind.
+struct StopOnExit {
+  Process& launch;
+  ~StopOnExit() {
+    launch.Kill(SIGTERM);
+    launch.Wait(15);
+  }
+};
+
 // A 24x20x16 volume with structure, as MetaImage (as the cluster tests).
 inline std::string WriteWindowVolume(const std::string& dir) {
   std::ofstream raw(dir + "/vol.raw", std::ios::binary);
