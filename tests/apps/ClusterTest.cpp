@@ -125,7 +125,7 @@ TEST_P(SortLastBricks, dumpedBricksCompositeToTheOneSlaveImage) {
         }
     }
     const test::ImageDiff d = test::Compare(result, whole);
-    EXPECT_LE(d.max, 4.0 / 255) << name;
+    EXPECT_LE(d.max, 3.0 / 255) << name;  // each brick's PNG rounds once; the blend here is float
     EXPECT_LE(d.mean, 0.5 / 255) << name;
     // Every brick drew something, and none drew the whole volume.
     for (int r = 0; r < n; ++r)

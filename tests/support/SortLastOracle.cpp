@@ -147,7 +147,12 @@ void ExpectMatchesReference(const OracleScene& scene, const std::string& folder,
     if (wide) {
       EXPECT_LE(d.max, 1e-4) << where;
     } else if (!scene.scan) {
-      EXPECT_LE(d.max, 4.0 / 255) << where;
+      // Each rank rounds its float render to 8 bits once (half a step), and
+      // each of the n - 1 `over`s rounds its result again, but a later blend
+      // scales an earlier error by 1 - alpha: seen at most 2.6 steps at n = 8
+      // (StrategyOracleTest), so 3 steps.
+      std::printf("oracle %s frame %d: max %.2f/255, mean %.3f/255\n", folder.c_str(), f, d.max * 255, d.mean * 255);
+      EXPECT_LE(d.max, 3.0 / 255) << where;
       EXPECT_LE(d.mean, 0.5 / 255) << where;
     } else {
       // A brick samples its cropped texture at coordinates that differ from

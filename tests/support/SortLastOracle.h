@@ -5,7 +5,7 @@
 // differ only in how they start the ranks.
 //
 // Tolerances (volumes): rgba32f max 1e-4 (the frames travel as 16-bit PNGs,
-// within 7.7e-6 each); rgba8 max 4/255 and mean 0.5/255 (each rank rounds
+// within 7.7e-6 each); rgba8 max 3/255 and mean 0.5/255 (each rank rounds
 // its float render to 8 bits once, and every `over` rounds again). Stencil
 // (opaque boxes, depth resolved in GL): byte for byte.
 #pragma once

@@ -225,7 +225,7 @@ TEST_P(BrickRenderOracle, bspCompositeOfCroppedBricksEqualsTheWholeRenderInRgba3
 
 // rgba8 rounds every slice's contribution to 1/255 (docs/rendering.md), in
 // the whole render and in each brick's differently, so the composite and the
-// whole rgba8 render drift apart by far more than 4/255 here (up to 16/255,
+// whole rgba8 render drift apart by far more than 3/255 here (up to 16/255,
 // see docs/sortlast.md). Both drift from the exact image by about as much,
 // though: sort-last adds at most 3/255 to the error rgba8 already has.
 // rgba8 renders in float and rounds once at read-back (GLRenderTarget), so
@@ -261,7 +261,9 @@ TEST_P(BrickRenderOracle, bspCompositeInRgba8MatchesTheWholeRender) {
       if (n == 1) {
         EXPECT_EQ(diff.max, 0.0) << "one rank's crop is the whole volume";
       }
-      EXPECT_LE(diff.max, 4.0 / 255);
+      // n roundings of half a step, each later one scaling the earlier ones
+      // by 1 - alpha: 3 steps (SortLastOracle.cpp).
+      EXPECT_LE(diff.max, 3.0 / 255);
       EXPECT_LE(diff.mean, 0.5 / 255);
     }
   }
