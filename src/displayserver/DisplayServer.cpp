@@ -240,11 +240,18 @@ struct DisplayServer::Impl {
       }
     }
     if (writePngs) writePng(frame, image);
-    // Frames before this one that asked for a screenshot were dropped.
-    const bool shot = screenshots.count(frame) != 0;
-    screenshots.erase(screenshots.begin(), screenshots.upper_bound(frame));
-    if (shot) server.Log(WriteScreenshot(image, pattern, frame));
+    forgetScreenshotsBefore(frame);  // those frames were dropped
+    if (screenshots.erase(frame) != 0) server.Log(WriteScreenshot(image, pattern, frame));
     acknowledge(frame);
+  }
+
+  // The user asked for a picture: say why none came.
+  void logNoScreenshot(std::uint64_t frame) {
+    server.Log("screenshot: frame " + std::to_string(frame) + " was dropped; none written");
+  }
+  void forgetScreenshotsBefore(std::uint64_t frame) {
+    for (auto it = screenshots.begin(); it != screenshots.end() && *it < frame; it = screenshots.erase(it))
+      logNoScreenshot(*it);
   }
 
   void writePng(std::uint64_t frame, const Image& image) {
@@ -298,6 +305,7 @@ struct DisplayServer::Impl {
     pollWindow();
     for (const FrameAssembly::Dropped& d : assembly.Expire(FrameAssembly::Clock::now())) {
       server.Log(d.Describe());
+      if (screenshots.erase(d.frame) != 0) logNoScreenshot(d.frame);
       ++dropped;
     }
     stopIfDone();

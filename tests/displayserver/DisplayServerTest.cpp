@@ -177,6 +177,22 @@ TEST(DisplayServer, missingRankIsReportedAndTheFrameIsNotPresented) {
   EXPECT_FALSE(master->Poll(Ms(100)).has_value());  // no acknowledgement
 }
 
+// A screenshot of a frame that never completes is not written, and the log
+// says so rather than leaving the user to wonder.
+TEST(DisplayServer, aScreenshotOfADroppedFrameIsLoggedAsNotWritten) {
+  Display display("screenshot-dropped");
+  auto master = display.Connect(net::Role::Master, "master");
+  auto ranks = connectRanks(display, 2);
+  master->Send(net::Message{net::MessageType::Screenshot, 0, {}});
+  const Region strip = StripRegion(0, 2, kW, kH);
+  ranks[0]->Send(PackDisplayTiles(
+      DisplayPiece{0, 2, kW, kH, Image::Format::RGBA8, {Tile{strip, test::Solid(strip.w, strip.h, colour(0, 0)), -1}}}, 0));
+  ASSERT_TRUE(display.Process().WaitForLog("aura-display: screenshot: frame 0 was dropped; none written\n", 3))
+      << display.Log();
+  EXPECT_NE(display.Log().find("aura-display: frame 0 incomplete after "), std::string::npos) << display.Log();
+  EXPECT_FALSE(std::filesystem::exists(display.Frames() + "/screenshot_0000.png"));
+}
+
 TEST(DisplayServer, wrongTokenIsRefusedWhileTheSessionGoesOn) {
   Display display("token");
   auto master = display.Connect(net::Role::Master, "master");
