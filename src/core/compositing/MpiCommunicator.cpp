@@ -1,6 +1,7 @@
 #include "core/compositing/MpiCommunicator.h"
 
 #include <mpi.h>
+#include <sched.h>
 
 #include <climits>
 #include <cstdlib>
@@ -25,9 +26,27 @@ using Clock = std::chrono::steady_clock;
 
 constexpr int kMpiTag = 0x4155;  // every message of ours, on our own duplicate of MPI_COMM_WORLD
 constexpr std::size_t kTrailer = 12;
-// How long a waiting rank sleeps between polls: short against a compositing
-// step, long enough to leave the core to ranks that share it.
-constexpr std::chrono::microseconds kPollInterval{50};
+// How a waiting rank polls. First without a pause, as MPI's own waits do: a
+// message between ranks with cores of their own completes within
+// microseconds, and a sleep would add its timer slack to every step. Then it
+// yields its core to ranks that share it, and at last sleeps, short against a
+// compositing step.
+class Backoff {
+ public:
+  void Pause() {
+    ++polls_;
+    if (polls_ <= kSpins) return;
+    if (polls_ <= kSpins + kYields) {
+      sched_yield();
+      return;
+    }
+    std::this_thread::sleep_for(std::chrono::microseconds(50));
+  }
+
+ private:
+  static constexpr int kSpins = 200, kYields = 2000;
+  int polls_ = 0;
+};
 
 std::string mpiText(int code) {
   char text[MPI_MAX_ERROR_STRING];
@@ -100,6 +119,7 @@ struct MpiCommunicator::Impl {
       check(MPI_Imrecv(bytes.data(), count, MPI_BYTE, &message, &request), "receive from " + RankText(source));
       // The data of a long message comes once the sender's MPI moves it.
       const auto deadline = Clock::now() + options.timeout;
+      Backoff backoff;
       for (int done = 0;;) {
         check(MPI_Test(&request, &done, MPI_STATUS_IGNORE), "receive from " + RankText(source));
         if (done) break;
@@ -109,7 +129,7 @@ struct MpiCommunicator::Impl {
           throw net::NetError(who + ": receive from " + RankText(source) + ": a message of " + std::to_string(count) +
                               " bytes did not complete within " + std::to_string(options.timeout.count()) + " ms");
         }
-        std::this_thread::sleep_for(kPollInterval);
+        backoff.Pause();
       }
       if (monitor) monitor->AddBytesReceived(std::uint64_t(count));
       std::uint32_t tag = 0;
@@ -134,10 +154,11 @@ struct MpiCommunicator::Impl {
   void flush() noexcept {
     const auto deadline = Clock::now() + options.timeout;
     try {
+      Backoff backoff;
       while (!pending.empty() && Clock::now() < deadline) {
         drain();
         reap();
-        std::this_thread::sleep_for(kPollInterval);
+        backoff.Pause();
       }
     } catch (const net::NetError&) {
       // MPI failed: cancel what is left.
@@ -200,13 +221,14 @@ MpiCommunicator::MpiCommunicator(int rank, int size, Options options)
   MPI_Request join;
   impl_->check(MPI_Comm_idup(MPI_COMM_WORLD, &impl_->comm, &join), "MPI_Comm_idup");
   const auto deadline = Clock::now() + options.timeout;
+  Backoff backoff;
   for (int done = 0;;) {
     impl_->check(MPI_Test(&join, &done, MPI_STATUS_IGNORE), "MPI_Comm_idup");
     if (done) break;
     if (Clock::now() >= deadline)
       throw net::NetError(Who() + ": the other MPI ranks did not join within " + std::to_string(options.timeout.count()) +
                           " ms");
-    std::this_thread::sleep_for(kPollInterval);
+    backoff.Pause();
   }
   impl_->joined = true;
   impl_->check(MPI_Comm_set_errhandler(impl_->comm, MPI_ERRORS_RETURN), "MPI_Comm_set_errhandler");
@@ -232,6 +254,7 @@ void MpiCommunicator::doSend(int rank, std::uint32_t tag, std::vector<std::byte>
   // again this frame. Receiving meanwhile, so partners that send to each
   // other at once both get on.
   const auto deadline = Clock::now() + Timeout();
+  Backoff backoff;
   for (int done = 0;;) {
     impl_->check(MPI_Test(&p.request, &done, MPI_STATUS_IGNORE), "send to " + RankText(rank));
     if (done) break;
@@ -239,7 +262,7 @@ void MpiCommunicator::doSend(int rank, std::uint32_t tag, std::vector<std::byte>
       throw net::NetError(Who() + ": send to " + RankText(rank) + " did not complete within " +
                           std::to_string(Timeout().count()) + " ms (tag " + std::to_string(tag) + ")");
     impl_->drain();
-    std::this_thread::sleep_for(kPollInterval);
+    backoff.Pause();
   }
   impl_->pending.pop_back();
 }
@@ -247,12 +270,13 @@ void MpiCommunicator::doSend(int rank, std::uint32_t tag, std::vector<std::byte>
 bool MpiCommunicator::doReceive(int rank, std::uint32_t tag, std::chrono::milliseconds timeout,
                                 std::vector<std::byte>& out) {
   const auto deadline = Clock::now() + timeout;
+  Backoff backoff;
   for (;;) {
     impl_->drain();
     impl_->reap();
     if (impl_->mailbox.Take(rank, tag, Frame(), std::chrono::milliseconds(0), out, Who())) return true;
     if (Clock::now() >= deadline) return false;
-    std::this_thread::sleep_for(kPollInterval);
+    backoff.Pause();
   }
 }
 
