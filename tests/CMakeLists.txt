@@ -6,10 +6,11 @@ add_subdirectory(api)
 # with a message when it is missing.
 set(AURA_TEST_DATA_DIR "${PROJECT_SOURCE_DIR}/data")
 
-# What every test links, support/TestSupport.cpp compiled once rather than
+# What every test links, support/TestSupport.cpp (and SceneEquality.cpp)
+# compiled once rather than
 # into each test (CI builds the suite twice, plain and with
 # sanitizers).
-add_library(aura_test_support STATIC support/TestSupport.cpp)
+add_library(aura_test_support STATIC support/TestSupport.cpp support/SceneEquality.cpp)
 target_include_directories(aura_test_support PUBLIC ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(aura_test_support PUBLIC aura aura_warnings GTest::gtest_main
                       PkgConfig::OSMESA PkgConfig::EGL PkgConfig::TINYXML2 PkgConfig::TURBOJPEG ZLIB::ZLIB PNG::PNG Boost::headers Threads::Threads)
@@ -79,6 +80,8 @@ aura_add_test(processors/TransmitProcessorTest.cpp)
 aura_add_test(processors/SortLastProcessorTest.cpp)
 aura_add_test(processors/SendBufferProcessorTest.cpp)
 aura_add_test(core/cluster/SceneCodecTest.cpp)
+aura_add_test(core/cluster/SceneCodecFieldsTest.cpp)
+aura_add_test(core/cluster/SceneEqualityTest.cpp)
 aura_add_test(core/cluster/SceneReplicaHostileTest.cpp)
 aura_add_test(core/cluster/FramePacketsTest.cpp)
 # The example plugin (examples/tint-plugin, also built out of tree by
