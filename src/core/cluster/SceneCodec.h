@@ -2,9 +2,10 @@
 // and per-frame deltas, both as one list of records.
 //
 // The master's SceneEncoder remembers what it has sent; each Encode() emits
-// only what changed since: new or re-revisioned textures (so a large
-// texture crosses the wire once), nodes created, node payloads that differ
-// (transform matrix, camera, geometry shapes and appearance, light),
+// only what changed since: textures that are new, re-revisioned or whose
+// header (spacing, orientation, value range) changed (so a large texture
+// crosses the wire once), nodes created, node names and payloads that
+// differ (transform matrix, camera, geometry shapes and appearance, light),
 // children lists that differ (adds, removals, reparenting) and deleted
 // nodes. The first Encode() of an encoder is therefore the full scene. A
 // SceneReplica applies the records to its own Scene, keeping the master's
@@ -15,6 +16,7 @@
 #include <cstdint>
 #include <memory>
 #include <span>
+#include <string>
 #include <unordered_map>
 #include <vector>
 
@@ -23,7 +25,7 @@
 
 namespace aura {
 
-constexpr std::uint16_t kSceneFormatVersion = 1;
+constexpr std::uint16_t kSceneFormatVersion = 2;
 
 struct SceneUpdateStats {
   std::size_t records = 0;
@@ -37,11 +39,16 @@ class SceneEncoder {
 
  private:
   struct Sent {
+    std::string name;
     std::vector<std::byte> payload;
     std::vector<NodeId> children;
   };
+  struct SentTexture {
+    std::uint64_t revision;
+    std::vector<std::byte> header;  // putTextureHeader: format, size, spacing, orientation, value range
+  };
   std::unordered_map<NodeId, Sent> nodes_;
-  std::unordered_map<std::uint64_t, std::uint64_t> textureRevisions_;
+  std::unordered_map<std::uint64_t, SentTexture> textures_;
 };
 
 class SceneReplica {

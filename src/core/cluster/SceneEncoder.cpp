@@ -24,12 +24,15 @@ std::vector<std::byte> SceneEncoder::Encode(const Scene& scene, SceneUpdateStats
     nodes.push_back(&n);
     forEachTexture(n, [&](const Texture& t) {
       if (!textureSeen.insert(t.Id()).second) return;
-      auto it = textureRevisions_.find(t.Id());
-      if (it != textureRevisions_.end() && it->second == t.Revision()) return;
+      // The voxels bump the revision; the header's setters do not.
+      ByteWriter header;
+      putTextureHeader(header, t);
+      auto it = textures_.find(t.Id());
+      if (it != textures_.end() && it->second.revision == t.Revision() && it->second.header == header.Bytes()) return;
       w.Put(Record::Texture);
       w.Put(t.Id());
       putTexture(w, t);
-      textureRevisions_[t.Id()] = t.Revision();
+      textures_[t.Id()] = {t.Revision(), header.Take()};
       st.textureBytes += t.Data().size();
       ++st.records;
     });
@@ -40,7 +43,7 @@ std::vector<std::byte> SceneEncoder::Encode(const Scene& scene, SceneUpdateStats
     present.insert(n->Id());
     std::vector<std::byte> payload = payloadOf(*n);
     auto it = nodes_.find(n->Id());
-    if (it != nodes_.end() && it->second.payload == payload) continue;
+    if (it != nodes_.end() && it->second.payload == payload && it->second.name == n->Name()) continue;
     w.Put(it == nodes_.end() ? Record::Create : Record::Update);
     w.Put(n->Id());
     w.Put(n->Type());
@@ -48,6 +51,7 @@ std::vector<std::byte> SceneEncoder::Encode(const Scene& scene, SceneUpdateStats
     w.Put(std::uint64_t(payload.size()));
     w.PutBytes(payload);
     nodes_[n->Id()].payload = std::move(payload);
+    nodes_[n->Id()].name = n->Name();
     ++st.records;
   }
   for (const Node* n : nodes) {
@@ -71,8 +75,8 @@ std::vector<std::byte> SceneEncoder::Encode(const Scene& scene, SceneUpdateStats
     it = nodes_.erase(it);
     ++st.records;
   }
-  for (auto it = textureRevisions_.begin(); it != textureRevisions_.end();)
-    it = textureSeen.count(it->first) ? std::next(it) : textureRevisions_.erase(it);
+  for (auto it = textures_.begin(); it != textures_.end();)
+    it = textureSeen.count(it->first) ? std::next(it) : textures_.erase(it);
   return w.Take();
 }
 

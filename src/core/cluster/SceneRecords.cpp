@@ -109,11 +109,17 @@ std::vector<std::byte> payloadOf(const Node& node) {
   return w.Take();
 }
 
-void putTexture(ByteWriter& w, const Texture& t) {
+void putTextureHeader(ByteWriter& w, const Texture& t) {
   w.Put(t.GetFormat());
   for (unsigned s : {t.SizeX(), t.SizeY(), t.SizeZ()}) w.Put(std::uint32_t(s));
   putVec(w, &t.Spacing()[0], 3);
   putVec(w, &t.ValueRange()[0], 2);
+  putVec(w, &t.Direction()[0][0], 9);
+  putVec(w, &t.Origin()[0], 3);
+}
+
+void putTexture(ByteWriter& w, const Texture& t) {
+  putTextureHeader(w, t);
   w.Put(std::uint64_t(t.Data().size()));
   w.PutBytes(t.Data());
 }

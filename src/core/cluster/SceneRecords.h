@@ -23,7 +23,9 @@ Box getBox(ByteReader& r, const char* f);
 
 // A node's payload as Create/Update records carry it.
 std::vector<std::byte> payloadOf(const Node& node);
-// A texture's body as Texture records carry it (after the id).
+// A texture's body as Texture records carry it (after the id): the header
+// (format, size, spacing, value range, direction, origin), then the voxels.
+void putTextureHeader(ByteWriter& w, const Texture& t);
 void putTexture(ByteWriter& w, const Texture& t);
 
 // The camera first, then the tree in pre-order: a replica always knows a

@@ -68,6 +68,9 @@ void SceneReplica::Apply(std::span<const std::byte> update) {
         const glm::vec3 spacing = getVec3(r, "texture spacing");
         glm::vec2 range;
         r.GetArray(&range[0], 2, "texture value range");
+        glm::mat3 direction;
+        r.GetArray(&direction[0][0], 9, "texture direction");
+        const glm::vec3 origin = getVec3(r, "texture origin");
         const auto n = r.Get<std::uint64_t>("texture bytes");
         const auto size = Texture::DataSize(format, x, y, z);
         if (!size)
@@ -81,6 +84,8 @@ void SceneReplica::Apply(std::span<const std::byte> update) {
         t->AssignId(id);
         t->SetSpacing(spacing);
         t->SetValueRange(range);
+        t->SetDirection(direction);
+        t->SetOrigin(origin);
         std::copy(bytes.begin(), bytes.end(), t->MutableData().begin());
         // A new revision replaces the texture wherever an appearance holds
         // one with its id: the old object, or a brick cropped from it by

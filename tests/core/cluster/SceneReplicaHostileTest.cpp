@@ -33,6 +33,7 @@ void putTextureRecord(ByteWriter& w, std::uint64_t id, std::uint32_t x, std::uin
   w.Put(Texture::Format::R8);
   for (std::uint32_t s : {x, y, z}) w.Put(s);
   for (float f : {1.0f, 1.0f, 1.0f, 0.0f, 1.0f}) w.Put(f);  // spacing, value range
+  for (float f : {1.0f, 0.0f, 0.0f, 0.0f, 1.0f, 0.0f, 0.0f, 0.0f, 1.0f, 0.0f, 0.0f, 0.0f}) w.Put(f);  // direction, origin
   w.Put(bytes);
   for (std::uint64_t i = 0; i < bytes; ++i) w.Put(std::uint8_t(i));
 }
