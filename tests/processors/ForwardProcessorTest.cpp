@@ -9,8 +9,9 @@
 #include "aura/sdk/Frame.h"
 #include "core/cluster/FramePackets.h"
 #include "core/cluster/SceneCodec.h"
+#include "support/EveryFieldScene.h"
 #include "support/LoopbackCluster.h"
-#include "support/SceneSupport.h"
+#include "support/SceneEquality.h"
 #include "support/TestSupport.h"
 
 namespace aura {
@@ -30,9 +31,7 @@ Config relayConfig(const Config& cluster) {
   return config;
 }
 
-net::Message sceneUpdate(std::uint64_t frame) {
-  Scene scene;
-  scene.AddGraph(test::VolumeGeometry("volume", 4, 4, 4, Box(-1, -1, -1, 1, 1, 1)));
+net::Message sceneUpdate(std::uint64_t frame, const Scene& scene = test::EveryFieldScene().scene) {
   FrameUpdate update;
   update.verify = true;
   update.size = {test::LoopbackConfig().display.width, test::LoopbackConfig().display.height};
@@ -66,14 +65,16 @@ TEST(ForwardProcessor, aChainPassesTheUpdateOnRankByRank) {
   const auto link = cluster.ConnectMaster();
   Environment first(relayConfig(cluster.GetConfig()), "slave", &cluster.Session(0));
   Environment second(relayConfig(cluster.GetConfig()), "slave", &cluster.Session(1));
-  const net::Message sent = sceneUpdate(0);
+  const test::EveryFieldScene master;
+  const net::Message sent = sceneUpdate(0, master.scene);
   link->Send(sent);
   Scene replica0, replica1;
   Frame frame0{replica0, first, first.Target()};
   first.GetViewport().Run(frame0);
   Frame frame1{replica1, second, second.Target()};
   second.GetViewport().Run(frame1);  // received from rank 0, and passed on
-  EXPECT_EQ(SceneHash(replica1), SceneHash(replica0));
+  EXPECT_TRUE(test::ScenesEqual(master.scene, replica0));
+  EXPECT_TRUE(test::ScenesEqual(master.scene, replica1));
   expectSameMessage(cluster.Session(2).ReceiveFromUpstream(), sent);
 }
 

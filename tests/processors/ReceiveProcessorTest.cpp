@@ -11,7 +11,9 @@
 #include "aura/sdk/Frame.h"
 #include "core/cluster/FramePackets.h"
 #include "core/cluster/SceneCodec.h"
+#include "support/EveryFieldScene.h"
 #include "support/LoopbackCluster.h"
+#include "support/SceneEquality.h"
 #include "support/SceneSupport.h"
 #include "support/TestSupport.h"
 
@@ -42,12 +44,26 @@ struct ReceivingSlave {
   }
 };
 
+FrameSize slaveSize() { return {test::LoopbackConfig().display.width, test::LoopbackConfig().display.height}; }
+
+// What a master sends for frame `frame` of scene: the records since the
+// encoder's last Encode().
+void sendFrame(net::Connection& link, SceneEncoder& encoder, const Scene& scene, std::uint64_t frame,
+               FrameSize size = slaveSize(), bool verify = false, std::vector<InputEvent> events = {}) {
+  FrameUpdate update;
+  update.verify = verify;
+  update.size = size;
+  update.events = std::move(events);
+  update.scene = encoder.Encode(scene);
+  link.Send(PackFrameUpdate(update, frame));
+}
+
 // The master's side: a scene and the encoder that remembers what was sent.
 struct Master {
   Scene scene;
   std::shared_ptr<Transform> spin = std::make_shared<Transform>("spin");
   SceneEncoder encoder;
-  FrameSize size{test::LoopbackConfig().display.width, test::LoopbackConfig().display.height};  // the slave's
+  FrameSize size = slaveSize();
 
   Master() {
     spin->AddChild(test::VolumeGeometry("volume", 6, 5, 4, Box(-1, -1, -1, 1, 1, 1)));
@@ -55,12 +71,7 @@ struct Master {
     scene.GetCamera()->LookAt({0, 0, 5}, {0, 0, 0}, {0, 1, 0});
   }
   void send(net::Connection& link, std::uint64_t frame, bool verify = false, std::vector<InputEvent> events = {}) {
-    FrameUpdate update;
-    update.verify = verify;
-    update.size = size;
-    update.events = std::move(events);
-    update.scene = encoder.Encode(scene);
-    link.Send(PackFrameUpdate(update, frame));
+    sendFrame(link, encoder, scene, frame, size, verify, std::move(events));
   }
 };
 
@@ -69,17 +80,35 @@ TEST(ReceiveProcessor, appliesTheFullSceneThenTheDeltasToTheReplica) {
   Master master;
   master.send(*slave.link, 0);
   EXPECT_FALSE(slave.run().endSession);
-  EXPECT_EQ(SceneHash(slave.replica), SceneHash(master.scene));
+  EXPECT_TRUE(test::ScenesEqual(master.scene, slave.replica));
   ASSERT_EQ(slave.replica.Children().size(), 1u);
   EXPECT_EQ(slave.replica.Children()[0]->Id(), master.spin->Id());  // the master's ids
 
   master.spin->Rotate(0.5f, {0, 1, 0});
   master.scene.GetCamera()->LookAt({3, 1, 4}, {0, 0, 0}, {0, 1, 0});
-  const std::uint64_t before = SceneHash(slave.replica);
+  EXPECT_FALSE(test::SceneDifferences(master.scene, slave.replica).empty());
   master.send(*slave.link, 1);
   slave.run();
-  EXPECT_NE(SceneHash(slave.replica), before);
-  EXPECT_EQ(SceneHash(slave.replica), SceneHash(master.scene));
+  EXPECT_TRUE(test::ScenesEqual(master.scene, slave.replica));
+}
+
+// Every field of the public scene API, whole and then in a delta after each
+// setter (support/EveryFieldScene.h), reaches the replica over the socket.
+TEST(ReceiveProcessor, everyFieldReachesTheReplicaWholeAndInDeltas) {
+  ReceivingSlave slave;
+  test::EveryFieldScene master;
+  SceneEncoder encoder;
+  sendFrame(*slave.link, encoder, master.scene, 0);
+  slave.run(0);
+  EXPECT_TRUE(test::ScenesEqual(master.scene, slave.replica));
+  std::uint64_t frame = 0;
+  for (const auto& change : test::SceneChanges()) {
+    SCOPED_TRACE(change.setter);
+    change.apply(master);
+    sendFrame(*slave.link, encoder, master.scene, ++frame);
+    EXPECT_FALSE(slave.run(frame).endSession);
+    EXPECT_TRUE(test::ScenesEqual(master.scene, slave.replica));
+  }
 }
 
 TEST(ReceiveProcessor, theFrameGetsTheMastersNumberAndInputEvents) {

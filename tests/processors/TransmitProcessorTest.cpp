@@ -18,6 +18,7 @@
 #include "displayserver/DisplayServer.h"
 #include "support/CompositingSupport.h"
 #include "support/LoopbackCluster.h"
+#include "support/SceneEquality.h"
 #include "support/SceneSupport.h"
 #include "support/TestSupport.h"
 
@@ -95,7 +96,7 @@ TEST(TransmitProcessor, sendsTheWholeSceneFirstThenOnlyWhatChanged) {
   EXPECT_EQ(full.events[0].key, 32);
   EXPECT_GT(full.scene.size(), kTextureBytes);  // the texture goes with the first frame
   replica.Apply(full.scene);
-  EXPECT_EQ(SceneHash(replicaScene), SceneHash(master.scene));
+  EXPECT_TRUE(test::ScenesEqual(master.scene, replicaScene));
   master.slave.FinishFrame(0);
 
   master.scene.GetCamera()->LookAt({4, 2, 3}, {0, 0, 0}, {0, 1, 0});
@@ -104,7 +105,7 @@ TEST(TransmitProcessor, sendsTheWholeSceneFirstThenOnlyWhatChanged) {
   EXPECT_LT(delta.scene.size(), 200u);  // the camera only
   EXPECT_TRUE(delta.events.empty());
   replica.Apply(delta.scene);
-  EXPECT_EQ(SceneHash(replicaScene), SceneHash(master.scene));
+  EXPECT_TRUE(test::ScenesEqual(master.scene, replicaScene));
   master.slave.FinishFrame(1);
 
   master.transmit(2);

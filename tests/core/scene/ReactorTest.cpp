@@ -8,6 +8,7 @@
 #include "aura/Reactor.h"
 #include "aura/Scene.h"
 #include "core/cluster/SceneCodec.h"
+#include "support/SceneEquality.h"
 
 namespace aura {
 namespace {
@@ -148,7 +149,7 @@ TEST(TrackballReactor, aDragReachesTheReplicaThroughTheDelta) {
   trackball.React(move(100, 0), master);
   replica.Apply(encoder.Encode(master));
   expectVec(copy.GetCamera()->Eye(), 4 * std::sin(-1.0), -4 * std::cos(-1.0), 0);
-  EXPECT_EQ(SceneHash(copy), SceneHash(master));
+  EXPECT_TRUE(test::ScenesEqual(master, copy));
 }
 
 TransferFunction ramp() {
@@ -225,7 +226,7 @@ TEST(KeyReactor, aWindowChangeReachesTheReplicaThroughTheDelta) {
   KeyReactor keys(tf, {});
   keys.React(key(KeyReactor::kUp), master);
   replica.Apply(encoder.Encode(master));
-  EXPECT_EQ(SceneHash(copy), SceneHash(master));
+  EXPECT_TRUE(test::ScenesEqual(master, copy));
   auto node = std::dynamic_pointer_cast<Geometry>(copy.FindNode(geometry->Id()));
   ASSERT_NE(node, nullptr);
   EXPECT_EQ(values(*node->GetAppearance()->GetTransferFunction()), (std::vector<float>{-25, 100, 225}));
