@@ -6,10 +6,9 @@ add_subdirectory(api)
 # with a message when it is missing.
 set(AURA_TEST_DATA_DIR "${PROJECT_SOURCE_DIR}/data")
 
-# What every test links, support/TestSupport.cpp (and SceneEquality.cpp)
-# compiled once rather than
-# into each test (CI builds the suite twice, plain and with
-# sanitizers).
+# What every test links, support/TestSupport.cpp and SceneEquality.cpp
+# compiled once rather than into each test (CI builds the suite twice,
+# plain and with sanitizers).
 add_library(aura_test_support STATIC support/TestSupport.cpp support/SceneEquality.cpp)
 target_include_directories(aura_test_support PUBLIC ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(aura_test_support PUBLIC aura aura_warnings GTest::gtest_main
