@@ -151,6 +151,7 @@ aura_add_test(displayserver/StencilCompositorTest.cpp)
 aura_add_test(displayserver/BrowserViewerTest.cpp)
 aura_add_test(displayserver/JpegFrameTest.cpp)
 aura_add_test(displayserver/TickerTest.cpp)
+aura_add_test(displayserver/LatencyLogTest.cpp)
 aura_add_test(displayserver/DisplayServerTest.cpp)
 add_dependencies(DisplayServerTest aura-display)
 # Under Xvfb; its WM_DELETE_WINDOW goes through libX11.

@@ -5,6 +5,7 @@ target_sources(aura PRIVATE
   FrameAssembly.cpp
   HeldButtons.cpp
   JpegFrame.cpp
+  LatencyLog.cpp
   StencilCompositor.cpp
   Ticker.cpp
   ViewerInput.cpp

@@ -20,6 +20,7 @@
 #include "displayserver/BrowserViewer.h"
 #include "displayserver/DisplayCompositing.h"
 #include "displayserver/FrameAssembly.h"
+#include "displayserver/LatencyLog.h"
 #include "displayserver/Ticker.h"
 #include "displayserver/WindowViewer.h"
 
@@ -31,8 +32,8 @@ using Ms = std::chrono::milliseconds;
 // Acknowledgements kept for a master that has not connected yet; beyond
 // this the oldest are dropped (a master that late has lost its pacing anyway).
 constexpr std::size_t kMaxQueuedAcks = 1024;
-// Frames whose input times, or present times, are kept for the latency.
-constexpr std::size_t kMaxInputFrames = 64;
+// Frames kept that the master asked a screenshot of.
+constexpr std::size_t kMaxScreenshots = 64;
 
 net::ServerOptions serverOptions(const Config& config, std::uint16_t port, PerformanceMonitor& performance) {
   net::ServerOptions o;
@@ -146,18 +147,10 @@ struct DisplayServer::Impl {
     performance.BeginFrame();
   }
 
-  // The master names the display's events that a frame applies: their
-  // latency ends when that frame is presented (or ended, if it already was).
+  // The master names the display's events that a frame applies.
   void onFrameInput(const net::SessionPtr& session, const net::Message& m) {
     try {
-      std::vector<double> times = UnpackFrameInput(m);
-      if (const auto shown = presentedAt.find(m.frame); shown != presentedAt.end()) {
-        recordLatency(times, shown->second);
-        return;
-      }
-      if (m.frame < nextFrame) return;  // presented so long ago it was forgotten: no honest figure
-      inputOf[m.frame] = std::move(times);
-      if (inputOf.size() > kMaxInputFrames) inputOf.erase(inputOf.begin());
+      latency.Applies(m.frame, UnpackFrameInput(m));
     } catch (const DecodeError& e) {
       reject(session, e.what());
     }
@@ -170,11 +163,7 @@ struct DisplayServer::Impl {
     if (m.frame < nextFrame)
       return server.Log("screenshot: frame " + std::to_string(m.frame) + " was shown already; none written");
     screenshots.insert(m.frame);
-    if (screenshots.size() > kMaxInputFrames) screenshots.erase(screenshots.begin());
-  }
-
-  void recordLatency(const std::vector<double>& times, double shownAt) {
-    for (const double t : times) performance.AddInputLatency(1000.0 * (shownAt - t));
+    if (screenshots.size() > kMaxScreenshots) screenshots.erase(screenshots.begin());
   }
 
   // Input taken at this display (window, browser viewer), for the master.
@@ -266,13 +255,7 @@ struct DisplayServer::Impl {
   void acknowledge(std::uint64_t frame) {
     ++presented;
     nextFrame = std::max(nextFrame, frame + 1);
-    const double shownAt = InputClock();
-    if (const auto input = inputOf.find(frame); input != inputOf.end()) {
-      recordLatency(input->second, shownAt);
-      inputOf.erase(input);
-    }
-    presentedAt[frame] = shownAt;
-    if (presentedAt.size() > kMaxInputFrames) presentedAt.erase(presentedAt.begin());
+    latency.Presented(frame, InputClock());
     if (master && master->IsOpen()) {
       master->Send(PackFrameDone({}, frame));
     } else {
@@ -335,11 +318,10 @@ struct DisplayServer::Impl {
   std::uint32_t worldSize = 0;                           // as the last piece said
   std::uint64_t nextFrame = 0;                           // after the newest presented frame
   std::deque<std::uint64_t> pendingAcks;
-  std::map<std::uint64_t, std::vector<double>> inputOf;  // frame -> times of the display's events it applies
-  std::map<std::uint64_t, double> presentedAt;           // the newest frames' present times (InputClock)
   std::set<std::uint64_t> screenshots;                   // frames the master asked a screenshot of
   std::atomic<std::uint64_t> presented{0}, dropped{0};
   PerformanceMonitor performance;  // <Performance>: aura-perf-display.csv
+  LatencyLog latency{performance};
 
   std::unique_ptr<Ticker> ticker;  // while Run() runs
 
@@ -374,9 +356,11 @@ void DisplayServer::Run() {
   impl_->server.Run();
   const PerformanceMonitor::Latency latency = impl_->performance.InputLatency();
   if (latency.count > 0) {
-    char line[160];
-    std::snprintf(line, sizeof line, "input-to-display latency over %zu events: median %.1f ms, p95 %.1f ms",
-                  latency.count, latency.medianMs, latency.p95Ms);
+    char line[240];
+    std::snprintf(line, sizeof line,
+                  "input-to-display latency over %zu events: median %.1f ms, p95 %.1f ms; "
+                  "the %zu frames that applied them: median %.1f ms",
+                  latency.count, latency.medianMs, latency.p95Ms, latency.frames, latency.frameMedianMs);
     impl_->server.Log(line);
   }
 }

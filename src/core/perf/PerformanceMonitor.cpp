@@ -110,34 +110,47 @@ bool PerformanceMonitor::InFrame() const {
   return inFrame_;
 }
 
-void PerformanceMonitor::AddInputLatency(double ms) {
-  if (!enabled_) return;
-  std::lock_guard lock(mutex_);
-  if (latencies_.size() < kMaxLatencies) {
-    latencies_.push_back(ms);
+void PerformanceMonitor::Ring::Add(double v) {
+  if (values.size() < kMaxLatencies) {
+    values.push_back(v);
   } else {
-    latencies_[nextLatency_] = ms;
-    nextLatency_ = (nextLatency_ + 1) % kMaxLatencies;
+    values[next] = v;
+    next = (next + 1) % kMaxLatencies;
   }
 }
 
+void PerformanceMonitor::AddInputLatency(double ms) {
+  if (!enabled_) return;
+  std::lock_guard lock(mutex_);
+  latencies_.Add(ms);
+}
+
+void PerformanceMonitor::AddInputFrame(double frameMs) {
+  if (!enabled_) return;
+  std::lock_guard lock(mutex_);
+  inputFrames_.Add(frameMs);
+}
+
 PerformanceMonitor::Latency PerformanceMonitor::InputLatency() const {
-  std::vector<double> v;
+  std::vector<double> v, frames;
   {
     std::lock_guard lock(mutex_);
-    v = latencies_;
+    v = latencies_.values;
+    frames = inputFrames_.values;
   }
+  // Nearest rank: the smallest sample with at least p of them at or below it.
+  auto rank = [](std::vector<double>& s, double p) {
+    if (s.empty()) return 0.0;
+    const std::size_t k = std::size_t(std::ceil(p * double(s.size())));
+    std::nth_element(s.begin(), s.begin() + std::ptrdiff_t(k - 1), s.end());
+    return s[k - 1];
+  };
   Latency l;
   l.count = v.size();
-  if (v.empty()) return l;
-  // Nearest rank: the smallest sample with at least p of them at or below it.
-  auto rank = [&](double p) {
-    const std::size_t k = std::size_t(std::ceil(p * double(v.size())));
-    std::nth_element(v.begin(), v.begin() + std::ptrdiff_t(k - 1), v.end());
-    return v[k - 1];
-  };
-  l.medianMs = rank(0.5);
-  l.p95Ms = rank(0.95);
+  l.medianMs = rank(v, 0.5);
+  l.p95Ms = rank(v, 0.95);
+  l.frames = frames.size();
+  l.frameMedianMs = rank(frames, 0.5);
   return l;
 }
 

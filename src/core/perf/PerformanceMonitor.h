@@ -74,13 +74,20 @@ class PerformanceMonitor {
 
   // Input-to-display latency: from an input event's time to the present of
   // the first frame that applies it (the display measures it, on its own
-  // clock). The newest kMaxLatencies samples are kept; thread-safe.
+  // clock). With it, the frame time of each frame that applied input (its
+  // present minus the previous present): the unit the latency is judged in
+  // is the frames the input went through, not those of the whole session
+  // (docs/interactive.md). The newest kMaxLatencies of each are kept;
+  // thread-safe.
   struct Latency {
     std::size_t count = 0;  // samples kept
     double medianMs = 0, p95Ms = 0;
+    std::size_t frames = 0;  // input frames' times kept
+    double frameMedianMs = 0;
   };
   static constexpr std::size_t kMaxLatencies = 1u << 16;
   void AddInputLatency(double ms);
+  void AddInputFrame(double frameMs);
   Latency InputLatency() const;
 
   // Writes the row of the frames since the last row, if any, and flushes the
@@ -128,8 +135,13 @@ class PerformanceMonitor {
   std::uint64_t rowBytesSent_ = 0, rowBytesReceived_ = 0;
 
   std::atomic<std::uint64_t> bytesSent_{0}, bytesReceived_{0};
-  std::vector<double> latencies_;  // under mutex_: a ring of kMaxLatencies
-  std::size_t nextLatency_ = 0;
+  // Under mutex_: rings of kMaxLatencies.
+  struct Ring {
+    std::vector<double> values;
+    std::size_t next = 0;
+    void Add(double v);
+  };
+  Ring latencies_, inputFrames_;
 };
 
 // Times the enclosing block as `phase` (a name that outlives the scope; it

@@ -471,10 +471,23 @@ TEST(PerformanceMonitor, inputLatencyKeepsOnlyTheNewestSamples) {
   EXPECT_EQ(monitor.InputLatency().p95Ms, 1.0);
 }
 
+TEST(PerformanceMonitor, inputFramesGiveTheirOwnMedianBesideTheLatency) {
+  PerformanceMonitor monitor(enabled(logPath("LatencyFrames")), "display");
+  monitor.AddInputLatency(300.0);
+  for (const double ms : {250.0, 100.0, 200.0}) monitor.AddInputFrame(ms);
+  const PerformanceMonitor::Latency l = monitor.InputLatency();
+  EXPECT_EQ(l.count, 1u);
+  EXPECT_EQ(l.medianMs, 300.0);
+  EXPECT_EQ(l.frames, 3u);
+  EXPECT_EQ(l.frameMedianMs, 200.0);
+}
+
 TEST(PerformanceMonitor, disabledMonitorKeepsNoLatency) {
   PerformanceMonitor monitor;
   monitor.AddInputLatency(5.0);
+  monitor.AddInputFrame(5.0);
   EXPECT_EQ(monitor.InputLatency().count, 0u);
+  EXPECT_EQ(monitor.InputLatency().frames, 0u);
 }
 
 }  // namespace
