@@ -6,7 +6,10 @@
 # input-to-display latency over the drags' events; "present" is the
 # display's present_ms (the window's upload, blit and swap, and the ack; no
 # PNGs are written); "median / frame" the latency in display frame times
-# (the issue's target: at most 1.5).
+# (the issue's target: at most 1.5), both of the session's frames and of the
+# frames that applied the drags' input. Each drag is one xdotool process
+# (its 20 motions chained), so that the injector takes little of the CPU
+# the session renders with.
 # Usage: bench/window-session.sh [BUILD_DIR] (env: SIZE=512 COUNTS="2 4" MODE=binaryswap DRAGS=4 SAMPLES=5
 #        IN_FLIGHT=1 VOLUME=: a small synthetic volume, or a file such as data/ct-head.mhd)
 set -euo pipefail
@@ -40,8 +43,14 @@ median() {
   awk -F, -v name="$2" 'NR==1 { for (i = 1; i <= NF; ++i) if ($i == name) c = i; next } c { print $c }' "$1" |
     sort -g | awk '{ v[NR] = $1 } END { if (NR) print v[int((NR + 1) / 2)] }'
 }
-echo "| n | size | events | latency median ms | p95 ms | window fps (title, median of ${SAMPLES:-5}) | display frame ms | present ms | median / frame |"
-echo "|---|------|--------|-------------------|--------|-----------------------------|------------------|------------|----------------|"
+# Events, median, p95 and the input frames' median of the display's latency line in the log $1.
+latency_of() {
+  sed -n 's/.*latency over \([0-9]*\) events: median \([0-9.]*\) ms, p95 \([0-9.]*\) ms; the [0-9]* frames that applied them: median \([0-9.]*\) ms.*/\1 \2 \3 \4/p' "$1" |
+    grep . || echo "0 0 0 0"
+}
+ratio() { awk -v m="$1" -v f="$2" 'BEGIN { printf "%.2f", (f > 0 ? m / f : 0) }'; }
+echo "| n | size | events | latency median ms | p95 ms | window fps (title, median of ${SAMPLES:-5}) | display frame ms | present ms | input frame ms | median / frame | median / input frame |"
+echo "|---|------|--------|-------------------|--------|-----------------------------|------------------|------------|----------------|----------------|----------------------|"
 for n in ${COUNTS:-2 4}; do
   run=$work/n$n
   mkdir -p "$run"
@@ -61,22 +70,20 @@ EOF
   window=$(timeout 60 xdotool search --sync --name '^AuraBench: frame' | head -1)
   c=$((size / 2)) step=$((size / 40))  # each drag: half the width in 20 motions
   for d in $(seq "${DRAGS:-4}"); do
-    xdotool mousemove --window "$window" $((c / 2)) "$c" mousedown 1
+    drag=(mousemove --window "$window" $((c / 2)) "$c" mousedown 1)
     for s in $(seq 20); do
-      xdotool mousemove --window "$window" $((c / 2 + step * s)) $((c + (d % 2 ? s : -s))); sleep 0.05
+      drag+=(mousemove --window "$window" $((c / 2 + step * s)) $((c + (d % 2 ? s : -s))) sleep 0.05)
     done
-    xdotool mouseup 1
+    xdotool "${drag[@]}" mouseup 1
   done
   fps=$(for _ in $(seq "${SAMPLES:-5}"); do sleep 1; xdotool getwindowname "$window" | sed -n 's/.*, \([0-9.]*\) fps$/\1/p'; done |
         sort -g | awk '{ v[NR] = $1 } END { if (NR) print v[int((NR + 1) / 2)] }')
   kill -TERM "$launch_pid"
   wait "$launch_pid" || true
   launch_pid=""
-  line=$(grep -o 'latency over [0-9]* events: median [0-9.]* ms, p95 [0-9.]* ms' "$run/launch.log" || echo "latency over 0 events: median 0 ms, p95 0 ms")
-  read -r events median p95 < <(sed 's/latency over \([0-9]*\) events: median \([0-9.]*\) ms, p95 \([0-9.]*\) ms/\1 \2 \3/' <<<"$line")
+  read -r events median p95 input < <(latency_of "$run/launch.log")
   frame=$(median "$run/perf-display.csv" frame_ms)
   present=$(median "$run/perf-display.csv" present_ms)
-  ratio=$(awk -v m="$median" -v f="${frame:-0}" 'BEGIN { printf "%.2f", (f > 0 ? m / f : 0) }')
-  printf '| %s | %s² | %s | %.1f | %.1f | %s | %.1f | %.2f | %s |\n' "$n" "$size" "$events" "$median" "$p95" \
-    "${fps:-?}" "${frame:-0}" "${present:-0}" "$ratio"
+  printf '| %s | %s² | %s | %.1f | %.1f | %s | %.1f | %.2f | %.1f | %s | %s |\n' "$n" "$size" "$events" "$median" "$p95" \
+    "${fps:-?}" "${frame:-0}" "${present:-0}" "$input" "$(ratio "$median" "${frame:-0}")" "$(ratio "$median" "$input")"
 done

@@ -127,7 +127,7 @@ try {
   launch.kill("SIGTERM");
   await Promise.race([exited, deadline(15000, "aura-launch to stop").catch(() => launch.kill("SIGKILL"))]);
 }
-const latency = output.match(/aura-display: input-to-display latency over \d+ events: median \S+ ms, p95 \S+ ms/);
+const latency = output.match(/aura-display: input-to-display latency over \d+ events: median \S+ ms, p95 \S+ ms; the \d+ frames that applied them: median \S+ ms/);
 if (latency) console.log(latency[0]);
 else if (!failed) {
   failed = true;
