@@ -589,9 +589,15 @@ void framesKeepMessagesApart(Communicator& a, Communicator& b) {
   EXPECT_EQ(got[0], std::byte{2});
   a.SetFrame(3);
   a.Send(1, 5, std::vector<std::byte>(1));
+  // The one receive that must time out gets a short timeout; every other
+  // wait (connect, Welcome, the messages that do come) keeps the world's
+  // generous one, so a slow (instrumented, loaded) run cannot miss them.
+  const auto generous = b.Timeout();
+  b.SetTimeout(Ms(100));
   const auto t0 = std::chrono::steady_clock::now();
   EXPECT_THROW(b.Receive(0, 5), net::NetError);  // frame 3's message is not frame 2's
   EXPECT_GE(std::chrono::steady_clock::now() - t0, Ms(90));
+  b.SetTimeout(generous);
   b.SetFrame(3);
   EXPECT_EQ(b.Receive(0, 5).size(), 1u);
   EXPECT_EQ(a.BytesSent(), 6u);
@@ -600,12 +606,12 @@ void framesKeepMessagesApart(Communicator& a, Communicator& b) {
 }
 
 TEST(StrategyOracle, messagesOfAnAbandonedFrameAreDroppedInProcess) {
-  InProcessGroup group(2, Ms(100));
+  InProcessGroup group(2, Ms(5000));
   framesKeepMessagesApart(group.At(0), group.At(1));
 }
 
 TEST(StrategyOracle, messagesOfAnAbandonedFrameAreDroppedOverTcp) {
-  TcpWorld world(2, Ms(100));
+  TcpWorld world(2, Ms(5000));
   framesKeepMessagesApart(world.At(0), world.At(1));
 }
 
