@@ -369,7 +369,10 @@ TEST(StrategyOracle, aSilentPeerTimesOutWithAnErrorNamingItInProcess) {
 
 TEST(StrategyOracle, aSilentPeerTimesOutWithAnErrorNamingItOverTcp) {
   for (const std::string name : {"binaryswap", "directsend", "pipeline"}) {
-    TcpWorld world(3, Ms(200));  // rank 2 listens and reads, but composites nothing
+    TcpWorld world(3, Ms(5000));  // rank 2 listens and reads, but composites nothing
+    // Connecting and the handshake keep the generous timeout (an instrumented
+    // run missed a Challenge at 200 ms); the receives from rank 2 time out.
+    for (auto& c : world.ranks) c->SetTimeout(Ms(200));
     const auto start = std::chrono::steady_clock::now();
     const auto errors = runWithoutLastRank(name, [&](int r) -> Communicator& { return world.At(r); }, 3);
     EXPECT_LT(std::chrono::steady_clock::now() - start, Ms(3000)) << name;
