@@ -19,6 +19,13 @@ target_compile_definitions(aura_test_support PUBLIC
   AURA_BINARY_DIR="${PROJECT_BINARY_DIR}"
   AURA_WITH_MPI=$<BOOL:${AURA_WITH_MPI}>)
 
+# GCC 12 with ASan at -O1 warns -Wmaybe-uninitialized inside libstdc++'s
+# <regex> (ClusterTest): the instrumentation misleads its flow analysis. The
+# plain build keeps the warning.
+if(AURA_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_compile_options(aura_test_support PUBLIC -Wno-maybe-uninitialized)
+endif()
+
 function(aura_add_test file)
   get_filename_component(name ${file} NAME_WE)
   add_executable(${name} ${file})
