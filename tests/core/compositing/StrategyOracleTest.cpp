@@ -369,7 +369,10 @@ TEST(StrategyOracle, aSilentPeerTimesOutWithAnErrorNamingItInProcess) {
 
 TEST(StrategyOracle, aSilentPeerTimesOutWithAnErrorNamingItOverTcp) {
   for (const std::string name : {"binaryswap", "directsend", "pipeline"}) {
-    TcpWorld world(3, Ms(200));  // rank 2 listens and reads, but composites nothing
+    TcpWorld world(3, Ms(5000));  // rank 2 listens and reads, but composites nothing
+    // Connecting and the handshake keep the generous timeout (an instrumented
+    // run missed a Challenge at 200 ms); the receives from rank 2 time out.
+    for (auto& c : world.ranks) c->SetTimeout(Ms(200));
     const auto start = std::chrono::steady_clock::now();
     const auto errors = runWithoutLastRank(name, [&](int r) -> Communicator& { return world.At(r); }, 3);
     EXPECT_LT(std::chrono::steady_clock::now() - start, Ms(3000)) << name;
@@ -589,9 +592,15 @@ void framesKeepMessagesApart(Communicator& a, Communicator& b) {
   EXPECT_EQ(got[0], std::byte{2});
   a.SetFrame(3);
   a.Send(1, 5, std::vector<std::byte>(1));
+  // The one receive that must time out gets a short timeout; every other
+  // wait (connect, Welcome, the messages that do come) keeps the world's
+  // generous one, so a slow (instrumented, loaded) run cannot miss them.
+  const auto generous = b.Timeout();
+  b.SetTimeout(Ms(100));
   const auto t0 = std::chrono::steady_clock::now();
   EXPECT_THROW(b.Receive(0, 5), net::NetError);  // frame 3's message is not frame 2's
   EXPECT_GE(std::chrono::steady_clock::now() - t0, Ms(90));
+  b.SetTimeout(generous);
   b.SetFrame(3);
   EXPECT_EQ(b.Receive(0, 5).size(), 1u);
   EXPECT_EQ(a.BytesSent(), 6u);
@@ -600,12 +609,12 @@ void framesKeepMessagesApart(Communicator& a, Communicator& b) {
 }
 
 TEST(StrategyOracle, messagesOfAnAbandonedFrameAreDroppedInProcess) {
-  InProcessGroup group(2, Ms(100));
+  InProcessGroup group(2, Ms(5000));
   framesKeepMessagesApart(group.At(0), group.At(1));
 }
 
 TEST(StrategyOracle, messagesOfAnAbandonedFrameAreDroppedOverTcp) {
-  TcpWorld world(2, Ms(100));
+  TcpWorld world(2, Ms(5000));
   framesKeepMessagesApart(world.At(0), world.At(1));
 }
 
