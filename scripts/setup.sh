@@ -5,13 +5,15 @@
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 
-# libssl-dev (libcrypto) gives the hello its HMAC-SHA256; libgdcm-dev reads
+# libssl-dev gives the hello its HMAC-SHA256 (libcrypto) and <Server tls>
+# its TLS (libssl); openssl (the command) makes the tests' certificates
+# (scripts/make-test-certificates.sh). libgdcm-dev reads
 # DICOM, nlohmann-json3-dev ParaView presets; dcmtk's dump2dcm writes the
 # tests' DICOM series.
 packages=(
   build-essential cmake pkg-config
   libosmesa6-dev libegl-dev libegl1-mesa-dev libgl-dev libglfw3-dev libglm-dev
-  libtinyxml2-dev libboost-dev libpng-dev zlib1g-dev libcli11-dev liblz4-dev libssl-dev
+  libtinyxml2-dev libboost-dev libpng-dev zlib1g-dev libcli11-dev liblz4-dev libssl-dev openssl
   libgtest-dev libgmock-dev libbenchmark-dev
   libgdcm-dev dcmtk nlohmann-json3-dev
   invesalius-examples mricron-data libvolpack1-dev

@@ -23,7 +23,7 @@ target_link_libraries(aura
   # (docs/architecture.md).
   PUBLIC glm::glm CLI11::CLI11
   PRIVATE aura_warnings PkgConfig::OSMESA PkgConfig::EGL PkgConfig::GLFW PkgConfig::TINYXML2 PkgConfig::LZ4
-          PkgConfig::TURBOJPEG PNG::PNG ZLIB::ZLIB OpenSSL::Crypto Boost::headers Threads::Threads ${CMAKE_DL_LIBS})
+          PkgConfig::TURBOJPEG PNG::PNG ZLIB::ZLIB OpenSSL::SSL OpenSSL::Crypto Boost::headers Threads::Threads ${CMAKE_DL_LIBS})
 # 1 where the MPI transport is built: the config rules reject
 # transport="mpi" without it.
 if(AURA_WITH_MPI)

@@ -37,6 +37,7 @@ int Launch(const LaunchOptions& options, const std::string& binDir, std::ostream
     // kReportMargin per hop, ClusterSession.h): the --set ones count.
     Config withOverrides = config;
     for (const auto& o : options.overrides) ApplyOverride(withOverrides, o);
+    CheckTlsSettings(withOverrides);  // the files every process will load
     failureWait = std::chrono::milliseconds(withOverrides.server.timeoutMs) + std::chrono::seconds(1);
     plan = BuildPlan(options, ExpectedArsEndpoint(options, config.server.bind));
     ResolvePrograms(plan, binDir);

@@ -57,6 +57,10 @@ struct Config {
     unsigned maxConnections = 1024;       // per service (ARS, display), hellos included
     std::string forward = "tree";         // chain | tree
     std::optional<Endpoint> display;      // aura-display; none: no display (sort-last needs one)
+    bool tls = false;                     // every link over TLS (docs/security.md)
+    std::string certificate;              // PEM files, tls on: this process's certificate,
+    std::string key;                      // its private key,
+    std::string ca;                       // and the CA every peer's certificate is signed by
   } server;
   struct Renderer {
     std::string context = "osmesa";       // osmesa | egl | glfw
@@ -122,6 +126,11 @@ std::string InstalledConfigPath();
 
 // That search in words, with the real installed path, for --help.
 std::string DefaultConfigSearch();
+
+// With Server tls="on": certificate, key and ca are readable PEM files and
+// the key matches the certificate. ConfigError naming the setting and its
+// line; LoadConfig(path, overrides) calls it.
+void CheckTlsSettings(const Config& config);
 
 // The rules between settings, checked before a process creates its GL
 // context: Display mode="window" needs Renderer context="glfw", and the

@@ -46,6 +46,7 @@ net::ServerOptions serverOptions(const Config& config, std::uint16_t port, Perfo
   // Slaves send a piece every frame; the master only listens for FrameDone.
   o.idleTimeout = Ms(config.server.idleTimeoutMs);
   o.idleExempt = {net::Role::Master};
+  o.tls = TlsOf(config);
   o.logPrefix = "aura-display: ";
   if (performance.Enabled()) o.monitor = &performance;
   return o;

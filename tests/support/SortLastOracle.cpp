@@ -98,9 +98,10 @@ void RenderReference(const OracleScene& scene) {
   ASSERT_EQ(p.Wait(60), 0) << p.Log();
 }
 
-void RenderOnRanks(const OracleScene& scene, int ranks, const std::string& out) {
+void RenderOnRanks(const OracleScene& scene, int ranks, const std::string& out, const std::vector<std::string>& sets) {
   std::vector<std::string> launch = {Program("aura-launch"), "-n", std::to_string(ranks), "--config", scene.config,
                                      "--display", "--out", scene.dir + "/" + out};
+  for (const std::string& set : sets) launch.insert(launch.end(), {"--set", set});
   if (scene.mpirun) launch.push_back("--mpirun");
   launch.push_back("--");
   launch.insert(launch.end(), scene.app.begin(), scene.app.end());

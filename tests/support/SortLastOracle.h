@@ -60,8 +60,10 @@ OracleScene WriteStencilScene(const std::string& dir);
 // Renders the scene in one process (aura-volume alone) into dir/reference;
 // a fatal gtest failure if it fails.
 void RenderReference(const OracleScene& scene);
-// aura-launch -n `ranks` --display --out dir/`out`; a fatal failure if it fails.
-void RenderOnRanks(const OracleScene& scene, int ranks, const std::string& out);
+// aura-launch -n `ranks` --display --out dir/`out`, with a --set for each of
+// `sets`; a fatal failure if it fails.
+void RenderOnRanks(const OracleScene& scene, int ranks, const std::string& out,
+                   const std::vector<std::string>& sets = {});
 
 Image OracleFrame(const std::string& folder, int frame);  // folder/frame_NNNN.png
 bool SameImage(const Image& a, const Image& b);           // size, format and bytes

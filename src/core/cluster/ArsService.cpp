@@ -30,6 +30,7 @@ net::ServerOptions serverOptions(const Config& config, std::optional<std::uint16
   o.firstMessageTimeout = o.timeout;
   o.maxPayload = std::min<std::size_t>(config.server.maxMessageBytes, kArsMaxPayload);
   o.maxSessions = config.server.maxConnections;
+  o.tls = TlsOf(config);
   o.logPrefix = "aura-ars: ";
   return o;
 }

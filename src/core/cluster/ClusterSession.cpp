@@ -45,7 +45,7 @@ std::unique_ptr<ClusterSession> ClusterSession::Join(const Config& config, int r
   std::unique_ptr<ClusterSession> s(new ClusterSession());
   s->listener_ = std::make_unique<net::Listener>(
       config.server.bind, 0, HelloAs(config, net::Role::Slave, "slave"), std::vector<net::Role>{net::Role::Master, net::Role::Slave},
-      timeout, config.server.maxMessageBytes);
+      timeout, config.server.maxMessageBytes, TlsOf(config));
   // Before the ARS counts this slave in: a build without MPI, or no mpirun.
   const bool mpi = config.sortLast.transport == "mpi";
   if (mpi) CheckConfigRules(config);
@@ -59,6 +59,7 @@ std::unique_ptr<ClusterSession> ClusterSession::Join(const Config& config, int r
   peerOptions.token = config.server.token;
   peerOptions.timeout = timeout;
   peerOptions.maxMessageBytes = config.server.maxMessageBytes;
+  peerOptions.tls = TlsOf(config);
   std::unique_ptr<net::Listener> pixelListener;
   if (!mpi) pixelListener = TcpCommunicator::ListenForPeers(peerOptions);
   s->registration_ = ArsClient::Register(config, AdvertisedHost(config), s->listener_->Port(), rankHint,

@@ -135,7 +135,7 @@ struct TcpCommunicator::Impl {
     AURA_ASSERT(!peers.empty(), "aura::TcpCommunicator::Send(): SetPeers() was not called");
     const Endpoint& e = peers[std::size_t(to)];
     try {
-      c = net::Connection::Connect(e.host, e.port, hello, options.timeout, net::kMaxHandshakeBytes);
+      c = net::Connection::Connect(e.host, e.port, hello, options.timeout, net::kMaxHandshakeBytes, options.tls);
       std::vector<std::byte> identify;
       appendTrailer(identify, rank, kIdentifyTag);
       c->Send(net::Message{net::MessageType::Pixels, 0, std::move(identify)});
@@ -162,7 +162,7 @@ std::unique_ptr<net::Listener> TcpCommunicator::ListenForPeers(const Options& op
   const net::Hello self{net::kProtocolVersion, net::Role::Slave, options.token, "compositing"};
   return std::make_unique<net::Listener>(options.listenAddress, options.port, self,
                                          std::vector<net::Role>{net::Role::Slave}, options.timeout,
-                                         options.maxMessageBytes);
+                                         options.maxMessageBytes, options.tls);
 }
 
 TcpCommunicator::TcpCommunicator(int rank, int size, Options options, std::unique_ptr<net::Listener> bound)

@@ -29,6 +29,7 @@ class TcpCommunicator final : public Communicator {
     std::string token;                        // the session token every Hello carries
     std::chrono::milliseconds timeout{5000};  // connect, send progress and receive
     std::size_t maxMessageBytes = 512u << 20;  // largest incoming payload
+    net::TlsPtr tls;                          // both directions over TLS; null: plain
   };
 
   // Binds (or takes `bound`, from ListenForPeers) and starts accepting;

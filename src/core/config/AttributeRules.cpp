@@ -178,6 +178,10 @@ const std::vector<AttributeRule>& attributeRules() {
       {"Server", "maxConnections", integer(&C::server, &C::Server::maxConnections, 1, 65536)},
       {"Server", "forward", choice(&C::server, &C::Server::forward, {"chain", "tree"})},
       {"Server", "display", endpoint(&C::server, &C::Server::display)},
+      {"Server", "tls", onOff(&C::server, &C::Server::tls)},
+      {"Server", "certificate", text(&C::server, &C::Server::certificate, "a file path", anyText)},
+      {"Server", "key", text(&C::server, &C::Server::key, "a file path", anyText)},
+      {"Server", "ca", text(&C::server, &C::Server::ca, "a file path", anyText)},
 
       {"Renderer", "context",
        choice(&C::renderer, &C::Renderer::context, {"osmesa", "egl", "glfw"})},

@@ -59,6 +59,7 @@ Config LoadConfig(const std::string& path, const std::vector<std::string>& overr
   // aura-launch hands every process the session's token this way, so it
   // wins over the file and the command line.
   if (const char* token = std::getenv("AURA_TOKEN")) config.server.token = token;
+  CheckTlsSettings(config);
   return config;
 }
 

@@ -7,6 +7,7 @@
 
 #include "aura/Config.h"
 #include "aura/Error.h"
+#include "core/net/TlsContext.h"
 
 namespace aura {
 namespace {
@@ -42,6 +43,24 @@ bool hasProcessor(const ViewportConfig& viewport, const std::string& name) {
 }
 
 }  // namespace
+
+void CheckTlsSettings(const Config& config) {
+  const Config::Server& s = config.server;
+  if (!s.tls) return;
+  for (const auto& [name, path] : {std::pair{"certificate", &s.certificate}, {"key", &s.key}, {"ca", &s.ca}}) {
+    if (!path->empty()) continue;
+    const Where w = whereSet(config, "Server.tls");
+    throw ConfigError(w.file, w.line, "Server.tls", "",
+                      std::string("\"on\" needs Server ") + name +
+                          "=\"PATH\" too (a PEM file; scripts/make-test-certificates.sh makes a test set)");
+  }
+  try {
+    net::TlsContext::Load({s.certificate, s.key, s.ca});
+  } catch (const net::TlsFileError& e) {
+    const Where w = whereSet(config, e.attribute);
+    throw ConfigError(w.file, w.line, e.attribute, "", e.what());
+  }
+}
 
 void CheckConfigRules(const Config& config) {
   if (config.display.mode == "window" && config.renderer.context != "glfw") {

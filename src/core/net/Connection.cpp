@@ -10,8 +10,9 @@ Connection::Connection(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 Connection::~Connection() { Close(); }
 
 std::unique_ptr<Connection> Connection::Connect(const std::string& host, std::uint16_t port, const Hello& self,
-                                                std::chrono::milliseconds timeout, std::size_t maxPayload) {
-  auto impl = std::make_unique<Impl>(timeout, maxPayload);
+                                                std::chrono::milliseconds timeout, std::size_t maxPayload,
+                                                TlsPtr tls) {
+  auto impl = std::make_unique<Impl>(timeout, maxPayload, std::move(tls));
   const std::string target = host + ":" + std::to_string(port);
   const std::string prefix = "connect to " + target + ": ";
   const auto deadline = Clock::now() + timeout;
@@ -31,18 +32,33 @@ std::unique_ptr<Connection> Connection::Connect(const std::string& host, std::ui
   if (ec) throw NetError(prefix + "cannot resolve " + host + ": " + ec.message());
 
   done = false;
-  asio::async_connect(impl->socket, endpoints, [&](const boost::system::error_code& e, const tcp::endpoint&) {
+  asio::async_connect(impl->stream.Socket(), endpoints, [&](const boost::system::error_code& e, const tcp::endpoint&) {
     ec = e;
     done = true;
   });
   Impl& c = *impl;
   if (!runUntilDone(impl->io, done, ec, remaining(deadline), [&c] {
         boost::system::error_code ignored;
-        c.socket.close(ignored);
+        c.stream.Socket().close(ignored);
       }))
     throw NetError(prefix + "timed out after " + ms(timeout));
   if (ec) throw NetError(prefix + ec.message());
   impl->start();
+  if (impl->stream.Secure()) {
+    done = false;
+    impl->stream.AsyncConnect([&](const boost::system::error_code& e) {
+      ec = e;
+      done = true;
+    });
+    if (!runUntilDone(impl->io, done, ec, remaining(deadline), [&c] { c.cancel(); })) {
+      impl->closeSocket();
+      throw NetError(prefix + "timed out after " + ms(timeout) + " in the TLS handshake");
+    }
+    if (ec) {
+      impl->closeSocket();
+      throw NetError(prefix + "TLS handshake failed: " + TlsFailureText(ec));
+    }
+  }
 
   // The hello shares the connect deadline.
   impl->timeout = std::max(Ms(1), remaining(deadline));

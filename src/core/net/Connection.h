@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/net/Message.h"
+#include "core/net/TlsContext.h"
 
 namespace aura {
 class PerformanceMonitor;
@@ -25,10 +26,12 @@ namespace aura::net {
 // receive timeout leaves it open (the bytes read so far are kept).
 class Connection {
  public:
-  // Connects, sends `self` as the Hello and waits for the Welcome, all within
-  // `timeout`. `maxPayload` limits every later incoming message.
+  // Connects, runs the TLS handshake if `tls` is set, sends `self` as the
+  // Hello and waits for the Welcome, all within `timeout`. `maxPayload`
+  // limits every later incoming message.
   static std::unique_ptr<Connection> Connect(const std::string& host, std::uint16_t port, const Hello& self,
-                                             std::chrono::milliseconds timeout, std::size_t maxPayload);
+                                             std::chrono::milliseconds timeout, std::size_t maxPayload,
+                                             TlsPtr tls = nullptr);
   ~Connection();
   Connection(const Connection&) = delete;
   Connection& operator=(const Connection&) = delete;
@@ -71,9 +74,11 @@ class Connection {
 class Listener {
  public:
   // Binds `address`:`port` (0: an ephemeral port). `timeout` bounds each
-  // accepted peer's hello and becomes the connection's timeout.
+  // accepted peer's TLS handshake (with `tls`) and hello together, and
+  // becomes the connection's timeout. With `tls`, a peer without TLS gets a
+  // plain Refuse (kTlsRequired, Stream.h).
   Listener(const std::string& address, std::uint16_t port, Hello self, std::vector<Role> accepts,
-           std::chrono::milliseconds timeout, std::size_t maxPayload);
+           std::chrono::milliseconds timeout, std::size_t maxPayload, TlsPtr tls = nullptr);
   ~Listener();
   Listener(const Listener&) = delete;
   Listener& operator=(const Listener&) = delete;

@@ -9,6 +9,7 @@
 
 #include "core/net/Asio.h"
 #include "core/net/Connection.h"
+#include "core/net/Stream.h"
 
 #include "core/perf/PerformanceMonitor.h"
 
@@ -50,10 +51,11 @@ inline bool runUntilDone(asio::io_context& io, const bool& done, const boost::sy
 }
 
 struct Connection::Impl {
-  Impl(Ms timeout, std::size_t maxPayload) : timeout(timeout), maxPayload(maxPayload) {}
+  Impl(Ms timeout, std::size_t maxPayload, TlsPtr tls)
+      : stream(io, std::move(tls)), timeout(timeout), maxPayload(maxPayload) {}
 
   asio::io_context io;
-  tcp::socket socket{io};
+  Stream stream;
   Decoder decoder{kMaxHandshakeBytes};
   std::vector<std::byte> buffer = std::vector<std::byte>(kReadChunk);
   std::string peer;
@@ -74,13 +76,13 @@ struct Connection::Impl {
 
   void cancel() {
     boost::system::error_code ignored;
-    socket.cancel(ignored);
+    stream.Socket().cancel(ignored);
   }
 
   void closeSocket() {
     boost::system::error_code ignored;
-    socket.shutdown(tcp::socket::shutdown_both, ignored);
-    socket.close(ignored);
+    stream.Socket().shutdown(tcp::socket::shutdown_both, ignored);
+    stream.Socket().close(ignored);
     open = false;
   }
 
@@ -93,11 +95,11 @@ struct Connection::Impl {
   void sendNow(const Message& m) {
     const auto bytes = Encode(m);
     boost::system::error_code ec;
-    socket.non_blocking(true, ec);
+    stream.Socket().non_blocking(true, ec);
     if (ec) return;
-    const std::size_t n = socket.write_some(asio::buffer(bytes), ec);
+    const std::size_t n = stream.WriteNow(asio::buffer(bytes), ec);
     countSent(n);
-    socket.non_blocking(false, ec);
+    stream.Socket().non_blocking(false, ec);
   }
 
   void send(const Message& m) {
@@ -115,7 +117,7 @@ struct Connection::Impl {
       bool finished = false;
       boost::system::error_code ec;
       std::size_t n = 0;
-      socket.async_write_some(bufs, [&](const boost::system::error_code& e, std::size_t bytes) {
+      stream.AsyncWriteSome(bufs, [&](const boost::system::error_code& e, std::size_t bytes) {
         ec = e;
         n = bytes;
         finished = true;
@@ -142,7 +144,7 @@ struct Connection::Impl {
     bool finished = false;
     boost::system::error_code ec;
     std::size_t n = 0;
-    socket.async_read_some(asio::buffer(buffer), [&](const boost::system::error_code& e, std::size_t bytes) {
+    stream.AsyncReadSome(asio::buffer(buffer), [&](const boost::system::error_code& e, std::size_t bytes) {
       ec = e;
       n = bytes;
       finished = true;
@@ -154,11 +156,12 @@ struct Connection::Impl {
     if (ec && n == 0) {
       const std::string what = inProgressText();
       closeSocket();
-      if (ec == asio::error::eof) {
+      if (IsClosed(ec)) {
         if (!what.empty()) throw NetError(describe() + ": connection closed in the middle of " + what);
         throw NetError(describe() + ": connection closed by the peer");
       }
-      throw NetError(describe() + ": receive failed: " + ec.message() + (what.empty() ? "" : " in the middle of " + what));
+      throw NetError(describe() + ": receive failed: " + TlsFailureText(ec) +
+                     (what.empty() ? "" : " in the middle of " + what));
     }
     return true;
   }
@@ -234,8 +237,8 @@ struct Connection::Impl {
   void start() {
     open = true;
     boost::system::error_code ec;
-    socket.set_option(tcp::no_delay(true), ec);  // small messages (FrameDone, Events) must not wait for Nagle
-    const auto remote = socket.remote_endpoint(ec);
+    stream.Socket().set_option(tcp::no_delay(true), ec);  // small messages (FrameDone, Events) must not wait for Nagle
+    const auto remote = stream.Socket().remote_endpoint(ec);
     if (!ec) peer = endpointText(remote);
   }
 };

@@ -72,6 +72,10 @@ void Decoder::advance() {
   if (!haveHeader_) {
     const std::size_t n = pendingSize();
     const std::byte* p = pending_.data() + pos_;
+    // A TLS record (handshake, version 3.x) from a peer with Server.tls="on".
+    if (n >= 4 && p[0] == std::byte{0x16} && p[1] == std::byte{0x03})
+      return fail(MalformedReason::BadMagic, "a TLS handshake, not an Aura message: the peer has Server.tls=\"on\", "
+                                             "this side has it off");
     if (n >= 4 && LoadAt<std::uint32_t>(p) != kMagic)
       return fail(MalformedReason::BadMagic,
                   "bad magic " + hex32(LoadAt<std::uint32_t>(p)) + " (expected " + hex32(kMagic) + ", \"AURA\")");

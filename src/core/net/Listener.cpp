@@ -19,8 +19,11 @@ constexpr std::size_t kMaxWaiting = 64;
 struct Listener::Impl {
   struct Waiting {
     std::unique_ptr<Connection::Impl> conn;
-    Clock::time_point deadline;  // of its hello
+    Clock::time_point deadline;  // of its TLS handshake and hello
     HelloAcceptor hello;
+    // With TLS: set once the handshake ended (its error, if any); null once
+    // that result was used.
+    std::shared_ptr<std::optional<boost::system::error_code>> handshake;
   };
 
   asio::io_context io;
@@ -29,6 +32,7 @@ struct Listener::Impl {
   std::vector<Role> accepts;
   Ms timeout;
   std::size_t maxPayload;
+  TlsPtr tls;
   std::string address;
   std::vector<Waiting> waiting;  // oldest first; kept from one Accept() to the next
 
@@ -36,16 +40,22 @@ struct Listener::Impl {
   // accepting failed (e.g. out of descriptors) rather than ran dry.
   bool acceptQueued() {
     for (;;) {
-      auto conn = std::make_unique<Connection::Impl>(timeout, maxPayload);
+      auto conn = std::make_unique<Connection::Impl>(timeout, maxPayload, tls);
       boost::system::error_code ec;
-      acceptor.accept(conn->socket, ec);
+      acceptor.accept(conn->stream.Socket(), ec);
       if (ec) return ec == asio::error::would_block || ec == asio::error::try_again;
       conn->start();
       if (waiting.size() >= kMaxWaiting) {
         waiting.front().conn->closeSocket();
         waiting.erase(waiting.begin());
       }
-      waiting.push_back({std::move(conn), Clock::now() + timeout, HelloAcceptor(self, accepts)});
+      std::shared_ptr<std::optional<boost::system::error_code>> handshake;
+      if (conn->stream.Secure()) {
+        handshake = std::make_shared<std::optional<boost::system::error_code>>();
+        // Runs on conn->io, advanced by progress().
+        conn->stream.AsyncAccept([handshake](const boost::system::error_code& e) { *handshake = e; });
+      }
+      waiting.push_back({std::move(conn), Clock::now() + timeout, HelloAcceptor(self, accepts), std::move(handshake)});
     }
   }
 
@@ -56,28 +66,59 @@ struct Listener::Impl {
     Connection::Impl& conn = *waiting[i].conn;
     try {
       bool readYet = false;
-      for (;;) {
-        // Nothing but the hello is read before the token and the role are checked.
-        std::optional<Message> m = conn.next(MessageType::Refuse);
-        if (!m && !readYet) {
-          readYet = true;
-          if (conn.readOnce(Ms(0))) continue;
+      if (secured(waiting[i])) {
+        for (;;) {
+          // Nothing but the hello is read before the token and the role are checked.
+          std::optional<Message> m = conn.next(MessageType::Refuse);
+          if (!m && !readYet) {
+            readYet = true;
+            if (conn.readOnce(Ms(0))) continue;
+          }
+          if (!m) break;
+          HelloAcceptor::Step step = waiting[i].hello.Next(*m);
+          conn.peerHello = waiting[i].hello.Peer();
+          if (step.refusal) {
+            conn.sendNow(PackText(MessageType::Refuse, *step.refusal));
+            conn.closeSocket();
+            throw NetError(conn.describe() + ": " + *step.refusal);
+          }
+          conn.send(*step.reply);
+          if (step.done) return true;
         }
-        if (!m) break;
-        HelloAcceptor::Step step = waiting[i].hello.Next(*m);
-        conn.peerHello = waiting[i].hello.Peer();
-        if (step.refusal) {
-          conn.sendNow(PackText(MessageType::Refuse, *step.refusal));
-          conn.closeSocket();
-          throw NetError(conn.describe() + ": " + *step.refusal);
-        }
-        conn.send(*step.reply);
-        if (step.done) return true;
       }
     } catch (const NetError& e) {
       waiting.erase(waiting.begin() + std::ptrdiff_t(i));
       throw NetError(std::string("refused ") + e.what());
     }
+    return late(i);
+  }
+
+  // True once the TLS handshake (if any) is done; throws if it failed. A
+  // peer without TLS gets a plain Refuse, after its first bytes are read so
+  // that the close is not a reset that destroys the Refuse.
+  bool secured(Waiting& w) {
+    if (!w.handshake) return true;
+    Connection::Impl& conn = *w.conn;
+    conn.io.restart();
+    conn.io.poll();
+    if (!w.handshake->has_value()) return false;
+    const boost::system::error_code ec = **w.handshake;
+    w.handshake.reset();
+    if (ec) {
+      conn.closeSocket();
+      throw NetError(conn.peer + ": TLS handshake failed: " + TlsFailureText(ec));
+    }
+    if (conn.stream.Secure()) return true;
+    conn.readOnce(Ms(0));
+    conn.sendNow(PackText(MessageType::Refuse, kTlsRequired));
+    conn.closeSocket();
+    throw NetError(conn.peer + ": " + kTlsRequired);
+  }
+
+  // False while waiting[i]'s hello may still complete; throws (and forgets
+  // it) once its deadline passed.
+  bool late(std::size_t i) {
+    Connection::Impl& conn = *waiting[i].conn;
     if (Clock::now() < waiting[i].deadline) return false;
     const std::string peer = conn.peer;
     conn.closeSocket();
@@ -95,7 +136,7 @@ struct Listener::Impl {
     else
       fds.push_back({acceptor.native_handle(), POLLIN, 0});
     for (const Waiting& w : waiting) {
-      fds.push_back({w.conn->socket.native_handle(), POLLIN, 0});
+      fds.push_back({w.conn->stream.Socket().native_handle(), POLLIN, 0});
       until = std::min(until, w.deadline);
     }
     const auto left = std::chrono::ceil<Ms>(until - Clock::now()).count();
@@ -104,8 +145,9 @@ struct Listener::Impl {
 };
 
 Listener::Listener(const std::string& address, std::uint16_t port, Hello self, std::vector<Role> accepts,
-                   std::chrono::milliseconds timeout, std::size_t maxPayload)
+                   std::chrono::milliseconds timeout, std::size_t maxPayload, TlsPtr tls)
     : impl_(std::make_unique<Impl>()) {
+  impl_->tls = std::move(tls);
   impl_->self = std::move(self);
   impl_->accepts = std::move(accepts);
   impl_->timeout = timeout;

@@ -49,11 +49,15 @@ void Server::Impl::refuseOverCap(tcp::socket socket) {
   const std::string peer = ec ? std::string("unknown peer") : remote.address().to_string() + ":" + std::to_string(remote.port());
   const std::string reason = std::to_string(sessions.size()) + " connections open, the limit (Server.maxConnections)";
   // One small write into an empty send buffer does not block; best effort.
-  const Message refuse = PackText(MessageType::Refuse, reason);
-  const auto header = EncodeHeader(refuse);
-  socket.non_blocking(true, ec);
-  const std::array<asio::const_buffer, 2> bufs{asio::buffer(header), asio::buffer(refuse.payload)};
-  socket.write_some(bufs, ec);
+  // A TLS peer would read plain bytes as a broken handshake: it is only
+  // closed (a handshake per refused peer would make a flood costly).
+  if (!options.tls) {
+    const Message refuse = PackText(MessageType::Refuse, reason);
+    const auto header = EncodeHeader(refuse);
+    socket.non_blocking(true, ec);
+    const std::array<asio::const_buffer, 2> bufs{asio::buffer(header), asio::buffer(refuse.payload)};
+    socket.write_some(bufs, ec);
+  }
   socket.shutdown(tcp::socket::shutdown_both, ec);
   socket.close(ec);
   // A flood must not flood the log: one line a second, with the count since.

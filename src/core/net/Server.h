@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/net/Message.h"
+#include "core/net/TlsContext.h"
 
 namespace aura {
 class PerformanceMonitor;
@@ -63,6 +64,9 @@ struct ServerOptions {
   // Open sessions, hellos included (Server.maxConnections); a peer beyond it
   // gets a Refuse and is closed at once. 0: unlimited.
   std::size_t maxSessions = 0;
+  // Every session over TLS (Server.tls); a peer without TLS gets a plain
+  // Refuse, one beyond maxSessions is closed without a word. Null: plain TCP.
+  TlsPtr tls;
   std::string logPrefix;                     // e.g. "aura-ars: "
   PerformanceMonitor* monitor = nullptr;     // counts every session's bytes; null: none
 };

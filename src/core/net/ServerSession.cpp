@@ -23,7 +23,7 @@ std::string ms(Ms t) { return std::to_string(t.count()) + " ms"; }
 
 SessionImpl::SessionImpl(Server::Impl& server, tcp::socket socket, std::uint64_t id)
     : server_(server),
-      socket_(std::move(socket)),
+      stream_(std::move(socket), server.options.tls),
       readTimer_(server.io),
       writeTimer_(server.io),
       decoder_(kMaxHandshakeBytes),
@@ -32,12 +32,33 @@ SessionImpl::SessionImpl(Server::Impl& server, tcp::socket socket, std::uint64_t
 
 void SessionImpl::start() {
   boost::system::error_code ec;
-  socket_.set_option(tcp::no_delay(true), ec);
-  socket_.non_blocking(true, ec);  // doRead's read_some must not block after a spurious wake
-  const auto remote = socket_.remote_endpoint(ec);
+  tcp::socket& socket = stream_.Socket();
+  socket.set_option(tcp::no_delay(true), ec);
+  socket.non_blocking(true, ec);  // doRead's read_some must not block after a spurious wake
+  const auto remote = socket.remote_endpoint(ec);
   peer_ = ec ? std::string("unknown peer") : remote.address().to_string() + ":" + std::to_string(remote.port());
-  // The whole hello must arrive within the timeout, however it trickles in.
+  // The whole hello (and the TLS handshake before it) must arrive within the
+  // timeout, however it trickles in.
   armRead(server_.options.timeout, "no Hello within " + ms(server_.options.timeout));
+  if (!stream_.Secure()) return doRead();
+  stream_.AsyncAccept([self = shared_from_this()](const boost::system::error_code& e) {
+    self->guard([&] { self->onTls(e); });
+  });
+}
+
+void SessionImpl::onTls(const boost::system::error_code& ec) {
+  if (closed_.load() || ec == asio::error::operation_aborted) return;
+  if (ec) {
+    server_.log("refused " + peer_ + ": TLS handshake failed: " + TlsFailureText(ec));
+    return closeNow("TLS handshake failed");
+  }
+  if (!stream_.Secure()) {  // a peer without TLS: refused in plain framing
+    server_.log("refused " + peer_ + ": " + kTlsRequired);
+    enqueue(PackText(MessageType::Refuse, kTlsRequired), false);
+    closeAfterFlush(kTlsRequired);
+  } else {
+    tlsBuffer_.resize(16 * 1024);  // one TLS record's plaintext
+  }
   doRead();
 }
 
@@ -81,8 +102,8 @@ void SessionImpl::closeNow(const std::string& reason, bool callHandler) {
   boost::system::error_code ignored;
   readTimer_.cancel();
   writeTimer_.cancel();
-  socket_.shutdown(tcp::socket::shutdown_both, ignored);
-  socket_.close(ignored);
+  stream_.Socket().shutdown(tcp::socket::shutdown_both, ignored);
+  stream_.Socket().close(ignored);
   queue_.clear();
   auto self = shared_from_this();
   server_.sessions.erase(id_);
@@ -136,15 +157,22 @@ void SessionImpl::disarm(asio::steady_timer& timer, std::uint64_t& generation) {
 }
 
 void SessionImpl::doRead() {
+  if (stream_.Secure()) {
+    stream_.AsyncReadSome(asio::buffer(tlsBuffer_), [self = shared_from_this()](const boost::system::error_code& ec,
+                                                                                std::size_t n) {
+      self->guard([&] { self->onRead(ec, n); });
+    });
+    return;
+  }
   // Waits until bytes are there, then reads them into the server's one
   // buffer (the server runs on one thread): a waiting session holds no read
   // buffer of its own, so thousands of idle ones cost little.
-  socket_.async_wait(tcp::socket::wait_read, [self = shared_from_this()](const boost::system::error_code& ec) {
+  stream_.Socket().async_wait(tcp::socket::wait_read, [self = shared_from_this()](const boost::system::error_code& ec) {
     self->guard([&] {
       if (ec) return self->onRead(ec, 0);
       boost::system::error_code readError;
       std::vector<std::byte>& buffer = self->server_.readBuffer;
-      const std::size_t n = self->socket_.read_some(asio::buffer(buffer), readError);
+      const std::size_t n = self->stream_.Socket().read_some(asio::buffer(buffer), readError);
       if (readError == asio::error::would_block) return self->doRead();
       self->onRead(readError, n);
     });
@@ -159,7 +187,7 @@ void SessionImpl::onRead(const boost::system::error_code& ec, std::size_t n) {
     if (ec) return closeNow(closeReason_);
     return doRead();
   }
-  if (n > 0) decoder_.Feed(std::span(server_.readBuffer.data(), n));
+  if (n > 0) decoder_.Feed(std::span(stream_.Secure() ? tlsBuffer_.data() : server_.readBuffer.data(), n));
   for (;;) {
     Message m;
     const DecodeStatus status = decoder_.Next(m);
@@ -181,7 +209,7 @@ void SessionImpl::onRead(const boost::system::error_code& ec, std::size_t n) {
   }
   if (ec) {
     if (decoder_.InProgress()) return fail("connection closed in the middle of " + inProgressText());
-    return closeNow(ec == asio::error::eof ? "disconnected" : ec.message());
+    return closeNow(IsClosed(ec) ? "disconnected" : TlsFailureText(ec));
   }
   if (opened_) {
     // Between messages a session may idle; inside one it must keep moving.
@@ -286,7 +314,7 @@ void SessionImpl::doWrite() {
   arm(writeTimer_, writeGeneration_, server_.options.timeout,
       "send of a " + TypeName(out.message.type) + " message timed out after " + ms(server_.options.timeout) + " (" +
           std::to_string(out.written) + " of " + std::to_string(out.size()) + " bytes sent)");
-  socket_.async_write_some(bufs, [self = shared_from_this()](const boost::system::error_code& ec, std::size_t n) {
+  stream_.AsyncWriteSome(bufs, [self = shared_from_this()](const boost::system::error_code& ec, std::size_t n) {
     self->guard([&] { self->onWrite(ec, n); });
   });
 }
@@ -321,7 +349,7 @@ void SessionImpl::closeAfterFlush(const std::string& reason) {
 
 void SessionImpl::linger() {
   boost::system::error_code ignored;
-  socket_.shutdown(tcp::socket::shutdown_send, ignored);
+  stream_.Socket().shutdown(tcp::socket::shutdown_send, ignored);
   armRead(std::min(kLinger, server_.options.timeout), closeReason_);
 }
 

@@ -19,6 +19,7 @@
 
 #include "core/net/Handshake.h"
 #include "core/net/Server.h"
+#include "core/net/Stream.h"
 
 namespace aura::net {
 
@@ -54,7 +55,8 @@ struct Server::Impl {
   void stopNow(bool callHandlers);
 };
 
-// States: Hello (waiting for the peer's Hello), Open, Closing (writing our
+// States: Tls (its handshake, with ServerOptions::tls), Hello (waiting for
+// the peer's Hello), Open, Closing (writing our
 // last messages, then lingering), Closed.
 class SessionImpl : public Session, public std::enable_shared_from_this<SessionImpl> {
  public:
@@ -95,6 +97,7 @@ class SessionImpl : public Session, public std::enable_shared_from_this<SessionI
 
   void arm(boost::asio::steady_timer& timer, std::uint64_t& generation, std::chrono::milliseconds after, std::string why);
   void disarm(boost::asio::steady_timer& timer, std::uint64_t& generation);
+  void onTls(const boost::system::error_code& ec);
   void doRead();
   void onRead(const boost::system::error_code& ec, std::size_t n);
   std::string inProgressText() const;
@@ -114,7 +117,10 @@ class SessionImpl : public Session, public std::enable_shared_from_this<SessionI
   void linger();
 
   Server::Impl& server_;
-  boost::asio::ip::tcp::socket socket_;
+  Stream stream_;
+  // TLS reads need a buffer per session (an Asio SSL read stays pending);
+  // plain ones share the server's. Empty without TLS.
+  std::vector<std::byte> tlsBuffer_;
   boost::asio::steady_timer readTimer_;
   boost::asio::steady_timer writeTimer_;
   std::uint64_t readGeneration_ = 0;
