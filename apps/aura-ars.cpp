@@ -37,6 +37,9 @@ int main(int argc, char** argv) {
                              port >= 0 ? std::optional<std::uint16_t>(std::uint16_t(port)) : std::nullopt);
     service.StopOnSignals();
     // A launcher waits for this line to learn the port.
+    if (config.server.tls)
+      std::cout << "aura-ars: TLS with " << config.server.certificate << ", peers checked against "
+                << config.server.ca << std::endl;
     std::cout << "aura-ars: listening on " << service.Address() << std::endl;
     service.Run();
   } catch (const std::exception& e) {

@@ -52,6 +52,9 @@ int main(int argc, char** argv) {
     display.StopOnSignals();
     // A launcher waits for this line to learn the port.
     if (http) std::cout << "aura-display: viewer on " << display.ViewerUrl() << std::endl;
+    if (config.server.tls)
+      std::cout << "aura-display: TLS with " << config.server.certificate << ", peers checked against "
+                << config.server.ca << std::endl;
     std::cout << "aura-display: listening on " << display.Address() << std::endl;
     display.Run();
   } catch (const std::exception& e) {

@@ -23,6 +23,12 @@ TEST(TlsSession, twoSlavesOverTlsCompositeToTheOneRankImage) {
   ASSERT_NO_FATAL_FAILURE(test::RenderReference(scene));
   ASSERT_NO_FATAL_FAILURE(test::RenderOnRanks(scene, 2, "tls", test::TlsSettings(certificates)));
   test::ExpectMatchesReference(scene, dir + "/tls");
+  const std::string log = test::ReadFile(dir + "/tls.log");
+  for (const char* service : {"aura-ars", "aura-display"})
+    EXPECT_NE(log.find(std::string(service) + ": TLS with " + certificates.certificate + ", peers checked against " +
+                       certificates.ca + "\n"),
+              std::string::npos)
+        << log;
 }
 
 TEST(TlsSession, aLaunchWithTlsButNoKeyFailsBeforeStartingAnything) {
