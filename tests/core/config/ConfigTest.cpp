@@ -245,7 +245,8 @@ TEST(ConfigTest, badInputGivesExactMessage) {
       {"unknown attribute of a tag written over lines", "<Aura>\n<Server\n  mode=\"local\"\n"
        "  port=\"1\"/>\n</Aura>",
        "aura.cfg:2: Server.port: unknown attribute (expected one of: mode, ars, bind, advertise, token, "
-       "framesInFlight, timeoutMs, maxMessageBytes, idleTimeoutMs, maxConnections, forward, display)"},
+       "framesInFlight, timeoutMs, maxMessageBytes, idleTimeoutMs, maxConnections, forward, display, tls, certificate, "
+       "key, ca)"},
       {"attribute of the root", "<Aura version=\"1\"/>",
        "aura.cfg:1: Aura.version: unknown attribute (Aura has no attributes)"},
       {"bad integer", "<Aura>\n<Display width=\"12px\"/>\n</Aura>",
