@@ -168,6 +168,33 @@ TEST(Tls, aSilentPeerOfATlsServerIsDroppedAfterTheTimeout) {
   EXPECT_NE(log.find(": no Hello within 200 ms; closing the session\n"), std::string::npos) << log;
 }
 
+TEST(Tls, anOversizedMessageAndAnIdleSessionAreClosedAsWithoutTls) {
+  ServerOptions o = echoOptions();
+  o.tls = tlsOf(cluster());
+  o.idleTimeout = Ms(150);
+  testing::internal::CaptureStderr();
+  {
+    EchoServer echo(o);
+    auto big = Connection::Connect("127.0.0.1", echo.server.Port(), kMaster, Ms(5000), kMax, o.tls);
+    big->Send(Message{MessageType::SceneUpdate, 1, payload(5000)});
+    EXPECT_EQ(NetErrorOf([&] { big->Receive(); }),
+              big->Describe() +
+                  " reported an error: malformed SceneUpdate message: payload of 5000 bytes exceeds the limit of 4096 bytes");
+    auto quiet = Connection::Connect("127.0.0.1", echo.server.Port(), kMaster, Ms(5000), kMax, o.tls);
+    quiet->Send(Message{MessageType::FrameDone, 2, {}});
+    EXPECT_EQ(quiet->Receive().frame, 2u);
+    const auto start = Clock::now();
+    EXPECT_EQ(NetErrorOf([&] { quiet->Receive(); }), quiet->Describe() + ": connection closed by the peer");
+    EXPECT_GE(Since(start), Ms(140));
+  }
+  const std::string log = testing::internal::GetCapturedStderr();
+  EXPECT_NE(log.find(" (master): malformed SceneUpdate message: payload of 5000 bytes exceeds the limit of 4096 bytes; "
+                     "closing the session\n"),
+            std::string::npos)
+      << log;
+  EXPECT_NE(log.find(" (master): idle for 150 ms; closing the session\n"), std::string::npos) << log;
+}
+
 TEST(Tls, aTlsPeerBeyondMaxConnectionsIsClosed) {
   ServerOptions o = echoOptions();
   o.tls = tlsOf(cluster());
