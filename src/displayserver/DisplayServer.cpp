@@ -46,6 +46,10 @@ net::ServerOptions serverOptions(const Config& config, std::uint16_t port, Perfo
   // Slaves send a piece every frame; the master only listens for FrameDone.
   o.idleTimeout = Ms(config.server.idleTimeoutMs);
   o.idleExempt = {net::Role::Master};
+  // The master's link is read at both ends: a frozen master is named by its
+  // silence, whatever a frame takes. A slave's is only written: a silent
+  // slave is named by the frame it leaves unfinished.
+  o.heartbeat = {net::Role::Master};
   o.logPrefix = "aura-display: ";
   if (performance.Enabled()) o.monitor = &performance;
   return o;

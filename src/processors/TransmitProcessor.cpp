@@ -47,8 +47,14 @@ void TransmitProcessor::doConfigure(ProcessorParams& params, Environment& enviro
   connection_ = ConnectAs(config, ap.endpoint, net::Role::Master, "master");
   // Longer than the slaves' waits, so that their reports come first (ClusterSession.h).
   connection_->SetTimeout(std::chrono::milliseconds(config.server.timeoutMs) + kReportMargin);
+  // Heard while we wait, so rank 0 and the display tell a frozen master from
+  // a slow frame (and we a frozen rank 0 or display), docs/protocol.md.
+  connection_->StartHeartbeat(std::chrono::milliseconds(config.server.timeoutMs));
   // With a display server, a frame is done when the display has shown it.
-  if (config.server.display) display_ = ConnectAs(config, *config.server.display, net::Role::Master, "master");
+  if (config.server.display) {
+    display_ = ConnectAs(config, *config.server.display, net::Role::Master, "master");
+    display_->StartHeartbeat(std::chrono::milliseconds(config.server.timeoutMs));
+  }
   if (environment.Performance().Enabled()) {
     performance_ = &environment.Performance();
     connection_->SetMonitor(performance_);

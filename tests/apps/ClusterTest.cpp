@@ -323,12 +323,47 @@ TEST(Cluster, aFrozenSlaveIsNamedByTheDisplayServerAndTheMaster) {
   EXPECT_EQ(launch.Wait(20), 1) << launch.Log();
   const std::string log = launch.Log();
   // "rank 3: receive from rank 2 timed out after 1500 ms" from its compositing
-  // partner, or "slave 2 failed in frame 5: ... receive timed out after 1500 ms"
-  // from its parent in the tree, whichever waited on it.
+  // partner, or "slave 2 failed in frame 5: ... (slave 2): silent for 1500 ms"
+  // from its parent in the tree, whichever came first.
+  // With heartbeats on the tree's links the parent names it by its silence.
   EXPECT_TRUE(std::regex_search(log, std::regex("\\[display\\] aura-display: .*peer reported an error: "
-                                                ".*\\b(rank|slave) 2\\b.* timed out after 1500 ms")))
+                                                ".*\\b(rank|slave) 2\\b.* (timed out after|silent for) 1500 ms")))
       << log;
   EXPECT_TRUE(std::regex_search(log, std::regex("\\[master\\] aura-volume: error: .*\\b(rank|slave) 2\\b"))) << log;
+  EXPECT_TRUE(findProcesses({cfg}).empty()) << "processes of the session survived";
+}
+
+// A frozen master (SIGSTOP) closes nothing either: its links carry
+// heartbeats, so the display and rank 0 name it on their own connections
+// after timeoutMs of silence, whatever the frames in flight take. The bound
+// is the one promised (timeoutMs + 1 s), with a wide margin for the load.
+TEST(Cluster, aFrozenMasterIsNamedByTheDisplayAndRankZeroOnTheirLinks) {
+  const std::string dir = test::TempDir("ClusterFrozenMaster");
+  const std::string cfg = writeConfig(dir, "tree", true, true, "binaryswap");
+  const std::string vol = writeVolume(dir);
+  test::Process launch({test::Program("aura-launch"), "-n", "4", "--config", cfg, "--display", "--out",
+                        dir + "/frames", "--set", "Server.timeoutMs=1500", "--", "aura-volume", "--volume", vol,
+                        "--frames", "100000"},
+                       dir + "/launch.log", {"AURA_TOKEN=frozen-test", "LP_NUM_THREADS=1"});
+  const auto started = Clock::now();
+  while (!std::filesystem::exists(dir + "/frames/frame_0001.png") && test::Since(started).count() < 30000)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  std::vector<int> masters;
+  for (int pid : findProcesses({"aura-volume", cfg}))  // not aura-launch, whose arguments name it too
+    if (test::ReadFile("/proc/" + std::to_string(pid) + "/cmdline").find("aura-launch") == std::string::npos)
+      masters.push_back(pid);
+  ASSERT_EQ(masters.size(), 1u) << launch.Log();
+  ::kill(masters[0], SIGSTOP);
+  const auto frozen = Clock::now();
+  const std::regex display("\\[display\\] aura-display: [0-9.:]+ \\(master\\): silent for 1500 ms; closing the session");
+  while (!std::regex_search(launch.Log(), display) && test::Since(frozen).count() < 10000)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  const double named = std::chrono::duration<double>(Clock::now() - frozen).count();
+  EXPECT_TRUE(std::regex_search(launch.Log(), display)) << launch.Log();
+  EXPECT_LT(named, 1.5 + 1.0 + 3.0) << launch.Log();
+  EXPECT_EQ(launch.Wait(20), 1) << launch.Log();
+  EXPECT_TRUE(std::regex_search(launch.Log(), std::regex("\\[slave 0\\] aura-slave: .*\\(master\\): silent for 1500 ms")))
+      << launch.Log();
   EXPECT_TRUE(findProcesses({cfg}).empty()) << "processes of the session survived";
 }
 

@@ -82,6 +82,9 @@ std::unique_ptr<ClusterSession> ClusterSession::Join(const Config& config, int r
   // the master's connection is accepted every slave is reachable.
   for (unsigned c : ForwardChildren(s->rank_, s->WorldSize(), config.server.forward)) {
     s->children_.push_back({c, ConnectAs(config, s->table_.at(c), net::Role::Slave, self)});
+    // Every link of the tree carries heartbeats both ways: a frozen parent
+    // or child is named by its silence, whatever a frame takes.
+    s->children_.back().connection->StartHeartbeat(timeout);
   }
   const net::Role upstreamRole = s->rank_ == 0 ? net::Role::Master : net::Role::Slave;
   const auto deadline = std::chrono::steady_clock::now() + timeout;
@@ -102,6 +105,7 @@ std::unique_ptr<ClusterSession> ClusterSession::Join(const Config& config, int r
     if (c->PeerHello().role == upstreamRole) {
       s->upstream_ = std::move(c);
       s->upstream_->SetTimeout(timeout + UpstreamMargin(s->rank_, config.server.forward));
+      s->upstream_->StartHeartbeat(timeout);
     } else
       std::cerr << "aura-slave: " << self << ": refused " << c->Describe() << ": expected the "
                 << net::RoleName(upstreamRole) << "\n";

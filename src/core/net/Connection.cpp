@@ -112,6 +112,9 @@ const Hello& Connection::PeerHello() const { return impl_->peerHello; }
 std::uint64_t Connection::BytesSent() const { return impl_->sent; }
 std::uint64_t Connection::BytesReceived() const { return impl_->received; }
 void Connection::SetMonitor(PerformanceMonitor* monitor) { impl_->monitor = monitor; }
+void Connection::StartHeartbeat(std::chrono::milliseconds silence) {
+  if (!impl_->heartbeat.joinable() && silence.count() > 0) impl_->startHeartbeat(silence);
+}
 std::chrono::milliseconds Connection::Timeout() const { return impl_->timeout; }
 void Connection::SetTimeout(std::chrono::milliseconds timeout) { impl_->timeout = timeout; }
 

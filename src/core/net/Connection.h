@@ -40,6 +40,7 @@ class Connection {
   // in what()). A Bye is returned; the peer closes after it.
   Message Receive();
   // Like Receive(), but nothing if no message starts within `wait` (0 polls).
+  // Neither returns a Heartbeat.
   std::optional<Message> Poll(std::chrono::milliseconds wait);
   // Sends Bye (best effort, without waiting) and closes. Idempotent.
   void Close();
@@ -54,6 +55,14 @@ class Connection {
   void SetMonitor(PerformanceMonitor* monitor);
   std::chrono::milliseconds Timeout() const;
   void SetTimeout(std::chrono::milliseconds timeout);
+  // For a long-lived link whose other end does the same (docs/protocol.md,
+  // "Heartbeats"): from now on a thread of this connection sends a
+  // Heartbeat whenever nothing went out for silence / 4, so a busy owner
+  // still is heard, and a receive fails when no byte at all arrives for
+  // `silence` ("127.0.0.1:7801 (master): silent for 5000 ms"), however long
+  // Timeout() lets it wait for the next message. Once; the rest of the
+  // connection stays single-threaded.
+  void StartHeartbeat(std::chrono::milliseconds silence);
 
   struct Impl;  // internal, for Listener
 

@@ -4,8 +4,16 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
+#include <condition_variable>
 #include <functional>
+#include <mutex>
+#include <stop_token>
 #include <string>
+#include <thread>
+
+#include <poll.h>
+#include <sys/socket.h>
 
 #include "core/net/Asio.h"
 #include "core/net/Connection.h"
@@ -60,14 +68,22 @@ struct Connection::Impl {
   Hello peerHello;
   Ms timeout;
   std::size_t maxPayload;
-  std::uint64_t sent = 0;
+  std::atomic<std::uint64_t> sent = 0;  // the heartbeat thread counts its bytes too
   std::uint64_t received = 0;
-  PerformanceMonitor* monitor = nullptr;
+  std::atomic<PerformanceMonitor*> monitor = nullptr;
+  // The writes (send, sendNow, closeSocket) hold it, so the heartbeat thread
+  // writes only between whole messages and never to a closed socket; `open`
+  // and `lastSend` change under it.
+  std::recursive_mutex writeMutex;
   bool open = false;
+  int fd = -1;
+  Clock::time_point lastSend = Clock::now();
+  Ms silence{0};           // StartHeartbeat's; 0: no heartbeat
+  std::jthread heartbeat;  // last, so it stops before the rest goes
 
   void countSent(std::size_t n) {
     sent += n;
-    if (monitor) monitor->AddBytesSent(n);
+    if (PerformanceMonitor* m = monitor.load()) m->AddBytesSent(n);
   }
 
   std::string describe() const { return peerHello.name.empty() ? peer : peer + " (" + peerHello.name + ")"; }
@@ -78,6 +94,7 @@ struct Connection::Impl {
   }
 
   void closeSocket() {
+    const std::lock_guard lock(writeMutex);
     boost::system::error_code ignored;
     socket.shutdown(tcp::socket::shutdown_both, ignored);
     socket.close(ignored);
@@ -91,6 +108,7 @@ struct Connection::Impl {
   // A short message written only if the socket takes it at once: used on the
   // way out (Bye, Error, Refuse), where waiting would only delay the close.
   void sendNow(const Message& m) {
+    const std::lock_guard lock(writeMutex);
     const auto bytes = Encode(m);
     boost::system::error_code ec;
     socket.non_blocking(true, ec);
@@ -101,6 +119,7 @@ struct Connection::Impl {
   }
 
   void send(const Message& m) {
+    const std::lock_guard lock(writeMutex);
     ensureOpen();
     const auto header = EncodeHeader(m);
     const std::size_t total = kHeaderSize + m.payload.size();
@@ -129,6 +148,7 @@ struct Connection::Impl {
       }
       countSent(n);
       done += n;
+      if (n > 0) lastSend = Clock::now();
       if (ec) {
         closeSocket();
         throw NetError(describe() + ": send of a " + TypeName(m.type) + " message failed: " + ec.message());
@@ -149,7 +169,7 @@ struct Connection::Impl {
     });
     if (!runUntilDone(io, finished, ec, limit, [this] { cancel(); })) return false;
     received += n;
-    if (monitor) monitor->AddBytesReceived(n);
+    if (PerformanceMonitor* m = monitor.load()) m->AddBytesReceived(n);
     if (n > 0) decoder.Feed(std::span(buffer.data(), n));
     if (ec && n == 0) {
       const std::string what = inProgressText();
@@ -205,20 +225,67 @@ struct Connection::Impl {
     throw NetError(describe() + " reported an error: " + text);
   }
 
-  // Waits up to `firstWait` for a message to start, then up to `timeout`
-  // for each further read of it. Nothing if no message started in time.
+  // Waits up to `firstWait` for a message other than a Heartbeat to start,
+  // then up to `timeout` for each further read of it. Nothing if no message
+  // started in time. With heartbeats, no byte at all for `silence` fails.
   std::optional<Message> receive(Ms firstWait) {
     ensureOpen();
+    const auto deadline = Clock::now() + firstWait;
     for (;;) {
-      if (auto m = next(MessageType::Error)) return checked(std::move(*m));
-      const bool started = decoder.InProgress();
-      const Ms limit = started ? timeout : firstWait;
-      if (readOnce(limit)) continue;
-      if (!started) return std::nullopt;
-      const std::string what = inProgressText();
+      if (auto m = next(MessageType::Error)) {
+        if (m->type == MessageType::Heartbeat) continue;  // it only says the peer is alive
+        return checked(std::move(*m));
+      }
+      if (decoder.InProgress()) {
+        if (readOnce(timeout)) continue;
+        const std::string what = inProgressText();
+        closeSocket();
+        throw NetError(describe() + ": receive timed out after " + ms(timeout) + " in the middle of " + what);
+      }
+      const Ms left = remaining(deadline);
+      const bool silenceFirst = silence.count() > 0 && silence <= left;
+      if (readOnce(silenceFirst ? silence : left)) continue;
+      if (!silenceFirst) return std::nullopt;
       closeSocket();
-      throw NetError(describe() + ": receive timed out after " + ms(timeout) + " in the middle of " + what);
+      throw NetError(describe() + ": silent for " + ms(silence));
     }
+  }
+
+  // On the heartbeat thread: one Heartbeat if nothing went out for silence/4
+  // and no send is under way (its bytes say as much).
+  void beatIfQuiet() {
+    const std::unique_lock lock(writeMutex, std::try_to_lock);
+    if (!lock || !open || Clock::now() - lastSend < silence / 4) return;
+    const auto bytes = Encode(Message{MessageType::Heartbeat, 0, {}});
+    const auto deadline = Clock::now() + silence;
+    std::size_t done = 0;
+    while (done < bytes.size()) {
+      const ssize_t n = ::send(fd, bytes.data() + done, bytes.size() - done, MSG_DONTWAIT | MSG_NOSIGNAL);
+      if (n > 0) {
+        done += std::size_t(n);
+        countSent(std::size_t(n));
+        continue;
+      }
+      pollfd p{fd, POLLOUT, 0};
+      const int left = int(remaining(deadline).count());
+      if (n < 0 && (errno == EAGAIN || errno == EINTR) && left > 0 && ::poll(&p, 1, left) >= 0) continue;
+      // Half a heartbeat would corrupt the stream: end it, so that the
+      // owner's next call fails on the closed connection.
+      ::shutdown(fd, SHUT_RDWR);
+      return;
+    }
+    lastSend = Clock::now();
+  }
+
+  void startHeartbeat(Ms limit) {
+    silence = limit;
+    const Ms period = std::max(Ms(1), limit / 8);
+    heartbeat = std::jthread([this, period](std::stop_token stop) {
+      std::mutex m;
+      std::condition_variable_any wake;
+      std::unique_lock lock(m);
+      while (!wake.wait_for(lock, stop, period, [&] { return stop.stop_requested(); })) beatIfQuiet();
+    });
   }
 
   // The first message of a connection, all of it before `deadline`, so a
@@ -233,6 +300,7 @@ struct Connection::Impl {
 
   void start() {
     open = true;
+    fd = socket.native_handle();
     boost::system::error_code ec;
     socket.set_option(tcp::no_delay(true), ec);  // small messages (FrameDone, Events) must not wait for Nagle
     const auto remote = socket.remote_endpoint(ec);

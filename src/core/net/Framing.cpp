@@ -84,10 +84,11 @@ void Decoder::advance() {
                   "unknown message type " + std::to_string(LoadAt<std::uint16_t>(p + 6)));
     // Only a field checked before the bad one may name the message, so the
     // verdict does not depend on how many bytes came with the bad field.
-    if (n >= 12 && LoadAt<std::uint32_t>(p + 8) > maxPayload_)
+    const std::size_t limit = n >= 8 ? std::min(maxPayload_, TypePayloadLimit(LoadAt<std::uint16_t>(p + 6))) : 0;
+    if (n >= 12 && LoadAt<std::uint32_t>(p + 8) > limit)
       return fail(MalformedReason::Oversized,
                   "payload of " + std::to_string(LoadAt<std::uint32_t>(p + 8)) + " bytes exceeds the limit of " +
-                      std::to_string(maxPayload_) + " bytes",
+                      std::to_string(limit) + " bytes",
                   TypeName(LoadAt<std::uint16_t>(p + 6)));
     if (n >= 24 && LoadAt<std::uint32_t>(p + 20) != 0)
       return fail(MalformedReason::BadReserved,

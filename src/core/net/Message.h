@@ -30,7 +30,8 @@ class NetError : public std::runtime_error {
 
 inline constexpr std::uint32_t kMagic = 0x41525541;  // the bytes "AURA"
 // 3: the token is proven, not sent; input carries its time. 4: Screenshot.
-inline constexpr std::uint16_t kProtocolVersion = 4;
+// 5: Heartbeat.
+inline constexpr std::uint16_t kProtocolVersion = 5;
 inline constexpr std::size_t kHeaderSize = 24;
 // The limit of every message before the hello completes (Hello, Welcome,
 // Refuse), so an unauthenticated peer cannot make us allocate maxMessageBytes.
@@ -49,6 +50,7 @@ enum class MessageType : std::uint16_t {
   Bye = 5,               // empty: orderly close
   Challenge = 6,         // Challenge: the accepting side's nonce and proof of the token
   Proof = 7,             // Proof: the connecting side's proof of the token
+  Heartbeat = 8,         // empty: the sender is alive; sent on a quiet long-lived link, never handed to a handler
   Register = 10,         // Register: slave -> ARS
   Registered = 11,       // Registered: ARS -> slave, at once
   SessionTable = 12,     // SessionTable: ARS -> every slave, once all registered
@@ -65,6 +67,9 @@ enum class MessageType : std::uint16_t {
 };
 
 bool IsKnownType(std::uint16_t type);
+// The largest payload a type may carry whatever the receiver's limit (0 for
+// Heartbeat); SIZE_MAX where only the receiver's limit applies.
+std::size_t TypePayloadLimit(std::uint16_t type);
 std::string TypeName(MessageType type);    // "SceneUpdate"
 std::string TypeName(std::uint16_t type);  // "SceneUpdate", or "type 57" if unknown
 

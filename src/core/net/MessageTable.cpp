@@ -1,6 +1,7 @@
 #include "core/net/Message.h"
 
 #include <array>
+#include <cstdint>
 
 namespace aura::net {
 namespace {
@@ -8,6 +9,7 @@ namespace {
 struct MessageInfo {
   MessageType type;
   std::string_view name;  // as logs and errors print it
+  std::size_t maxPayload = SIZE_MAX;  // the type's own limit, under the receiver's
 };
 
 // Every message type, once: a type missing here is unknown to the decoder.
@@ -20,6 +22,7 @@ constexpr std::array kMessages{
     MessageInfo{MessageType::Bye, "Bye"},
     MessageInfo{MessageType::Challenge, "Challenge"},
     MessageInfo{MessageType::Proof, "Proof"},
+    MessageInfo{MessageType::Heartbeat, "Heartbeat", 0},
     MessageInfo{MessageType::Register, "Register"},
     MessageInfo{MessageType::Registered, "Registered"},
     MessageInfo{MessageType::SessionTable, "SessionTable"},
@@ -44,6 +47,11 @@ const MessageInfo* find(std::uint16_t type) {
 }  // namespace
 
 bool IsKnownType(std::uint16_t type) { return find(type) != nullptr; }
+
+std::size_t TypePayloadLimit(std::uint16_t type) {
+  const MessageInfo* m = find(type);
+  return m ? m->maxPayload : SIZE_MAX;
+}
 
 std::string TypeName(std::uint16_t type) {
   const MessageInfo* m = find(type);

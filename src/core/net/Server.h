@@ -55,6 +55,12 @@ struct ServerOptions {
   // only listens).
   std::chrono::milliseconds idleTimeout{0};
   std::vector<Role> idleExempt;
+  // Peers of these roles exchange heartbeats (docs/protocol.md, "Heartbeats"):
+  // the session sends a Heartbeat when it has sent nothing for timeout / 4,
+  // and is closed when nothing at all arrives for the timeout ("silent for
+  // 5000 ms"). Heartbeats reach no handler and are no message for the idle
+  // and first-message limits.
+  std::vector<Role> heartbeat;
   // For services whose peers speak first (the ARS): the first message after
   // the hello must start within this; 0: no such limit.
   std::chrono::milliseconds firstMessageTimeout{0};

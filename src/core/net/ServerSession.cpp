@@ -11,6 +11,7 @@ namespace {
 namespace asio = boost::asio;
 using tcp = asio::ip::tcp;
 using Ms = std::chrono::milliseconds;
+using Clock = std::chrono::steady_clock;
 
 // After our last message (a Refuse or an Error) we read and drop what the
 // peer still sends, so the close is a FIN and not a reset that could destroy
@@ -26,6 +27,8 @@ SessionImpl::SessionImpl(Server::Impl& server, tcp::socket socket, std::uint64_t
       socket_(std::move(socket)),
       readTimer_(server.io),
       writeTimer_(server.io),
+      silenceTimer_(server.io),
+      beatTimer_(server.io),
       decoder_(kMaxHandshakeBytes),
       id_(id),
       helloCheck_(server.options.self, server.options.accepts) {}
@@ -81,6 +84,8 @@ void SessionImpl::closeNow(const std::string& reason, bool callHandler) {
   boost::system::error_code ignored;
   readTimer_.cancel();
   writeTimer_.cancel();
+  silenceTimer_.cancel();
+  beatTimer_.cancel();
   socket_.shutdown(tcp::socket::shutdown_both, ignored);
   socket_.close(ignored);
   queue_.clear();
@@ -160,6 +165,7 @@ void SessionImpl::onRead(const boost::system::error_code& ec, std::size_t n) {
     return doRead();
   }
   if (n > 0) decoder_.Feed(std::span(server_.readBuffer.data(), n));
+  if (n > 0 && heartbeats_) armSilence();
   for (;;) {
     Message m;
     const DecodeStatus status = decoder_.Next(m);
@@ -170,8 +176,9 @@ void SessionImpl::onRead(const boost::system::error_code& ec, std::size_t n) {
     }
     if (!opened_) {
       hello(m);
-    } else {
+    } else if (m.type != MessageType::Heartbeat) {  // a Heartbeat only says the peer is alive
       heardSinceHello_ = true;
+      lastMessage_ = Clock::now();
       deliver(std::move(m));
     }
     if (closed_.load() || closing_.load()) {
@@ -189,10 +196,10 @@ void SessionImpl::onRead(const boost::system::error_code& ec, std::size_t n) {
       armRead(server_.options.timeout, "timed out after " + ms(server_.options.timeout) + " in the middle of " +
                                            inProgressText());
     else if (!heardSinceHello_ && server_.options.firstMessageTimeout.count() > 0)
-      armRead(server_.options.firstMessageTimeout,
+      armRead(sinceMessage(server_.options.firstMessageTimeout),
               "no message within " + ms(server_.options.firstMessageTimeout) + " after the Hello");
     else if (server_.options.idleTimeout.count() > 0 && !idleExempt())
-      armRead(server_.options.idleTimeout, "idle for " + ms(server_.options.idleTimeout));
+      armRead(sinceMessage(server_.options.idleTimeout), "idle for " + ms(server_.options.idleTimeout));
     else
       disarm(readTimer_, readGeneration_);
   }
@@ -202,6 +209,37 @@ void SessionImpl::onRead(const boost::system::error_code& ec, std::size_t n) {
 bool SessionImpl::idleExempt() const {
   const std::vector<Role>& roles = server_.options.idleExempt;
   return std::find(roles.begin(), roles.end(), peerHello_.role) != roles.end();
+}
+
+Ms SessionImpl::sinceMessage(Ms limit) const {
+  return std::max(Ms(0), limit - std::chrono::duration_cast<Ms>(Clock::now() - lastMessage_));
+}
+
+void SessionImpl::armSilence() {
+  const std::uint64_t g = ++silenceGeneration_;
+  silenceTimer_.expires_after(server_.options.timeout);
+  silenceTimer_.async_wait([self = shared_from_this(), g](const boost::system::error_code& ec) {
+    self->guard([&] {
+      if (ec || g != self->silenceGeneration_ || self->closed_.load() || self->closing_.load()) return;
+      // Bytes this thread was too busy to read yet are no silence.
+      boost::system::error_code e;
+      if (self->socket_.available(e) > 0) return self->armSilence();
+      self->fail("silent for " + ms(self->server_.options.timeout));
+    });
+  });
+}
+
+void SessionImpl::beat() {
+  const Ms every = server_.options.timeout;
+  beatTimer_.expires_after(std::max(Ms(1), every / 8));
+  beatTimer_.async_wait([self = shared_from_this(), every](const boost::system::error_code& ec) {
+    self->guard([&] {
+      if (ec || self->closed_.load() || self->closing_.load()) return;
+      if (!self->writing_ && Clock::now() - self->lastSend_ >= every / 4)
+        self->enqueue(Message{MessageType::Heartbeat, 0, {}}, false);
+      self->beat();
+    });
+  });
 }
 
 std::string SessionImpl::inProgressText() const {
@@ -231,8 +269,15 @@ void SessionImpl::hello(const Message& m) {
   enqueue(std::move(*step.reply), false);  // the Challenge, or the Welcome
   if (!step.done) return;
   opened_ = true;
+  lastMessage_ = Clock::now();
   disarm(readTimer_, readGeneration_);
   decoder_.SetMaxPayload(server_.options.maxPayload);
+  const std::vector<Role>& beating = server_.options.heartbeat;
+  heartbeats_ = std::find(beating.begin(), beating.end(), peerHello_.role) != beating.end();
+  if (heartbeats_) {
+    armSilence();
+    beat();
+  }
   if (server_.handlers.opened) callHandler("opened handler", [&] { server_.handlers.opened(shared_from_this()); });
 }
 
@@ -294,6 +339,7 @@ void SessionImpl::doWrite() {
 void SessionImpl::onWrite(const boost::system::error_code& ec, std::size_t n) {
   if (closed_.load() || ec == asio::error::operation_aborted) return;
   sent_ += n;
+  if (n > 0) lastSend_ = Clock::now();
   if (server_.options.monitor) server_.options.monitor->AddBytesSent(n);
   if (ec) {
     writing_ = false;

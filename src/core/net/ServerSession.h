@@ -99,6 +99,12 @@ class SessionImpl : public Session, public std::enable_shared_from_this<SessionI
   void onRead(const boost::system::error_code& ec, std::size_t n);
   std::string inProgressText() const;
   bool idleExempt() const;  // of a role that ServerOptions::idleExempt lets stay silent
+  // Re-arms the limit on silence (heartbeat sessions, after every read).
+  void armSilence();
+  // Every timeout / 8: a Heartbeat if nothing went out for timeout / 4.
+  void beat();
+  // What is left of `limit` since the last message (the hello at first).
+  std::chrono::milliseconds sinceMessage(std::chrono::milliseconds limit) const;
   void malformed();
   void hello(const Message& first);
   void deliver(Message m);
@@ -117,8 +123,14 @@ class SessionImpl : public Session, public std::enable_shared_from_this<SessionI
   boost::asio::ip::tcp::socket socket_;
   boost::asio::steady_timer readTimer_;
   boost::asio::steady_timer writeTimer_;
+  boost::asio::steady_timer silenceTimer_;
+  boost::asio::steady_timer beatTimer_;
   std::uint64_t readGeneration_ = 0;
   std::uint64_t writeGeneration_ = 0;
+  std::uint64_t silenceGeneration_ = 0;
+  bool heartbeats_ = false;  // of a ServerOptions::heartbeat role
+  std::chrono::steady_clock::time_point lastMessage_{};  // the last message but a Heartbeat, or the hello
+  std::chrono::steady_clock::time_point lastSend_{};
   Decoder decoder_;
   std::deque<Outgoing> queue_;
   bool writing_ = false;

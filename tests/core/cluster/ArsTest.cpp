@@ -369,7 +369,7 @@ TEST_F(Ars, silentAndHalfSentClientsAreDroppedAfterTheTimeout) {
   boost::asio::ip::tcp::socket silent(io), half(io);
   silent.connect({boost::asio::ip::make_address("127.0.0.1"), port_});
   half.connect({boost::asio::ip::make_address("127.0.0.1"), port_});
-  boost::asio::write(half, boost::asio::buffer(std::string("AURA\x04\x00", 6)));
+  boost::asio::write(half, boost::asio::buffer(std::string("AURA\x05\x00", 6)));
   const auto start = Clock::now();
   std::array<char, 64> buf;
   boost::system::error_code ec;

@@ -93,7 +93,7 @@ void expectSame(const std::vector<Message>& a, const std::vector<Message>& b) {
 
 TEST(MessageCodec, headerIsTwentyFourLittleEndianBytes) {
   const auto b = Encode(Message{MessageType::SceneUpdate, 0x0102030405060708ull, bytesOf("xyz")});
-  const std::vector<std::byte> expected = bytesOf(std::string("AURA") + std::string("\x04\x00\x14\x00\x03\x00\x00\x00", 8) +
+  const std::vector<std::byte> expected = bytesOf(std::string("AURA") + std::string("\x05\x00\x14\x00\x03\x00\x00\x00", 8) +
                                                   std::string("\x08\x07\x06\x05\x04\x03\x02\x01", 8) +
                                                   std::string("\x00\x00\x00\x00", 4) + "xyz");
   EXPECT_EQ(b, expected);
@@ -189,7 +189,7 @@ TEST(MessageCodec, malformedHeadersAreRejectedWithTheReason) {
   const BadHeader cases[] = {
       {"magic", 0, "GET ", MalformedReason::BadMagic, "bad magic 0x20544547 (expected 0x41525541, \"AURA\")", ""},
       {"version", 4, std::string("\x02\x00", 2), MalformedReason::BadVersion,
-       "unsupported protocol version 2 (this side speaks 4)", ""},
+       "unsupported protocol version 2 (this side speaks 5)", ""},
       {"type", 6, std::string("\x39\x00", 2), MalformedReason::UnknownType, "unknown message type 57", ""},
       {"zero type", 6, std::string("\x00\x00", 2), MalformedReason::UnknownType, "unknown message type 0", ""},
       {"size", 8, std::string("\xD0\x07\x00\x00", 4), MalformedReason::Oversized,
@@ -222,6 +222,23 @@ TEST(MessageCodec, malformedHeadersAreRejectedWithTheReason) {
       }
     }
   }
+}
+
+// A Heartbeat is empty whatever the receiver's limit: a payload is refused
+// from the header alone, before any of it is buffered.
+TEST(MessageCodec, aHeartbeatIsEmptyAndOneWithAPayloadIsMalformed) {
+  Decoder d(1024);
+  d.Feed(Encode(Message{MessageType::Heartbeat, 0, {}}));
+  Message m;
+  ASSERT_EQ(d.Next(m), DecodeStatus::Complete);
+  EXPECT_EQ(m.type, MessageType::Heartbeat);
+  EXPECT_EQ(TypeName(MessageType::Heartbeat), "Heartbeat");
+  EXPECT_EQ(TypePayloadLimit(std::uint16_t(MessageType::Heartbeat)), 0u);
+  d.Feed(Encode(Message{MessageType::Heartbeat, 0, pattern(1, 3)}));
+  EXPECT_EQ(d.Next(m), DecodeStatus::Malformed);
+  EXPECT_EQ(d.Reason(), MalformedReason::Oversized);
+  EXPECT_EQ(d.Error(), "payload of 1 bytes exceeds the limit of 0 bytes");
+  EXPECT_EQ(d.PartialTypeName(), "Heartbeat");
 }
 
 TEST(MessageCodec, payloadAtTheLimitIsTakenAndOneByteOverIsNot) {
@@ -348,7 +365,7 @@ TEST(MessageCodec, helloCheckNamesTheReason) {
   // Another version's Hello is not read past its role.
   Message v2 = Pack(Hello{2, Role::Master, "", "m"});
   v2.payload.resize(7);
-  EXPECT_EQ(refusal(two, v2), "unsupported protocol version 2 (this side speaks 4)");
+  EXPECT_EQ(refusal(two, v2), "unsupported protocol version 2 (this side speaks 5)");
   EXPECT_EQ(refusal(two, Pack(Register{"h", 1, -1})), "expected Hello, got Register");
   EXPECT_EQ(refusal(two, Message{MessageType::Hello, 0, bytesOf("x")}),
             "malformed Hello message: version: truncated (need 2 bytes, 1 left)");
