@@ -66,7 +66,10 @@ class Display {
 
   std::unique_ptr<net::Connection> Connect(net::Role role, const std::string& name, const std::string& token = "") {
     const net::Hello hello{net::kProtocolVersion, role, token.empty() ? config_.server.token : token, name};
-    return net::Connection::Connect("127.0.0.1", port_, hello, Ms(2000), 64u << 20);
+    auto c = net::Connection::Connect("127.0.0.1", port_, hello, Ms(2000), 64u << 20);
+    // As the master's transmit does: the display drops a silent master.
+    if (role == net::Role::Master) c->StartHeartbeat(Ms(kTimeoutMs));
+    return c;
   }
 
  private:

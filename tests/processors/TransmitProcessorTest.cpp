@@ -30,23 +30,29 @@ using Params = std::map<std::string, std::string>;
 // A one-slave session whose master chain is `transmit` (with `params`): its
 // Configure connects to rank 0, whose session the test then plays.
 struct Transmitting {
-  test::LoopbackCluster cluster{1, test::LoopbackConfig()};
+  test::LoopbackCluster cluster;
   Environment env;
   ClusterSession& slave;
   Scene scene;
 
   explicit Transmitting(const Params& params = {}, unsigned framesInFlight = 2, unsigned timeoutMs = 3000,
                         std::optional<Endpoint> display = {})
-      : env(withDisplay(masterConfig(cluster.GetConfig(), params, framesInFlight, timeoutMs), display), "remote"),
+      : cluster(1, clusterConfig(timeoutMs)),
+        env(withDisplay(masterConfig(cluster.GetConfig(), params, framesInFlight, timeoutMs), display), "remote"),
         slave(cluster.Session(0)) {
     scene.AddGraph(test::VolumeGeometry("volume", 16, 16, 16, Box(-1, -1, -1, 1, 1, 1)));
     scene.GetCamera()->LookAt({0, 0, 5}, {0, 0, 0}, {0, 1, 0});
+  }
+  // The session's timeoutMs, which sets the heartbeats, is every process's.
+  static Config clusterConfig(unsigned timeoutMs) {
+    Config config = test::LoopbackConfig();
+    config.server.timeoutMs = timeoutMs;
+    return config;
   }
   static Config masterConfig(const Config& cluster, const Params& params,
                              unsigned framesInFlight, unsigned timeoutMs) {
     Config config = cluster;
     config.server.framesInFlight = framesInFlight;
-    config.server.timeoutMs = timeoutMs;  // the master's waits only
     config.viewports = {ViewportConfig{"remote", {ProcessorConfig{"transmit", params, "test.cfg", 2}}, 0}};
     return config;
   }

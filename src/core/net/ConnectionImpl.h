@@ -231,20 +231,28 @@ struct Connection::Impl {
   std::optional<Message> receive(Ms firstWait) {
     ensureOpen();
     const auto deadline = Clock::now() + firstWait;
+    auto heard = Clock::now();  // what came before is read by now
     for (;;) {
       if (auto m = next(MessageType::Error)) {
         if (m->type == MessageType::Heartbeat) continue;  // it only says the peer is alive
         return checked(std::move(*m));
       }
       if (decoder.InProgress()) {
-        if (readOnce(timeout)) continue;
+        if (readOnce(timeout)) {
+          heard = Clock::now();
+          continue;
+        }
         const std::string what = inProgressText();
         closeSocket();
         throw NetError(describe() + ": receive timed out after " + ms(timeout) + " in the middle of " + what);
       }
       const Ms left = remaining(deadline);
-      const bool silenceFirst = silence.count() > 0 && silence <= left;
-      if (readOnce(silenceFirst ? silence : left)) continue;
+      const Ms quiet = silence.count() > 0 ? remaining(heard + silence) : Ms::max();
+      const bool silenceFirst = quiet <= left;  // also when both end together: silence says more
+      if (readOnce(silenceFirst ? quiet : left)) {
+        heard = Clock::now();
+        continue;
+      }
       if (!silenceFirst) return std::nullopt;
       closeSocket();
       throw NetError(describe() + ": silent for " + ms(silence));

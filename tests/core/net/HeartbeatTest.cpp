@@ -31,13 +31,16 @@ struct Pair {
 };
 
 // The peer completed its hello and then sends nothing, heartbeats neither:
-// named after the silence limit, not after the (longer) wait for an answer.
+// named after the silence limit, not after the (longer) wait for an answer,
+// and named as silent too where both end together (rank 0 on its master).
 TEST(Heartbeat, aPeerThatGoesSilentIsNamedAfterTheSilenceLimit) {
-  Pair p;
-  p.client->StartHeartbeat(kSilence);
-  p.client->SetTimeout(Ms(5000));
-  EXPECT_EQ(NetErrorOf([&] { p.client->Receive(); }), p.client->Describe() + ": silent for 200 ms");
-  EXPECT_FALSE(p.client->IsOpen());
+  for (const Ms wait : {Ms(5000), kSilence}) {
+    Pair p;
+    p.client->StartHeartbeat(kSilence);
+    p.client->SetTimeout(wait);
+    EXPECT_EQ(NetErrorOf([&] { p.client->Receive(); }), p.client->Describe() + ": silent for 200 ms") << wait.count();
+    EXPECT_FALSE(p.client->IsOpen());
+  }
 }
 
 // Both ends beat; the peer answers after five silence limits: it is heard
