@@ -38,7 +38,7 @@ struct Transmitting {
   explicit Transmitting(const Params& params = {}, unsigned framesInFlight = 2, unsigned timeoutMs = 3000,
                         std::optional<Endpoint> display = {})
       : cluster(1, clusterConfig(timeoutMs)),
-        env(withDisplay(masterConfig(cluster.GetConfig(), params, framesInFlight, timeoutMs), display), "remote"),
+        env(withDisplay(masterConfig(cluster.GetConfig(), params, framesInFlight), display), "remote"),
         slave(cluster.Session(0)) {
     scene.AddGraph(test::VolumeGeometry("volume", 16, 16, 16, Box(-1, -1, -1, 1, 1, 1)));
     scene.GetCamera()->LookAt({0, 0, 5}, {0, 0, 0}, {0, 1, 0});
@@ -49,8 +49,7 @@ struct Transmitting {
     config.server.timeoutMs = timeoutMs;
     return config;
   }
-  static Config masterConfig(const Config& cluster, const Params& params,
-                             unsigned framesInFlight, unsigned timeoutMs) {
+  static Config masterConfig(const Config& cluster, const Params& params, unsigned framesInFlight) {
     Config config = cluster;
     config.server.framesInFlight = framesInFlight;
     config.viewports = {ViewportConfig{"remote", {ProcessorConfig{"transmit", params, "test.cfg", 2}}, 0}};
@@ -175,7 +174,7 @@ TEST(TransmitProcessor, anAcknowledgementOfAnotherFrameIsANetError) {
 
 TEST(TransmitProcessor, badVerifyValueIsAConfigError) {
   test::LoopbackCluster cluster(1, test::LoopbackConfig());
-  const Config config = Transmitting::masterConfig(cluster.GetConfig(), {{"verify", "yes"}}, 2, 3000);
+  const Config config = Transmitting::masterConfig(cluster.GetConfig(), {{"verify", "yes"}}, 2);
   EXPECT_EQ(test::ErrorOf<ConfigError>([&] { Environment env(config, "remote"); }),
             "test.cfg:2: transmit.verify: bad value \"yes\" (expected one of: on, off)");
   cluster.ConnectMaster();  // lets the slave's join end
