@@ -20,6 +20,7 @@
 # hands its core to the others, which hides imbalance); CPU time does not.
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+source "$root/bench/lib.sh"
 build="${AURA_BUILD_DIR:-$root/build}"
 frames=12 warmup=2 ranks="2 4 8" volumes="ct mri" modes="off voxels blocks" out="$root/out/balance"
 while [ $# -gt 0 ]; do
@@ -33,9 +34,7 @@ while [ $# -gt 0 ]; do
   esac
 done
 [ "$frames" -gt "$warmup" ] || { echo "balance.sh: --frames must exceed the $warmup warm-up frames" >&2; exit 2; }
-for p in aura-launch aura-ars aura-slave aura-display aura-volume; do
-  [ -x "$build/apps/$p" ] || { echo "balance.sh: $build/apps/$p not built (cmake --build build)" >&2; exit 1; }
-done
+require_binaries balance "$build" aura-launch aura-ars aura-slave aura-display aura-volume
 volumeOf() { case "$1" in ct) echo "data/ct-head.mhd ct-bone" ;; mri) echo "data/mri-head.nii.gz mri-brain" ;;
   *) echo "balance.sh: unknown volume '$1' (expected ct or mri)" >&2; exit 2 ;; esac; }
 mkdir -p "$out"

@@ -11,6 +11,7 @@
 #   bash bench/tls.sh [--frames N] [--rounds R] [--out DIR]
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+source "$root/bench/lib.sh"
 build="${AURA_BUILD_DIR:-$root/build}"
 frames=20 warmup=4 rounds=2 out="$root/out/tls"
 while [ $# -gt 0 ]; do
@@ -22,9 +23,7 @@ while [ $# -gt 0 ]; do
   esac
 done
 [ "$frames" -gt "$warmup" ] || { echo "tls.sh: --frames must exceed the $warmup warm-up frames" >&2; exit 2; }
-for p in aura-launch aura-ars aura-slave aura-display aura-volume; do
-  [ -x "$build/apps/$p" ] || { echo "tls.sh: $build/apps/$p not built (cmake --build build)" >&2; exit 1; }
-done
+require_binaries tls "$build" aura-launch aura-ars aura-slave aura-display aura-volume
 mkdir -p "$out"
 bash "$root/scripts/make-test-certificates.sh" "$out/certificates" >/dev/null
 c="$out/certificates"
