@@ -8,7 +8,7 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   message(FATAL_ERROR "tests/fuzz needs clang (libFuzzer): CXX=clang++-14")
 endif()
-find_package(OpenSSL REQUIRED COMPONENTS Crypto)
+find_package(OpenSSL REQUIRED COMPONENTS Crypto SSL)
 set(root ${CMAKE_CURRENT_SOURCE_DIR}/../..)
 set(sanitize -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
 add_compile_options(-g -O1 ${sanitize})
@@ -45,15 +45,15 @@ add_library(fuzz_io STATIC ${root}/src/core/io/VolumeIO.cpp ${root}/src/core/io/
 target_link_libraries(fuzz_io PUBLIC fuzz_scene gdcmMSFF z)
 
 # Compositing without its GL, TCP and MPI parts (the config built as without MPI), the perf timers it reports to,
-# the config that names its strategies, and the PNG file's alpha bytes.
+# the config that names its strategies (and checks its TLS files), and the PNG file's alpha bytes.
 file(GLOB compositing_src ${root}/src/core/compositing/*.cpp)
 list(FILTER compositing_src EXCLUDE REGEX "/(Gl|Tcp|Mpi)[A-Za-z]*\\.cpp$")
 file(GLOB config_src ${root}/src/core/config/*.cpp)
 add_library(fuzz_compositing STATIC ${compositing_src} ${config_src} ${root}/src/core/perf/PerformanceMonitor.cpp
-  ${root}/src/core/io/Png.cpp)
+  ${root}/src/core/io/Png.cpp ${root}/src/core/net/TlsContext.cpp)
 target_compile_definitions(fuzz_compositing PRIVATE AURA_DATA_FROM_LIB="../share/aura" AURA_WITH_MPI=0)
 find_package(PNG REQUIRED)
-target_link_libraries(fuzz_compositing PUBLIC fuzz_net PkgConfig::TINYXML2 PNG::PNG ${CMAKE_DL_LIBS})
+target_link_libraries(fuzz_compositing PUBLIC fuzz_net OpenSSL::SSL PkgConfig::TINYXML2 PNG::PNG ${CMAKE_DL_LIBS})
 
 # The display server's frame assembly, the packets it reads, and what its
 # depth compositors' file links (the GL one's canvas).

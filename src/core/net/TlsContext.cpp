@@ -1,6 +1,7 @@
 #include "core/net/TlsContext.h"
 
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 
 #include <openssl/err.h>
@@ -31,11 +32,20 @@ Failure lastFailure() {
 }
 std::string lastError() { return lastFailure().text(); }
 
+// A PEM file of certificates or a key: far below this.
+constexpr std::uintmax_t kMaxPemBytes = 1 << 20;
+
 // Readable as a file at all: the first problem a user makes, named plainly.
+// Only a regular file of bounded size: OpenSSL would wait forever on a FIFO
+// and read /dev/zero without end.
 void readable(const std::string& attribute, const std::string& path) {
   if (path.empty()) throw TlsFileError(attribute, "empty path (Server tls=\"on\" needs it)");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw TlsFileError(attribute, path + ": cannot be read");
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) throw TlsFileError(attribute, path + ": not a regular file");
+  if (const auto size = std::filesystem::file_size(path, ec); ec || size > kMaxPemBytes)
+    throw TlsFileError(attribute, path + ": over " + std::to_string(kMaxPemBytes) + " bytes, not a PEM file");
 }
 
 }  // namespace

@@ -230,6 +230,8 @@ TEST(Tls, theContextNamesTheFileItCannotUse) {
   EXPECT_EQ(error({a.key, a.key, a.ca}).rfind("Server.certificate: " + a.key + ": not a PEM certificate (", 0), 0u);
   EXPECT_EQ(error({a.certificate, a.certificate, a.ca}).rfind("Server.key: " + a.certificate + ": not a PEM private key (", 0), 0u);
   EXPECT_EQ(error({a.certificate, a.key, ""}), "Server.ca: empty path (Server tls=\"on\" needs it)");
+  EXPECT_EQ(error({a.certificate, a.key, "/dev/zero"}), "Server.ca: /dev/zero: not a regular file");
+  EXPECT_EQ(error({a.dir, a.key, a.ca}), "Server.certificate: " + a.dir + ": not a regular file");
 }
 
 }  // namespace
