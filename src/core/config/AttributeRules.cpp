@@ -262,6 +262,10 @@ void setAttribute(Config& config, std::string_view tag, std::string_view name,
     if (rule.name == name) found = &rule;
   }
   if (found == nullptr) fail(origin, key, "", unknownAttribute(names, tag));
+  // A value from the API may hold one; every use of it as a C string (a
+  // path, a pattern) would end there.
+  if (value.find('\0') != std::string::npos)
+    fail(origin, key, "", "a NUL byte in the value (expected " + found->value.expected + ")");
   if (!found->value.set(config, value)) failValue(origin, key, value, found->value.expected);
 }
 

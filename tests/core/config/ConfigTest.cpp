@@ -542,6 +542,10 @@ TEST(ConfigTest, badOverridesAreRejectedWithExactMessages) {
       {".slices=3", "command line:0: .slices=3: not in the form Tag.attribute=value"},
       {"Renderer.=3", "command line:0: Renderer.=3: not in the form Tag.attribute=value"},
       {"", "command line:0: : not in the form Tag.attribute=value"},
+      // Found by ConfigFuzz: the pattern was taken, and FramePath's C string ended at the NUL.
+      {std::string("Display.output=\0%d", 18),
+       "command line:0: Display.output: a NUL byte in the value (expected a file pattern with exactly one "
+       "integer conversion such as %04d)"},
   };
   const Config original = LoadConfig(kDefaultConfig);
   for (const auto& [assignment, message] : cases) {
