@@ -280,7 +280,8 @@ struct DisplayServer::Impl {
   // the master's loop ends on the Close, and it leaves as after its last frame.
   void pollWindow() {
     if (!window || window->Closed()) return;
-    std::vector<InputEvent> events = window->Poll(ticker ? ticker->TakeSeen() : 0);
+    std::vector<InputEvent> events = window->Poll(ticker ? ticker->Seen() : 0);
+    if (ticker) ticker->Rearm();
     if (window->Closed()) {
       server.Log("the window was closed; ending the session");
       ending = true;

@@ -31,16 +31,18 @@ Ticker::~Ticker() {
   ::close(stopFd_);
 }
 
-double Ticker::TakeSeen() {
-  double seen = 0;
+double Ticker::Seen() {
+  std::lock_guard lock(mutex_);
+  return seen_;
+}
+
+void Ticker::Rearm() {
   {
     std::lock_guard lock(mutex_);
-    seen = seen_;
     seen_ = 0;
     pending_ = false;
   }
   wake_.notify_all();
-  return seen;
 }
 
 void Ticker::run() {

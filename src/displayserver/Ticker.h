@@ -23,9 +23,11 @@ class Ticker {
   Ticker& operator=(const Ticker&) = delete;
 
   // On the server thread, before reading the input: when the fd was first
-  // seen readable since the last call (InputClock), 0 if it was not. Until
-  // this call the ticker does not watch the fd again (it stays readable).
-  double TakeSeen();
+  // seen readable since the last Rearm (InputClock), 0 if it was not.
+  double Seen();
+  // On the server thread, once the input is read: watch the fd again. Not
+  // before, or the same input, still readable, would wake it again.
+  void Rearm();
 
  private:
   void run();
