@@ -104,12 +104,12 @@ TEST_F(VolumeOrientation, nrrdSpacingsAloneKeepVoxelOrder) {
 }
 
 TEST_F(VolumeOrientation, nrrdBadSpaceOrOriginIsAnError) {
-  for (const auto& [fields, message] : std::vector<std::pair<std::string, std::string>>{
+  for (const auto& c : std::vector<std::pair<std::string, std::string>>{
            {"space: sideways\n",
             "space: expected a 3D space such as left-posterior-superior or right-anterior-superior, got \"sideways\""},
            {"space origin: (1,2)\n", "space origin: expected a point such as (0,0,0), got \"(1,2)\""},
            {"space origin: (1,nan,2)\n", "space origin: expected a point such as (0,0,0), got \"(1,nan,2)\""}}) {
-    EXPECT_EQ(fileError([&] { nrrd(fields); }), dir_ + "/v.nrrd: " + message);
+    EXPECT_EQ(fileError([&] { nrrd(c.first); }), dir_ + "/v.nrrd: " + c.second);  // fields, message
   }
 }
 
