@@ -1,7 +1,8 @@
-// Why lsan.supp lists libOSMesa: this program only creates, binds and
-// destroys OSMesa contexts, as src/core/gl/OSMesaContext.cpp does, and
-// LeakSanitizer reports 480 bytes for one context (Mesa 22.3, Debian 12),
-// 160 to 230 more for each further one. Check again after a Mesa upgrade:
+// Why src/core/gl/OSMesaContext.cpp makes its contexts with LeakSanitizer
+// looking away: this program only creates, binds and destroys OSMesa
+// contexts, as OSMesaContext.cpp does, and LeakSanitizer reports 480 bytes
+// for one context (Mesa 22.3, Debian 12), 160 to 230 more for each further
+// one. Check again after a Mesa upgrade:
 //   gcc -fsanitize=address tests/sanitize/osmesa-leak.c $(pkg-config --cflags --libs osmesa) -o /tmp/osmesa-leak
 //   /tmp/osmesa-leak 1    # exits 1 with "SUMMARY: ... 480 byte(s) leaked" while Mesa leaks
 #include <GL/osmesa.h>

@@ -11,8 +11,29 @@
 // first to define the GL types.
 #include <GL/osmesa.h>
 
+// Mesa 22.3 never frees what OSMesaCreateContextAttribs and OSMesaMakeCurrent
+// allocate for a context (tests/sanitize/osmesa-leak.c shows it without
+// Aura). Under LeakSanitizer those calls run with it looking away, so that
+// the leaks are not reported and every exit needs no symbolizer.
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define AURA_LSAN 1
+#endif
+#elif defined(__SANITIZE_ADDRESS__)
+#define AURA_LSAN 1
+#endif
+#ifdef AURA_LSAN
+#include <sanitizer/lsan_interface.h>
+#endif
+
 namespace aura {
 namespace {
+
+#ifdef AURA_LSAN
+using MesaAllocations = __lsan::ScopedDisabler;
+#else
+struct MesaAllocations {};
+#endif
 
 class OSMesaContext final : public RenderContext {
  public:
@@ -29,7 +50,10 @@ class OSMesaContext final : public RenderContext {
                               OSMESA_CONTEXT_MINOR_VERSION, 3,
                               0};
     // clang-format on
-    context_ = OSMesaCreateContextAttribs(attributes, nullptr);
+    {
+      [[maybe_unused]] const MesaAllocations unfreed;
+      context_ = OSMesaCreateContextAttribs(attributes, nullptr);
+    }
     if (!context_) throw RenderError("osmesa: cannot create an OpenGL 3.3 compatibility profile context");
     try {
       makeCurrent();
@@ -45,7 +69,10 @@ class OSMesaContext final : public RenderContext {
 
   ~OSMesaContext() override {
     // The target's GL objects belong to this context; no throwing here.
-    OSMesaMakeCurrent(context_, buffer_.data(), GL_UNSIGNED_BYTE, kBufferSize, kBufferSize);
+    {
+      [[maybe_unused]] const MesaAllocations unfreed;
+      OSMesaMakeCurrent(context_, buffer_.data(), GL_UNSIGNED_BYTE, kBufferSize, kBufferSize);
+    }
     target_.reset();
     OSMesaDestroyContext(context_);
   }
@@ -61,6 +88,7 @@ class OSMesaContext final : public RenderContext {
   void makeCurrent() {
     // Everything is drawn into the render target's FBO; the OSMesa buffer
     // only has to exist.
+    [[maybe_unused]] const MesaAllocations unfreed;
     if (!OSMesaMakeCurrent(context_, buffer_.data(), GL_UNSIGNED_BYTE, kBufferSize, kBufferSize))
       throw RenderError("osmesa: OSMesaMakeCurrent failed");
   }
