@@ -186,6 +186,13 @@ add_dependencies(CommandLineTest aura-volume aura-ars aura-slave aura-display au
 add_test(NAME InstallTest COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install-test.sh
          ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/install-test)
 set_tests_properties(InstallTest PROPERTIES TIMEOUT 300)
+# A sanitizer build's libaura needs programs built the same way: clang links
+# the sanitizer runtime into programs, not into shared libraries.
+if(AURA_SANITIZE)
+  string(JOIN " " flags ${aura_sanitize})
+  set_property(TEST InstallTest APPEND PROPERTY ENVIRONMENT "CXX=${CMAKE_CXX_COMPILER}" "CXXFLAGS=${flags}"
+                                                            "LDFLAGS=${flags}")
+endif()
 
 # The browser viewer in Debian's headless chromium, driven by puppeteer-core
 # (tests/browser: scripts/setup.sh installs its pinned node modules).

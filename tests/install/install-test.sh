@@ -4,6 +4,8 @@
 # their default aura.cfg, pkg-config and find_package(Aura) build programs
 # against it, and each of examples/ is built out of tree and run headless.
 # Usage: install-test.sh BUILD_DIR SOURCE_DIR WORK_DIR
+# CXX, CXXFLAGS and LDFLAGS, as for any build, reach the programs it builds
+# (the sanitizer build sets them: its libaura needs instrumented programs).
 set -euo pipefail
 build=$1 source=$2 work=$3
 rm -rf "$work" && mkdir -p "$work"
@@ -40,7 +42,7 @@ int main() { std::cout << aura::DefaultConfigPath() << "\n"; }
 CPP
 export PKG_CONFIG_PATH="$prefix/lib/pkgconfig"
 # shellcheck disable=SC2046
-c++ pc.cpp -o pc $(pkg-config --cflags --libs aura)
+"${CXX:-c++}" ${CXXFLAGS:-} pc.cpp -o pc $(pkg-config --cflags --libs aura) ${LDFLAGS:-}
 found=$(LD_LIBRARY_PATH="$prefix/lib" ./pc)
 [[ $found == "$prefix/share/aura/aura.cfg" ]] || fail "pkg-config program: default config '$found'"
 echo "install-test: installed, relocated, pkg-config OK"
