@@ -129,9 +129,7 @@ std::uint64_t Connection::BytesSent() const { return impl_->sent; }
 std::uint64_t Connection::BytesReceived() const { return impl_->received; }
 void Connection::SetMonitor(PerformanceMonitor* monitor) { impl_->monitor = monitor; }
 void Connection::StartHeartbeat(std::chrono::milliseconds silence) {
-  // Not over TLS yet: the beating thread writes to the socket itself, which
-  // would break a TLS record stream; the peer's session then expects none.
-  if (impl_->stream.Secure()) return;
+  if (!impl_->stream.CarriesHeartbeats()) return;
   if (!impl_->heartbeat.joinable() && silence.count() > 0) impl_->startHeartbeat(silence);
 }
 std::chrono::milliseconds Connection::Timeout() const { return impl_->timeout; }

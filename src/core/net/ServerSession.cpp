@@ -301,8 +301,7 @@ void SessionImpl::hello(const Message& m) {
   disarm(readTimer_, readGeneration_);
   decoder_.SetMaxPayload(server_.options.maxPayload);
   const std::vector<Role>& beating = server_.options.heartbeat;
-  // Over TLS the peer's Connection does not beat (Connection::StartHeartbeat).
-  heartbeats_ = !stream_.Secure() && std::find(beating.begin(), beating.end(), peerHello_.role) != beating.end();
+  heartbeats_ = stream_.CarriesHeartbeats() && std::find(beating.begin(), beating.end(), peerHello_.role) != beating.end();
   if (heartbeats_) {
     armSilence();
     beat();

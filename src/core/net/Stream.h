@@ -48,6 +48,11 @@ class Stream {
   boost::asio::ip::tcp::socket& Socket() { return socket_; }
   // TLS on and the peer speaks it (AsyncAccept may find it does not).
   bool Secure() const { return ssl_.has_value(); }
+  // Whether Heartbeats may flow on this link; both ends ask this one
+  // question, so that one never waits for beats the other will not send.
+  // Not over TLS yet: Connection's beating thread writes to the socket
+  // itself, which would break a TLS record stream.
+  bool CarriesHeartbeats() const { return !Secure(); }
 
   template <class Buffers, class Handler>
   void AsyncReadSome(const Buffers& buffers, Handler&& handler) {
