@@ -1,7 +1,7 @@
 // The issue's own command under Xvfb: `aura-launch -n 4 --display --set
 // Display.mode=window`, the window on the display alone, a drag by xdotool
-// that orbits the master's camera, and the S key, whose screenshot the
-// display writes from the composited frame.
+// that orbits the master's camera, a grab of the window that shows the
+// composited frame, and the S key, whose screenshot the display writes from it.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -41,8 +41,9 @@ long long screenshotLine(const test::Process& launch, double seconds, std::strin
 }
 
 TEST(WindowSession, theIssuesCommandWithFourSlavesOrbitsAndTheDisplayTakesTheScreenshot) {
-  const std::string xvfb = WhereIs("Xvfb"), xdotool = WhereIs("xdotool");
-  if (xvfb.empty() || xdotool.empty()) GTEST_SKIP() << "needs Xvfb and xdotool (scripts/setup.sh installs them)";
+  const std::string xvfb = WhereIs("Xvfb"), xdotool = WhereIs("xdotool"), import = WhereIs("import");
+  if (xvfb.empty() || xdotool.empty() || import.empty())
+    GTEST_SKIP() << "needs Xvfb, xdotool and ImageMagick's import (scripts/setup.sh installs them)";
   const std::string dir = test::TempDir("WindowSession");
   test::Xvfb server(xvfb, dir);
   const std::string display = server.DisplayName(15);
@@ -74,6 +75,16 @@ TEST(WindowSession, theIssuesCommandWithFourSlavesOrbitsAndTheDisplayTakesTheScr
   ASSERT_TRUE(test::CameraReaches(launch, expected, 30, &moved))
       << "the master's camera is not at " << expected[0] << " " << expected[1] << " " << expected[2] << ":\n"
       << launch.Log();
+
+  // The window shows the four slaves' composite of the turned camera: a grab
+  // of it is one of the display's PNGs from frame `moved` on.
+  const long long first = window.FrameAfter(moved, 20) - 1;
+  ASSERT_GE(first, moved) << launch.Log();
+  const test::WindowGrab g = test::GrabAndMatch(window, import, dir, first);
+  ASSERT_TRUE(g.ok) << g.why << "\n" << launch.Log();
+  EXPECT_LE(g.best.max, 1.5 / 255) << "frames " << first << ".." << g.last << ": " << g.best.Where();
+  std::printf("window (4 slaves): camera turned in frame %lld, grab = frame %lld (max diff %.4f)\n", moved, g.match,
+              g.best.max);
 
   // S through the display: the KeyReactor asks, the display writes its frame.
   ASSERT_EQ(window.X("xdotool key --window " + window.Id() + " s").status, 0);

@@ -61,37 +61,22 @@ TEST(WindowViewer, aDragOrbitsTheCameraTheWindowShowsTheFrameAndClosingEndsTheSe
   // window may still show the one before.
   const long long first = window.FrameAfter(moved, 20) - 1;
   ASSERT_GE(first, moved) << launch.Log();
-  const std::string shot = dir + "/window.png";
-  const test::CommandResult grab = window.X(import + " -window " + window.Id() + " png24:" + shot);
-  ASSERT_EQ(grab.status, 0) << grab.output;
-  const long long last = window.Frame();
-  ASSERT_GT(window.FrameAfter(last, 20), last) << "the window stopped at frame " << last;  // last's PNG is written
-  const Image screenshot = Image::ReadPng(shot);
-  test::ImageDiff best;
-  best.max = 2;
-  long long match = -1;
-  for (long long f = first; f <= last; ++f) {
-    char name[32];
-    std::snprintf(name, sizeof name, "/frames/frame_%04lld.png", f);
-    const Image frame = Image::ReadPng(dir + name);
-    ASSERT_EQ(screenshot.Width(), frame.Width());
-    ASSERT_EQ(screenshot.Height(), frame.Height());
-    const test::ImageDiff d = test::Compare(screenshot, frame, 3);
-    if (d.max < best.max) best = d, match = f;
-  }
+  const test::WindowGrab g = test::GrabAndMatch(window, import, dir, first);
+  ASSERT_TRUE(g.ok) << g.why << "\n" << launch.Log();
+  const Image& screenshot = g.screenshot;
   // A plain copy of 8-bit pixels: at most one step of rounding apart.
-  EXPECT_LE(best.max, 1.5 / 255) << "frames " << first << ".." << last << ": " << best.Where() << ", mean "
-                                 << best.mean;
+  EXPECT_LE(g.best.max, 1.5 / 255) << "frames " << first << ".." << g.last << ": " << g.best.Where() << ", mean "
+                                   << g.best.mean;
   Color brightest;
   for (unsigned y = 0; y < screenshot.Height(); ++y)
     for (unsigned x = 0; x < screenshot.Width(); ++x)
       if (screenshot.At(x, y).r > brightest.r) brightest = screenshot.At(x, y);
   EXPECT_GT(brightest.r, 0.2f) << "the window shows a black frame";
   double fps = 0;
-  EXPECT_GE(window.Frame(&fps), last);
+  EXPECT_GE(window.Frame(&fps), g.last);
   EXPECT_GT(fps, 0) << "the title says no frame rate";
   std::printf("window: camera turned in frame %lld, screenshot = frame %lld (max diff %.4f), %.1f fps\n", moved,
-              match, best.max, fps);
+              g.match, g.best.max, fps);
 
   ASSERT_TRUE(test::RequestClose(display, std::stoul(window.Id())));
   ASSERT_EQ(launch.Wait(30), 0) << launch.Log();

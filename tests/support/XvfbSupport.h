@@ -6,11 +6,13 @@
 #include <chrono>
 #include <cmath>
 #include <csignal>
+#include <cstdio>
 #include <fstream>
 #include <regex>
 #include <string>
 #include <thread>
 
+#include "aura/Image.h"
 #include "support/TestSupport.h"
 
 #include <X11/Xlib.h>  // last: its macros (None, Success, ...) break the headers above
@@ -167,6 +169,42 @@ inline bool CameraReaches(const Process& master, const double expected[3], doubl
   while (!(LastCamera(master.Log(), frame, eye) && at()) && XClock::now() < end)
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   return at();
+}
+
+// What the window shows, grabbed with ImageMagick's `import`, against the
+// display's PNGs from frame `first` on: the frame nearest to it (colour
+// only), and the grab itself. The title names a frame just before its swap,
+// so the window may show any frame from `first` to the title's after the grab.
+struct WindowGrab {
+  bool ok = false;        // grabbed, and a later frame's PNG came
+  std::string why;        // what went wrong, if not ok
+  Image screenshot;
+  ImageDiff best;         // against frame `match`
+  long long first = -1, last = -1, match = -1;
+};
+inline WindowGrab GrabAndMatch(const ShownWindow& window, const std::string& import, const std::string& dir,
+                               long long first) {
+  WindowGrab g;
+  g.first = first;
+  const std::string shot = dir + "/window.png";
+  const CommandResult grab = window.X(import + " -window " + window.Id() + " png24:" + shot);
+  if (grab.status != 0) return g.why = "import failed: " + grab.output, g;
+  g.last = window.Frame();
+  if (window.FrameAfter(g.last, 20) <= g.last)  // so that last's PNG is written
+    return g.why = "the window stopped at frame " + std::to_string(g.last), g;
+  g.screenshot = Image::ReadPng(shot);
+  g.best.max = 2;
+  for (long long f = first; f <= g.last; ++f) {
+    char name[32];
+    std::snprintf(name, sizeof name, "/frames/frame_%04lld.png", f);
+    const Image frame = Image::ReadPng(dir + name);
+    if (frame.Width() != g.screenshot.Width() || frame.Height() != g.screenshot.Height())
+      return g.why = std::string("frame size differs from the window's: ") + name, g;
+    const ImageDiff d = Compare(g.screenshot, frame, 3);
+    if (d.max < g.best.max) g.best = d, g.match = f;
+  }
+  g.ok = true;
+  return g;
 }
 
 }  // namespace aura::test
