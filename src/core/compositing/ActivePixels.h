@@ -28,7 +28,7 @@ struct Alpha8 {
   static bool active(const std::byte* p) { return alpha(p, 0) != 0; }
   static bool anyOf4(const std::byte* p) { return (alpha(p, 0) | alpha(p, 1) | alpha(p, 2) | alpha(p, 3)) != 0; }
   static bool allOf4(const std::byte* p) {
-    return alpha(p, 0) != 0 && alpha(p, 1) != 0 && alpha(p, 2) != 0 && alpha(p, 3) != 0;
+    return (int(alpha(p, 0) != 0) & int(alpha(p, 1) != 0) & int(alpha(p, 2) != 0) & int(alpha(p, 3) != 0)) != 0;
   }
 };
 
@@ -40,7 +40,7 @@ struct AlphaF {
   static bool active(const std::byte* p) { return alpha(p, 0) != 0; }
   static bool anyOf4(const std::byte* p) { return (alpha(p, 0) | alpha(p, 1) | alpha(p, 2) | alpha(p, 3)) != 0; }
   static bool allOf4(const std::byte* p) {
-    return alpha(p, 0) != 0 && alpha(p, 1) != 0 && alpha(p, 2) != 0 && alpha(p, 3) != 0;
+    return (int(alpha(p, 0) != 0) & int(alpha(p, 1) != 0) & int(alpha(p, 2) != 0) & int(alpha(p, 3) != 0)) != 0;
   }
 };
 
