@@ -74,6 +74,12 @@ std::string TempDir(const std::string& name) {
 
 std::string Program(const std::string& name) { return std::string(AURA_BINARY_DIR) + "/apps/" + name; }
 
+std::string ReplaceAll(std::string text, const std::string& from, const std::string& to) {
+  for (std::size_t at = 0; (at = text.find(from, at)) != std::string::npos; at += to.size())
+    text.replace(at, from.size(), to);
+  return text;
+}
+
 std::string ReadFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   std::stringstream ss;

@@ -71,6 +71,11 @@ class Process {
 
 std::string ReadFile(const std::string& path);
 
+// `text` with every `from` replaced by `to`, searching on after each
+// replacement, so that a `to` which contains `from` (a folder ending in "D"
+// for "D/") is not replaced again.
+std::string ReplaceAll(std::string text, const std::string& from, const std::string& to);
+
 // Runs a shell command line to the end; its exit status (-1 if it did not
 // exit normally) and its stdout and stderr.
 struct CommandResult {

@@ -266,8 +266,7 @@ TEST_P(DicomBroken, throwsFileErrorNamingFileFieldAndExpectation) {
   }
   c.edit(slices);
   writeSeries(dir, slices);
-  std::string expected = c.message;
-  for (std::size_t at; (at = expected.find("D/")) != std::string::npos;) expected.replace(at, 2, dir + "/");
+  std::string expected = test::ReplaceAll(c.message, "D/", dir + "/");
   if (expected.starts_with("D:")) expected.replace(0, 1, dir);
   EXPECT_EQ(fileError([&] { LoadTexture(dir); }), expected);
 }

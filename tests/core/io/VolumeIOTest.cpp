@@ -455,8 +455,7 @@ TEST_P(VolumeIOBroken, throwsFileErrorNamingFileFieldAndExpectation) {
   const BrokenCase& c = GetParam();
   const std::string dir = test::TempDir(std::string("VolumeIOBroken_") + c.name);
   for (const auto& [name, content] : c.files) writeFile(dir, name, content);
-  std::string expected = c.message;
-  for (std::size_t at; (at = expected.find("D/")) != std::string::npos;) expected.replace(at, 2, dir + "/");
+  std::string expected = test::ReplaceAll(c.message, "D/", dir + "/");
   EXPECT_EQ(fileError([&] { LoadTexture(dir + "/" + c.open, c.options); }), expected);
 }
 
