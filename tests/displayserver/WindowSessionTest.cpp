@@ -78,11 +78,9 @@ TEST(WindowSession, theIssuesCommandWithFourSlavesOrbitsAndTheDisplayTakesTheScr
 
   // The window shows the four slaves' composite of the turned camera: a grab
   // of it is one of the display's PNGs from frame `moved` on.
-  const long long first = window.FrameAfter(moved, 20) - 1;
-  ASSERT_GE(first, moved) << launch.Log();
-  const test::WindowGrab g = test::GrabAndMatch(window, import, dir, first);
+  const test::WindowGrab g = test::GrabAndMatch(window, import, dir, moved);
   ASSERT_TRUE(g.ok) << g.why << "\n" << launch.Log();
-  EXPECT_LE(g.best.max, 1.5 / 255) << "frames " << first << ".." << g.last << ": " << g.best.Where();
+  EXPECT_LE(g.best.max, 1.5 / 255) << "frames " << g.first << ".." << g.last << ": " << g.best.Where();
   std::printf("window (4 slaves): camera turned in frame %lld, grab = frame %lld (max diff %.4f)\n", moved, g.match,
               g.best.max);
 

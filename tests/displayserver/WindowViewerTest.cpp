@@ -57,15 +57,12 @@ TEST(WindowViewer, aDragOrbitsTheCameraTheWindowShowsTheFrameAndClosingEndsTheSe
       << launch.Log();
 
   // A frame the turned camera rendered (frame `moved` on), in the window and
-  // in the display's PNG. The title names a frame just before its swap: the
-  // window may still show the one before.
-  const long long first = window.FrameAfter(moved, 20) - 1;
-  ASSERT_GE(first, moved) << launch.Log();
-  const test::WindowGrab g = test::GrabAndMatch(window, import, dir, first);
+  // in the display's PNG.
+  const test::WindowGrab g = test::GrabAndMatch(window, import, dir, moved);
   ASSERT_TRUE(g.ok) << g.why << "\n" << launch.Log();
   const Image& screenshot = g.screenshot;
   // A plain copy of 8-bit pixels: at most one step of rounding apart.
-  EXPECT_LE(g.best.max, 1.5 / 255) << "frames " << first << ".." << g.last << ": " << g.best.Where() << ", mean "
+  EXPECT_LE(g.best.max, 1.5 / 255) << "frames " << g.first << ".." << g.last << ": " << g.best.Where() << ", mean "
                                    << g.best.mean;
   Color brightest;
   for (unsigned y = 0; y < screenshot.Height(); ++y)

@@ -171,21 +171,23 @@ inline bool CameraReaches(const Process& master, const double expected[3], doubl
   return at();
 }
 
-// What the window shows, grabbed with ImageMagick's `import`, against the
-// display's PNGs from frame `first` on: the frame nearest to it (colour
-// only), and the grab itself. The title names a frame just before its swap,
-// so the window may show any frame from `first` to the title's after the grab.
+// What the window shows once it shows a frame rendered from frame `from` on,
+// grabbed with ImageMagick's `import`, against the display's PNGs: the frame
+// nearest to it (colour only), and the grab itself. The title names a frame
+// just before its swap, so the window may show any frame from the one before
+// the title's first above `from` to the title's after the grab.
 struct WindowGrab {
-  bool ok = false;        // grabbed, and a later frame's PNG came
+  bool ok = false;        // a frame from `from` on shown and grabbed, and a later frame's PNG came
   std::string why;        // what went wrong, if not ok
   Image screenshot;
   ImageDiff best;         // against frame `match`
   long long first = -1, last = -1, match = -1;
 };
 inline WindowGrab GrabAndMatch(const ShownWindow& window, const std::string& import, const std::string& dir,
-                               long long first) {
+                               long long from) {
   WindowGrab g;
-  g.first = first;
+  g.first = window.FrameAfter(from, 20) - 1;
+  if (g.first < from) return g.why = "the window shows no frame from " + std::to_string(from) + " on", g;
   const std::string shot = dir + "/window.png";
   const CommandResult grab = window.X(import + " -window " + window.Id() + " png24:" + shot);
   if (grab.status != 0) return g.why = "import failed: " + grab.output, g;
@@ -194,7 +196,7 @@ inline WindowGrab GrabAndMatch(const ShownWindow& window, const std::string& imp
     return g.why = "the window stopped at frame " + std::to_string(g.last), g;
   g.screenshot = Image::ReadPng(shot);
   g.best.max = 2;
-  for (long long f = first; f <= g.last; ++f) {
+  for (long long f = g.first; f <= g.last; ++f) {
     char name[32];
     std::snprintf(name, sizeof name, "/frames/frame_%04lld.png", f);
     const Image frame = Image::ReadPng(dir + name);
