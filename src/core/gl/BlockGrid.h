@@ -13,13 +13,14 @@ class Texture;
 
 class BlockGrid {
  public:
-  static constexpr unsigned kBlock = 8;  // voxels per block side
-
   // The min and max normalized value (what the shaders sample) of each
-  // block, over its voxels and one more on every side: trilinear
+  // block of `side`^3 voxels (SkipBlockSide() of the texture's size by
+  // default), over its voxels and one more on every side: trilinear
   // filtering anywhere in the block reads only those.
   explicit BlockGrid(const Texture& texture);
+  BlockGrid(const Texture& texture, unsigned side);
 
+  unsigned Side() const { return side_; }    // voxels per block side
   glm::uvec3 Size() const { return size_; }  // blocks per axis
 
   // One byte per block, x fastest: 0 where the table may show something in
@@ -33,6 +34,7 @@ class BlockGrid {
   std::vector<std::uint8_t> Classify(const std::vector<float>& alphas) const;
 
  private:
+  unsigned side_ = 0;
   glm::uvec3 size_{0};
   std::vector<glm::vec2> ranges_;  // min, max per block
 };

@@ -6,12 +6,12 @@
 
 #include "aura/Shape.h"
 #include "aura/Texture.h"
-#include "core/gl/BlockGrid.h"
 #include "core/gl/GpuCache.h"
 #include "core/gl/SceneItems.h"
 #include "core/gl/View.h"
 #include "core/gl/shaders/raycast.frag.h"
 #include "core/gl/shaders/raycast.vert.h"
+#include "core/scene/Sampling.h"
 
 namespace aura {
 namespace {
@@ -104,7 +104,7 @@ void RaycastRenderer::Draw(const View& view, const SceneItems& items, const Conf
     gl_.UniformMatrix4fv(u_.mvp, 1, GL_FALSE, glm::value_ptr(mvp));
     gl_.Uniform1f(u_.step, item.step);
     gl_.Uniform1i(u_.skipping, item.blockId != 0);
-    const glm::vec3 blockScale = glm::vec3(item.texture->Size()) / float(BlockGrid::kBlock);
+    const glm::vec3 blockScale = glm::vec3(item.texture->Size()) / float(SkipBlockSide(item.texture->Size()));
     gl_.Uniform3fv(u_.blockScale, 1, glm::value_ptr(blockScale));
     gl_.DrawArrays(GL_TRIANGLES, 0, 36);
   }

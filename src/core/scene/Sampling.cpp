@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 #include "aura/Error.h"
 #include "aura/Shape.h"
@@ -31,6 +32,17 @@ float SampleDistanceOf(const VolumeCube& cube, glm::uvec3 textureSize, const Sam
 float OpacityUnitOf(const TransferFunction& tf, const VolumeCube& cube, glm::uvec3 textureSize, float modelScale) {
   if (tf.OpacityUnit() > 0.0f) return tf.OpacityUnit() / modelScale;
   return VoxelSpacingOf(cube, textureSize);
+}
+
+unsigned SkipBlockSide(glm::uvec3 size) {
+  constexpr std::uint64_t kMaxBlocks = std::uint64_t(1) << 21;
+  unsigned side = 2;
+  const auto blocks = [&](unsigned s) {
+    const glm::u64vec3 n = (glm::u64vec3(size) + std::uint64_t(s - 1)) / std::uint64_t(s);
+    return n.x * n.y * n.z;
+  };
+  while (blocks(side) > kMaxBlocks) side *= 2;
+  return side;
 }
 
 float ModelScale(const glm::mat4& model) {

@@ -30,6 +30,13 @@ float SampleDistanceOf(const VolumeCube& cube, glm::uvec3 textureSize, const Sam
 // VoxelSpacingOf().
 float OpacityUnitOf(const TransferFunction& tf, const VolumeCube& cube, glm::uvec3 textureSize, float modelScale);
 
+// The side, in voxels, of the blocks that empty-space skipping classifies
+// for a texture of `size`: the smallest of 2, 4, 8, ... that keeps the grid
+// within 2^21 blocks. Fine blocks leave fewer transparent samples around
+// surfaces (on llvmpipe 2^3 renders the CT head 1.36x as fast as 8^3); the
+// cap bounds the grid's memory (8 bytes of range and 1 of radius a block).
+unsigned SkipBlockSide(glm::uvec3 size);
+
 // The length that object-space distances get in world space under model:
 // the smallest of its axes' scales (exact for uniform scaling).
 float ModelScale(const glm::mat4& model);

@@ -6,6 +6,7 @@
 #include "aura/Error.h"
 #include "aura/Texture.h"
 #include "aura/TransferFunction.h"
+#include "core/scene/Sampling.h"
 
 namespace aura {
 namespace {
@@ -55,11 +56,12 @@ VoxelWork::VoxelWork(const Texture& volume, const TransferFunction& tf, Unit uni
 }
 
 void VoxelWork::spreadToBlocks() {
-  const glm::uvec3 blocks = (size_ + kBlock - 1u) / kBlock;
+  const unsigned side = SkipBlockSide(size_);
+  const glm::uvec3 blocks = (size_ + side - 1u) / side;
   std::vector<std::uint8_t> sampled(std::size_t(blocks.x) * blocks.y * blocks.z, 0);
   // A voxel feeds the blocks whose extent grown by one voxel holds it.
-  const auto range = [](unsigned v, unsigned count) {
-    return glm::uvec2(v > 0 ? (v - 1) / kBlock : 0, std::min(count - 1, (v + 1) / kBlock));
+  const auto range = [side](unsigned v, unsigned count) {
+    return glm::uvec2(v > 0 ? (v - 1) / side : 0, std::min(count - 1, (v + 1) / side));
   };
   for (unsigned z = 0; z < size_.z; ++z)
     for (unsigned y = 0; y < size_.y; ++y)
@@ -74,7 +76,7 @@ void VoxelWork::spreadToBlocks() {
     for (unsigned y = 0; y < size_.y; ++y)
       for (unsigned x = 0; x < size_.x; ++x)
         opaque_[(std::size_t(z) * size_.y + y) * size_.x + x] =
-            sampled[(std::size_t(z / kBlock) * blocks.y + y / kBlock) * blocks.x + x / kBlock];
+            sampled[(std::size_t(z / side) * blocks.y + y / side) * blocks.x + x / side];
 }
 
 std::vector<std::uint64_t> VoxelWork::Layers(glm::uvec3 lo, glm::uvec3 hi, unsigned axis) const {

@@ -2,7 +2,8 @@
 // where the transfer function gives the voxel's value an opacity above 0;
 // by block, 1 for every voxel of a block that empty-space skipping samples
 // (one that holds such a voxel, or has one within a voxel of it), since
-// rays skip only whole clear blocks. Every rank holds the replicated volume
+// rays skip only whole clear blocks: blocks of SkipBlockSide() from the
+// volume's origin, as BlockGrid (core/gl) makes them for the whole texture. Every rank holds the replicated volume
 // and transfer function, so every rank counts the same numbers.
 #pragma once
 
@@ -18,10 +19,6 @@ class TransferFunction;
 class VoxelWork {
  public:
   enum class Unit { Voxel, Block };
-  // Blocks of kBlock^3 voxels from the volume's origin, as BlockGrid
-  // (core/gl) makes them for the whole texture.
-  static constexpr unsigned kBlock = 8;
-
   // Opacity as the renderer looks it up: tf over the texture's ValueRange()
   // (or [0, 1] for a normalized tf) at the voxel's normalized value, to
   // 1/65535 of the range.

@@ -16,6 +16,7 @@
 #include "aura/TransferFunction.h"
 #include "core/sortlast/BrickCrop.h"
 #include "core/sortlast/Decomposition.h"
+#include "core/scene/Sampling.h"
 #include "core/sortlast/VoxelWork.h"
 #include "support/CompositingSupport.h"
 
@@ -82,17 +83,17 @@ TEST(VoxelWork, countsTheVoxelsTheTransferFunctionShowsInEveryFormat) {
 // By block, every voxel of a block that holds a visible voxel, or has one
 // within a voxel of it, counts: what empty-space skipping samples.
 TEST(VoxelWork, byBlockCountsTheBlocksEmptySpaceSkippingSamples) {
-  Texture t(Texture::Format::R8, 20, 16, 9);  // blocks 3 x 2 x 2, the last ones partial
-  t.Pixel(Color(1.0f), 8, 3, 2);               // in block (1, 0, 0), on its face to block (0, 0, 0)
-  t.Pixel(Color(1.0f), 19, 15, 8);             // in the corner block (2, 1, 1), 4 x 8 x 1, next to (2, 1, 0)
+  Texture t(Texture::Format::R8, 20, 16, 9);
+  ASSERT_EQ(SkipBlockSide(t.Size()), 2u);  // blocks 10 x 8 x 5, the last layer partial
+  t.Pixel(Color(1.0f), 8, 3, 2);           // on the faces of x blocks 3 and 4, y 1 and 2, z 0 and 1
+  t.Pixel(Color(1.0f), 19, 15, 8);         // in the partial corner block (9, 7, 4), next to (9, 7, 3)
   const VoxelWork voxels(t, transfer()), blocks(t, transfer(), VoxelWork::Unit::Block);
   EXPECT_EQ(voxels.In(glm::uvec3(0), t.Size()), 2u);
-  EXPECT_EQ(blocks.In(glm::uvec3(0), t.Size()), 2u * 512u + 4u * 8u * 8u + 32u);
-  EXPECT_EQ(blocks.In({0, 0, 0}, {8, 8, 8}), 512u);   // one voxel beyond its face
-  EXPECT_EQ(blocks.In({8, 0, 0}, {16, 8, 8}), 512u);  // holds it
-  EXPECT_EQ(blocks.In({0, 8, 0}, {16, 16, 9}), 0u);
-  EXPECT_EQ(blocks.In({16, 8, 8}, {20, 16, 9}), 32u);
-  EXPECT_EQ(blocks.In({16, 8, 0}, {20, 16, 8}), 256u);
+  EXPECT_EQ(blocks.In(glm::uvec3(0), t.Size()), 8u * 8u + 8u + 4u);
+  EXPECT_EQ(blocks.In({6, 2, 0}, {10, 6, 4}), 64u);   // the eight blocks that read the first voxel
+  EXPECT_EQ(blocks.In({0, 0, 0}, {6, 16, 9}), 0u);
+  EXPECT_EQ(blocks.In({18, 14, 8}, {20, 16, 9}), 4u);  // 2 x 2 x 1 voxels
+  EXPECT_EQ(blocks.In({18, 14, 6}, {20, 16, 8}), 8u);
 }
 
 TEST(VoxelWork, mapsDataUnitsThroughTheTexturesValueRange) {
