@@ -30,11 +30,15 @@ std::array<glm::vec3, 36> unitCube() {
 
 }  // namespace
 
+RaycastRenderer::Uniforms RaycastRenderer::locate(const VolumeProgram& program) {
+  const auto u = [&](const char* name) { return program.Uniform(name); };
+  return {.mvp = u("uMVP"), .depthRange = u("uDepthRange"), .step = u("uStep"), .termination = u("uTermination"),
+          .skipping = u("uSkipping"), .jitter = u("uJitter"), .blockScale = u("uBlockScale"),
+          .meshDepth = u("uMeshDepth")};
+}
+
 RaycastRenderer::RaycastRenderer(const GL& gl)
-    : gl_(gl), program_(gl, shaders::kRaycastVert, shaders::kRaycastFrag, "ray casting") {
-  const auto u = [&](const char* name) { return program_.Uniform(name); };
-  u_ = {.mvp = u("uMVP"), .depthRange = u("uDepthRange"), .step = u("uStep"), .termination = u("uTermination"),
-        .skipping = u("uSkipping"), .jitter = u("uJitter"), .blockScale = u("uBlockScale"), .meshDepth = u("uMeshDepth")};
+    : gl_(gl), programs_(gl, shaders::kRaycastVert, shaders::kRaycastFrag, "ray casting", &locate) {
   gl_.GenVertexArrays(1, &array_);
   gl_.GenBuffers(1, &buffer_);
   gl_.BindVertexArray(array_);
@@ -78,11 +82,12 @@ void RaycastRenderer::Draw(const View& view, const SceneItems& items, const Conf
     gl_.GetIntegerv(GL_VIEWPORT, viewport);
     copyDepth(viewport[2], viewport[3]);
   }
-  program_.SetFrame(view, items.Lights(), settings);
-  gl_.Uniform2f(u_.depthRange, float(view.nearPlane), float(view.farPlane));
-  gl_.Uniform1f(u_.termination, settings.earlyTermination);
-  gl_.Uniform1i(u_.meshDepth, meshes);
-  gl_.Uniform1i(u_.jitter, settings.jitter);
+  const auto& [program, u] = programs_.For(settings);
+  program.SetFrame(view, items.Lights());
+  gl_.Uniform2f(u.depthRange, float(view.nearPlane), float(view.farPlane));
+  gl_.Uniform1f(u.termination, settings.earlyTermination);
+  gl_.Uniform1i(u.meshDepth, meshes);
+  gl_.Uniform1i(u.jitter, settings.jitter);
   gl_.BindVertexArray(array_);
   // Back faces only: one fragment per pixel, also with the eye inside the
   // box; depth clamping keeps faces beyond the near and far planes, which
@@ -96,16 +101,16 @@ void RaycastRenderer::Draw(const View& view, const SceneItems& items, const Conf
   gl_.BlendEquationSeparate(GL_FUNC_ADD, GL_FUNC_ADD);
   gl_.BlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
   for (const VolumeItem& item : volumes) {
-    program_.SetVolume(item);
+    program.SetVolume(item);
     const Box& box = item.cube->GetBox();
     // The unit cube scaled onto the box: object space.
     const glm::mat4 boxToObject = glm::scale(glm::translate(glm::mat4(1.0f), box.min), box.Size());
     const glm::mat4 mvp = view.viewProjection * item.model * boxToObject;
-    gl_.UniformMatrix4fv(u_.mvp, 1, GL_FALSE, glm::value_ptr(mvp));
-    gl_.Uniform1f(u_.step, item.step);
-    gl_.Uniform1i(u_.skipping, item.blockId != 0);
+    gl_.UniformMatrix4fv(u.mvp, 1, GL_FALSE, glm::value_ptr(mvp));
+    gl_.Uniform1f(u.step, item.step);
+    gl_.Uniform1i(u.skipping, item.blockId != 0);
     const glm::vec3 blockScale = glm::vec3(item.texture->Size()) / float(SkipBlockSide(item.texture->Size()));
-    gl_.Uniform3fv(u_.blockScale, 1, glm::value_ptr(blockScale));
+    gl_.Uniform3fv(u.blockScale, 1, glm::value_ptr(blockScale));
     gl_.DrawArrays(GL_TRIANGLES, 0, 36);
   }
 }

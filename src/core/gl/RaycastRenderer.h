@@ -16,7 +16,7 @@ namespace aura {
 // destructor included.
 class RaycastRenderer final : public VolumeRenderer {
  public:
-  explicit RaycastRenderer(const GL& gl);  // compiles the program, makes the box and depth copy
+  explicit RaycastRenderer(const GL& gl);  // makes the box and depth copy; programs compile on first use
   ~RaycastRenderer() override;
   RaycastRenderer(const RaycastRenderer&) = delete;
   RaycastRenderer& operator=(const RaycastRenderer&) = delete;
@@ -26,13 +26,15 @@ class RaycastRenderer final : public VolumeRenderer {
  private:
   void copyDepth(GLsizei width, GLsizei height);
 
-  const GL& gl_;
-  VolumeProgram program_;
-  GLuint array_ = 0, buffer_ = 0, depth_ = 0;
-  GLsizei depthWidth_ = 0, depthHeight_ = 0;
   struct Uniforms {  // locations
     GLint mvp, depthRange, step, termination, skipping, jitter, blockScale, meshDepth;
-  } u_{};
+  };
+  static Uniforms locate(const VolumeProgram& program);
+
+  const GL& gl_;
+  VolumePrograms<Uniforms> programs_;
+  GLuint array_ = 0, buffer_ = 0, depth_ = 0;
+  GLsizei depthWidth_ = 0, depthHeight_ = 0;
 };
 
 }  // namespace aura

@@ -24,10 +24,12 @@ constexpr float kPolygonMargin = 1e-3f;
 
 }  // namespace
 
+SliceRenderer::Uniforms SliceRenderer::locate(const VolumeProgram& program) {
+  return {.mvp = program.Uniform("uMVP"), .spacing = program.Uniform("uSpacing")};
+}
+
 SliceRenderer::SliceRenderer(const GL& gl)
-    : gl_(gl), program_(gl, shaders::kSliceVert, shaders::kSliceFrag, "slicing") {
-  mvp_ = program_.Uniform("uMVP");
-  spacing_ = program_.Uniform("uSpacing");
+    : gl_(gl), programs_(gl, shaders::kSliceVert, shaders::kSliceFrag, "slicing", &locate) {
   gl_.GenVertexArrays(1, &array_);
   gl_.GenBuffers(1, &buffer_);
   gl_.BindVertexArray(array_);
@@ -83,7 +85,8 @@ void SliceRenderer::Draw(const View& view, const SceneItems& items, const Config
   gl_.BufferData(GL_ARRAY_BUFFER, GLsizeiptr(vertices_.size() * sizeof(SliceVertex)), vertices_.data(),
                  GL_STREAM_DRAW);
 
-  program_.SetFrame(view, items.Lights(), settings);
+  const auto& [program, u] = programs_.For(settings);
+  program.SetFrame(view, items.Lights());
   gl_.BindVertexArray(array_);
   gl_.Enable(GL_BLEND);
   gl_.BlendEquationSeparate(GL_FUNC_ADD, GL_FUNC_ADD);
@@ -100,10 +103,10 @@ void SliceRenderer::Draw(const View& view, const SceneItems& items, const Config
   for (std::size_t i = 0; i < volumes.size(); ++i) {
     if (ranges_[i].count == 0) continue;
     const VolumeItem& item = volumes[i];
-    program_.SetVolume(item);
+    program.SetVolume(item);
     const glm::mat4 mvp = view.viewProjection * item.model;
-    gl_.UniformMatrix4fv(mvp_, 1, GL_FALSE, glm::value_ptr(mvp));
-    gl_.Uniform1f(spacing_, item.step);
+    gl_.UniformMatrix4fv(u.mvp, 1, GL_FALSE, glm::value_ptr(mvp));
+    gl_.Uniform1f(u.spacing, item.step);
     gl_.DrawArrays(GL_TRIANGLES, ranges_[i].first, ranges_[i].count);
   }
 }

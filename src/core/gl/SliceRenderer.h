@@ -19,7 +19,7 @@ namespace aura {
 // Needs its context current for every call, the destructor included.
 class SliceRenderer final : public VolumeRenderer {
  public:
-  // Compiles the slice program and makes its vertex array; binds both.
+  // Makes the vertex array and binds it; programs compile on first use.
   explicit SliceRenderer(const GL& gl);
   ~SliceRenderer() override;
   SliceRenderer(const SliceRenderer&) = delete;
@@ -37,10 +37,14 @@ class SliceRenderer final : public VolumeRenderer {
     GLsizei count = 0;
   };
 
+  struct Uniforms {  // locations
+    GLint mvp, spacing;
+  };
+  static Uniforms locate(const VolumeProgram& program);
+
   const GL& gl_;
-  VolumeProgram program_;
+  VolumePrograms<Uniforms> programs_;
   GLuint array_ = 0, buffer_ = 0;
-  GLint mvp_ = -1, spacing_ = -1;  // uniform locations
   // Reused every frame, so steady-state frames allocate nothing here.
   std::vector<SliceVertex> vertices_;
   std::vector<Range> ranges_;  // one per volume, in the order of items.Volumes()

@@ -29,17 +29,27 @@ float transferSpan(const TransferFunction& tf, const glm::vec2& range) {
   return span > 0.0f && span < INFINITY ? std::min(span, 1.0f) : 1.0f;
 }
 
+// volume.glsl + body with the features' macros after its #version line.
+std::string fragmentSource(const char* body, VolumeFeatures features) {
+  std::string source = shaders::kVolumeGlsl;
+  const std::size_t line = source.find('\n') + 1;
+  source.insert(line, std::string("#define AURA_SHADING ") + (features.shading ? "1" : "0") +
+                          "\n#define AURA_PRE_INTEGRATION " + (features.preIntegration ? "1" : "0") + "\n");
+  return source + body;
+}
+
 }  // namespace
 
-VolumeProgram::VolumeProgram(const GL& gl, const char* vertexSource, const char* fragmentBody, const char* what)
-    : gl_(gl), program_(gl, vertexSource, (std::string(shaders::kVolumeGlsl) + fragmentBody).c_str(), what) {
+VolumeProgram::VolumeProgram(const GL& gl, const char* vertexSource, const char* fragmentBody, const char* what,
+                             VolumeFeatures features)
+    : gl_(gl), program_(gl, vertexSource, fragmentSource(fragmentBody, features).c_str(), what) {
   const auto u = [&](const char* name) { return program_.Uniform(name); };
   u_ = {.orthographic = u("uOrthographic"), .ray0 = u("uRay0"), .rayX = u("uRayX"), .rayY = u("uRayY"),
         .eye = u("uEye"), .viewDirection = u("uViewDirection"), .eyeDepth = u("uEyeDepth"),
         .worldToObject = u("uWorldToObject"), .boxMin = u("uBoxMin"), .boxMax = u("uBoxMax"),
         .texMin = u("uTexMin"), .texScale = u("uTexScale"), .transferMap = u("uTransferMap"),
-        .preMap = u("uPreMap"), .preIntegration = u("uPreIntegration"), .inverseUnit = u("uInverseUnit"),
-        .shading = u("uShading"), .voxel = u("uVoxel"), .gradientScale = u("uGradientScale"),
+        .preMap = u("uPreMap"), .inverseUnit = u("uInverseUnit"), .voxel = u("uVoxel"),
+        .gradientScale = u("uGradientScale"),
         .normalMatrix = u("uNormalMatrix"), .lightCount = u("uLightCount"), .lightPosition = u("uLightPosition"),
         .lightColor = u("uLightColor"), .lightAmbient = u("uLightAmbient"),
         .shadingGradient = u("uShadingGradient")};
@@ -55,7 +65,7 @@ VolumeProgram::VolumeProgram(const GL& gl, const char* vertexSource, const char*
   gl_.Uniform2f(u_.preMap, (m - 1.0f) / m, 0.5f / m);
 }
 
-void VolumeProgram::SetFrame(const View& view, const LightList& lights, const Config::Renderer& settings) const {
+void VolumeProgram::SetFrame(const View& view, const LightList& lights) const {
   gl_.UseProgram(program_.Id());
   gl_.Uniform1i(u_.orthographic, view.orthographic);
   gl_.Uniform3fv(u_.ray0, 1, glm::value_ptr(view.ray0));
@@ -64,8 +74,6 @@ void VolumeProgram::SetFrame(const View& view, const LightList& lights, const Co
   gl_.Uniform3fv(u_.eye, 1, glm::value_ptr(view.eye));
   gl_.Uniform3fv(u_.viewDirection, 1, glm::value_ptr(view.direction));
   gl_.Uniform1f(u_.eyeDepth, float(glm::dot(glm::dvec3(view.direction), glm::dvec3(view.eye))));
-  gl_.Uniform1i(u_.preIntegration, settings.preIntegration);
-  gl_.Uniform1i(u_.shading, settings.shading);
   lights.Upload(gl_, u_.lightCount, u_.lightPosition, u_.lightColor, u_.lightAmbient);
 }
 

@@ -64,8 +64,11 @@ void main() {
 
   float units = uStep * length(dO) * uInverseUnit;  // opacity units per step
   vec3 tcO = texCoordOf(o), tcD = dO * uTexScale;    // the ray in texture coordinates
+  vec3 inverseTcD = 1.0 / nonZero(tcD);
+  vec3 ahead = step(vec3(0.0), tcD);                  // 1 on the axes the ray runs up
+  ivec3 lastBlock = textureSize(uBlocks, 0) - 1;
   vec4 acc = vec4(0.0);
-  bool carried = false;  // sb holds the value at sample k
+  bool carried = false;  // pre-integration: sb holds the value at sample k
   float sb = 0.0;
   float blockEnd = -1e30;
   float j = uJitter ? jitter(uvec2(gl_FragCoord.xy)) : 0.0;
@@ -77,17 +80,17 @@ void main() {
       carried = false;
       continue;
     }
-    vec3 tc = texCoordOf(q);
+    vec3 tc = tcO + t * tcD;
     // A block is looked up once, where the ray enters it: the samples
     // before blockEnd lie in one that may show something.
     if (uSkipping && t >= blockEnd) {
-      ivec3 b = clamp(ivec3(floor(tc * uBlockScale)), ivec3(0), textureSize(uBlocks, 0) - 1);
+      ivec3 b = clamp(ivec3(floor(tc * uBlockScale)), ivec3(0), lastBlock);
       float r = float(texelFetch(uBlocks, b, 0).r);
       // Where the ray leaves the cube of blocks within r - 1 of b (b alone
       // when r is 0 or 1).
       float reach = max(r, 1.0);
-      vec3 exits = (vec3(b) + mix(vec3(1.0 - reach), vec3(reach), step(vec3(0.0), tcD))) / uBlockScale;
-      vec3 te = (exits - tcO) / nonZero(tcD);
+      vec3 exits = (vec3(b) + mix(vec3(1.0 - reach), vec3(reach), ahead)) / uBlockScale;
+      vec3 te = (exits - tcO) * inverseTcD;
       float tExit = min(min(te.x, te.y), te.z);
       if (r > 0.0) {
         // Jump to the last segment that may leave the clear cube: the ones
@@ -102,15 +105,19 @@ void main() {
         blockEnd = tExit;
       }
     }
+#if AURA_PRE_INTEGRATION
     float sf = carried ? sb : valueAt(tc);
-    sb = valueAt(texCoordOf(o + ((float(k + 1) + j) * uStep) * dO));
+    sb = valueAt(tcO + ((float(k + 1) + j) * uStep) * tcD);
     carried = true;
+#else
+    float sf = valueAt(tc);  // a point sample stands for its segment
+#endif
     vec4 c = segment(sf, sb, units);
     if (c.a <= 0.0) continue;
-    if (uShading) {
-      float tS = t + deposit(sf, sb) * uStep;  // lit where the segment's opacity lies
-      c = shade(c, texCoordOf(o + tS * dO), origin + tS * dir, -dir);
-    }
+#if AURA_SHADING
+    float tS = t + deposit(sf, sb) * uStep;  // lit where the segment's opacity lies
+    c = shade(c, texCoordOf(o + tS * dO), origin + tS * dir, -dir);
+#endif
     acc += (1.0 - acc.a) * c;
     if (acc.a >= uTermination) break;
   }

@@ -26,7 +26,11 @@ void main() {
   vec3 dO = mat3(uWorldToObject) * dir;
   vec3 tc = texCoordOf(q);
   float sf = valueAt(tc);
-  float sb = uPreIntegration ? valueAt(texCoordOf(q + along * dO)) : sf;
+#if AURA_PRE_INTEGRATION
+  float sb = valueAt(texCoordOf(q + along * dO));
+#else
+  float sb = sf;
+#endif
   vec4 c = segment(sf, sb, along * length(dO) * uInverseUnit);
   if (c.a <= 0.0) discard;
   fragColor = shade(c, tc, p, -dir);

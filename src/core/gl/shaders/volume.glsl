@@ -1,6 +1,8 @@
 #version 330 core
 // Shared by raycast.frag and slice.frag, which are compiled after it: how a
 // volume is sampled, classified and shaded (docs/rendering.md).
+// VolumeProgram defines AURA_SHADING and AURA_PRE_INTEGRATION (0 or 1)
+// after the #version line: switches that remove code, not uniforms.
 uniform mat4 uWorldToObject;
 uniform vec3 uBoxMin, uBoxMax;      // the half-open box this shape owns, object space
 uniform vec3 uTexMin, uTexScale;    // object -> texture coordinates
@@ -9,9 +11,7 @@ uniform sampler1D uTransfer;        // premultiplied RGBA per opacity unit
 uniform sampler2D uPreIntegrated;   // PreIntegrate(): straight rgb, mean extinction per opacity unit
 uniform vec2 uTransferMap;          // value -> uTransfer coordinate: scale, offset
 uniform vec2 uPreMap;               // value -> uPreIntegrated coordinate: scale, offset
-uniform bool uPreIntegration;
 uniform float uInverseUnit;         // 1 / opacity unit, object units
-uniform bool uShading;
 uniform vec3 uVoxel;                // one voxel in texture coordinates
 uniform vec3 uGradientScale;        // central difference -> object-space gradient
 uniform mat3 uNormalMatrix;         // object -> world, for gradients
@@ -28,15 +28,16 @@ float valueAt(vec3 t) { return textureLod(uVolume, t, 0.0).r; }
 // The premultiplied colour of a ray segment `units` opacity units long
 // along which the value runs from sf to sb.
 vec4 segment(float sf, float sb, float units) {
-  if (uPreIntegration) {
-    vec4 e = textureLod(uPreIntegrated, vec2(sf, sb) * uPreMap.x + uPreMap.y, 0.0);
-    float a = 1.0 - exp(-e.a * units);
-    return vec4(e.rgb * a, a);
-  }
+#if AURA_PRE_INTEGRATION
+  vec4 e = textureLod(uPreIntegrated, vec2(sf, sb) * uPreMap.x + uPreMap.y, 0.0);
+  float a = 1.0 - exp(-e.a * units);
+  return vec4(e.rgb * a, a);
+#else
   vec4 c = textureLod(uTransfer, sf * uTransferMap.x + uTransferMap.y, 0.0);
   if (c.a <= 0.0) return vec4(0.0);
   float a = 1.0 - pow(max(1.0 - c.a, 0.0), units);
   return c * (a / c.a);
+#endif
 }
 
 // Where along a segment (0 front, 1 back) its opacity lies, for the
@@ -46,11 +47,14 @@ vec4 segment(float sf, float sb, float units) {
 // with where the samples fall. Without pre-integration a sample stands for
 // the segment's front.
 float deposit(float sf, float sb) {
-  if (!uPreIntegration) return 0.0;
+#if !AURA_PRE_INTEGRATION
+  return 0.0;
+#else
   float sm = 0.5 * (sf + sb);
   float front = textureLod(uPreIntegrated, vec2(sf, sm) * uPreMap.x + uPreMap.y, 0.0).a;
   float back = textureLod(uPreIntegrated, vec2(sm, sb) * uPreMap.x + uPreMap.y, 0.0).a;
   return front + back > 0.0 ? (0.25 * front + 0.75 * back) / (front + back) : 0.0;
+#endif
 }
 
 // Blinn-Phong lighting of the premultiplied colour c at texture coordinate
@@ -58,7 +62,10 @@ float deposit(float sf, float sb) {
 // gradient from central differences as the normal. Without a gradient
 // (uniform data) the colour stays as it is.
 vec4 shade(vec4 c, vec3 t, vec3 p, vec3 v) {
-  if (!uShading || c.a <= 0.0) return c;
+#if !AURA_SHADING
+  return c;
+#else
+  if (c.a <= 0.0) return c;
   vec3 dx = vec3(uVoxel.x, 0.0, 0.0), dy = vec3(0.0, uVoxel.y, 0.0), dz = vec3(0.0, 0.0, uVoxel.z);
   vec3 g = vec3(valueAt(t + dx) - valueAt(t - dx), valueAt(t + dy) - valueAt(t - dy),
                 valueAt(t + dz) - valueAt(t - dz)) * uGradientScale;
@@ -81,4 +88,5 @@ vec4 shade(vec4 c, vec3 t, vec3 p, vec3 v) {
     if (diffuse > 0.0) lit += uLightColor[i] * (0.25 * c.a) * pow(max(dot(n, normalize(l + v)), 0.0), 32.0);
   }
   return vec4(mix(c.rgb, min(lit, vec3(c.a)), weight), c.a);
+#endif
 }
