@@ -52,17 +52,7 @@ require_binaries compare-paraview "$build" aura-launch aura-volume aura-slave au
 [ -f data/ct-head.mhd ] || bash scripts/setup.sh
 mkdir -p "$out"
 
-# Debian's ParaView renders through GLX only, so pvbatch needs an X server
-# even off screen. -noreset: by default the server resets when its last
-# client leaves, and pvbatch's second connection (right after its first
-# closes) is then refused ("bad X server connection").
-display=90
-while [ -e "/tmp/.X11-unix/X$display" ] || [ -e "/tmp/.X$display-lock" ]; do display=$((display + 1)); done
-Xvfb ":$display" -screen 0 "$((size + 64))x$((size + 64))x24" -nolisten tcp -noreset >"$out/xvfb.log" 2>&1 &
-xvfb=$!
-trap 'kill "$xvfb" 2>/dev/null || true' EXIT
-for _ in $(seq 50); do [ -e "/tmp/.X11-unix/X$display" ] && break; sleep 0.1; done
-[ -e "/tmp/.X11-unix/X$display" ] || { echo "compare-paraview: Xvfb :$display did not start (see $out/xvfb.log)" >&2; exit 1; }
+start_xvfb compare-paraview "$size" "$out"
 
 cores=$(nproc)
 load_before=$(uptime | sed 's/.*load average: //')
@@ -78,7 +68,7 @@ for k in $ranks; do
   tag="$k-shading$shading"
   # llvmpipe threads per process: every core, as aura-launch gives its slaves.
   lp=$cores
-  pv_cmd=(env LP_NUM_THREADS="$lp" DISPLAY=":$display" "${mpi[@]}" -np "$k" -x LP_NUM_THREADS -x DISPLAY
+  pv_cmd=(env LP_NUM_THREADS="$lp" DISPLAY="$xvfb_display" "${mpi[@]}" -np "$k" -x LP_NUM_THREADS -x DISPLAY
           pvbatch --force-offscreen-rendering bench/paraview/ct_orbit.py --volume data/ct-head.mhd --tf ct-bone
           --frames "$frames" --warmup "$warmup" --size "${size}x${size}" --json "$out/paraview-$tag.json"
           --png "$out/paraview-$tag.png" "${shade[@]}")

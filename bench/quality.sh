@@ -7,7 +7,8 @@
 # SSIM (compare's, where this ImageMagick has it; else numpy: 11x11
 # Gaussian window, sigma 1.5, K1 0.01, K2 0.03, mean of R, G and B), and a
 # side-by-side PNG: render | reference | |difference| x 8. ParaView's image
-# of the CT head too where pvpython exists. Writes OUT/summary.md.
+# of the CT head too where pvpython exists, unshaded, against the unshaded
+# reference (the two lighting models differ). Writes OUT/summary.md.
 # Benchmark-only, never run in CI.
 #
 #   bench/quality.sh [--size 512] [--frames 3] [--build build] [--out out/quality]
@@ -18,6 +19,7 @@
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 cd "$root"
+source bench/lib.sh
 
 size=512
 frames=3
@@ -55,14 +57,14 @@ mkdir -p "$out"
 
 eye=(0 -3.4773 0.9317)  # distance 3.6 at elevation 15 degrees, azimuth 0
 
-# render NAME VOLUME TF METHOD SAMPLING: OUT/NAME/frame_0000.png, and its median ms on stdout.
+# render NAME VOLUME TF METHOD SAMPLING SHADING: OUT/NAME/frame_0000.png, and its median ms on stdout.
 render() {
-  local name=$1 vol=$2 tf=$3 method=$4 sampling=$5
+  local name=$1 vol=$2 tf=$3 method=$4 sampling=$5 shading=$6
   local dir=$out/$name
   rm -rf "$dir"
   mkdir -p "$dir"
   local cmd=("$volume_bin" --volume "$vol" --tf "$tf" --frames "$frames" --size "${size}x${size}" --eye "${eye[@]}"
-    --set Renderer.framebuffer=rgba32f --set Renderer.method="$method" --set Renderer.sampling="$sampling" --out "$dir")
+    --set Renderer.framebuffer=rgba32f --set Renderer.method="$method" --set Renderer.sampling="$sampling" --set Renderer.shading="$shading" --out "$dir")
   echo "${cmd[*]}" >"$dir/command.txt"
   "${cmd[@]}" >"$dir/log.txt" 2>&1 || { echo "quality: $name failed:" >&2; cat "$dir/log.txt" >&2; exit 1; }
   sed -n 's/.*median \([0-9.]*\) ms per frame.*/\1/p' "$dir/log.txt" | tail -1
@@ -125,16 +127,17 @@ summary=$out/summary.md
   echo "|---|---|---|---|---|---|---|"
 } >"$summary"
 
-scenes=("ct data/ct-head.mhd ct-bone" "mri data/mri-head.nii.gz mri-brain")
+# ct-unshaded is what ParaView's image is compared with: its lighting differs.
+scenes=("ct data/ct-head.mhd ct-bone on" "mri data/mri-head.nii.gz mri-brain on" "ct-unshaded data/ct-head.mhd ct-bone off")
 for scene in "${scenes[@]}"; do
-  read -r tag vol tf <<<"$scene"
+  read -r tag vol tf shading <<<"$scene"
   echo "quality: $tag: reference (raycast, sampling 8)"
-  ref_ms=$(render "$tag-reference" "$vol" "$tf" raycast 8)
+  ref_ms=$(render "$tag-reference" "$vol" "$tf" raycast 8 "$shading")
   ref=$out/$tag-reference/frame_0000.png
   echo "| $tag | raycast (reference) | 8 | $ref_ms | | | |" >>"$summary"
   for method in raycast slicing; do
     echo "quality: $tag: $method at sampling 1"
-    ms=$(render "$tag-$method" "$vol" "$tf" "$method" 1)
+    ms=$(render "$tag-$method" "$vol" "$tf" "$method" 1 "$shading")
     img=$out/$tag-$method/frame_0000.png
     side_by_side "$img" "$ref" "$out/$tag-$method-side-by-side.png"
     echo "| $tag | $method | 1 | $ms | $(psnr "$img" "$ref") | $(ssim "$img" "$ref") | $tag-$method-side-by-side.png |" >>"$summary"
@@ -146,20 +149,22 @@ note() {  # on the terminal and below the table
   printf '\n%s\n' "$1" >>"$summary"
 }
 
-# ParaView's CT image (bench/paraview/ct_orbit.py's frame 0: the same view).
-if command -v pvpython >/dev/null; then
+# ParaView's CT image, unshaded (bench/paraview/ct_orbit.py's frame 0: the
+# same view), against Aura's unshaded reference.
+if command -v pvpython >/dev/null && command -v Xvfb >/dev/null; then
   echo "quality: ct: ParaView"
+  start_xvfb quality "$size" "$out"
   pv=$out/ct-paraview.png
-  if pvpython --force-offscreen-rendering bench/paraview/ct_orbit.py --volume data/ct-head.mhd --tf ct-bone \
+  if DISPLAY="$xvfb_display" pvpython --force-offscreen-rendering bench/paraview/ct_orbit.py --volume data/ct-head.mhd --tf ct-bone \
     --frames 1 --warmup 0 --size "${size}x${size}" --png "$pv" --json "$out/ct-paraview.json" >"$out/ct-paraview.log" 2>&1; then
-    ref=$out/ct-reference/frame_0000.png
+    ref=$out/ct-unshaded-reference/frame_0000.png
     side_by_side "$pv" "$ref" "$out/ct-paraview-side-by-side.png"
-    echo "| ct | ParaView | default | | $(psnr "$pv" "$ref") | $(ssim "$pv" "$ref") | ct-paraview-side-by-side.png |" >>"$summary"
+    echo "| ct-unshaded | ParaView | default | | $(psnr "$pv" "$ref") | $(ssim "$pv" "$ref") | ct-paraview-side-by-side.png |" >>"$summary"
   else
     note "ParaView failed, see $out/ct-paraview.log"
   fi
 else
-  note "ParaView skipped: no pvpython (bench/setup-paraview.sh installs it; never in CI)"
+  note "ParaView skipped: no pvpython or Xvfb (bench/setup-paraview.sh installs them; never in CI)"
 fi
 echo "quality: wrote $summary"
 cat "$summary"
