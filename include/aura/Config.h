@@ -79,7 +79,7 @@ struct Config {
     std::string mode = "binaryswap";      // normal | binaryswap | stencil | directsend | pipeline
     bool premultiplied = true;
     std::string order = "bsp";            // bsp | centroid
-    std::string balance = "off";          // off | voxels | blocks: k-d cuts by voxel count or by work under the tf
+    std::string balance = "blocks";       // off | voxels | blocks: k-d cuts by voxel count or by work under the tf
     std::string compose = "cpu";          // cpu | gl
     Sparse sparse = Sparse::Off;          // off | rect | rle: how ranks send mostly transparent images
     Compress compress = Compress::Off;    // off | lz4: every pixel message compressed, also to the display

@@ -128,7 +128,7 @@ TEST(ConfigTest, defaultConfigFileHasTheDocumentedValues) {
   EXPECT_EQ(config.sortLast.mode, "binaryswap");
   EXPECT_TRUE(config.sortLast.premultiplied);
   EXPECT_EQ(config.sortLast.order, "bsp");
-  EXPECT_EQ(config.sortLast.balance, "off");
+  EXPECT_EQ(config.sortLast.balance, "blocks");
   EXPECT_EQ(config.sortLast.compose, "cpu");
   EXPECT_FALSE(config.performance.enabled);
   EXPECT_EQ(config.performance.interval, 1u);
