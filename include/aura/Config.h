@@ -71,6 +71,7 @@ struct Config {
     bool shading = true;                  // Blinn-Phong from the gradient, lit by the scene's lights
     bool preIntegration = false;          // pre-integrated transfer function; off: jittered point samples
     float earlyTermination = 0.99f;       // a ray stops at this opacity; 1: never
+    unsigned refinement = 2;              // ray casting's sub-samples where a segment's ends show opacity; 1: off
     bool emptySpaceSkipping = true;       // rays skip blocks the transfer function leaves clear
     bool jitter = true;                   // each pixel's samples offset by a fixed hash: no rings
     float background[4] = {0, 0, 0, 1};   // composited under the finished frame

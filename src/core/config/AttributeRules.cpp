@@ -193,6 +193,7 @@ const std::vector<AttributeRule>& attributeRules() {
       {"Renderer", "shading", onOff(&C::renderer, &C::Renderer::shading)},
       {"Renderer", "preIntegration", onOff(&C::renderer, &C::Renderer::preIntegration)},
       {"Renderer", "earlyTermination", number(&C::renderer, &C::Renderer::earlyTermination, 0.0f, 1.0f)},
+      {"Renderer", "refinement", integer(&C::renderer, &C::Renderer::refinement, 1, 16)},
       {"Renderer", "emptySpaceSkipping", onOff(&C::renderer, &C::Renderer::emptySpaceSkipping)},
       {"Renderer", "jitter", onOff(&C::renderer, &C::Renderer::jitter)},
       {"Renderer", "background", background()},

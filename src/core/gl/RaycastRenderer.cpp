@@ -33,7 +33,8 @@ std::array<glm::vec3, 36> unitCube() {
 RaycastRenderer::Uniforms RaycastRenderer::locate(const VolumeProgram& program) {
   const auto u = [&](const char* name) { return program.Uniform(name); };
   return {.mvp = u("uMVP"), .depthRange = u("uDepthRange"), .step = u("uStep"), .termination = u("uTermination"),
-          .skipping = u("uSkipping"), .jitter = u("uJitter"), .blockScale = u("uBlockScale"),
+          .skipping = u("uSkipping"), .jitter = u("uJitter"), .refinement = u("uRefinement"),
+          .blockScale = u("uBlockScale"),
           .meshDepth = u("uMeshDepth")};
 }
 
@@ -88,6 +89,7 @@ void RaycastRenderer::Draw(const View& view, const SceneItems& items, const Conf
   gl_.Uniform1f(u.termination, settings.earlyTermination);
   gl_.Uniform1i(u.meshDepth, meshes);
   gl_.Uniform1i(u.jitter, settings.jitter);
+  gl_.Uniform1i(u.refinement, GLint(settings.refinement));
   gl_.BindVertexArray(array_);
   // Back faces only: one fragment per pixel, also with the eye inside the
   // box; depth clamping keeps faces beyond the near and far planes, which

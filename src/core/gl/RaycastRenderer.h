@@ -27,7 +27,7 @@ class RaycastRenderer final : public VolumeRenderer {
   void copyDepth(GLsizei width, GLsizei height);
 
   struct Uniforms {  // locations
-    GLint mvp, depthRange, step, termination, skipping, jitter, blockScale, meshDepth;
+    GLint mvp, depthRange, step, termination, skipping, jitter, refinement, blockScale, meshDepth;
   };
   static Uniforms locate(const VolumeProgram& program);
 

@@ -67,6 +67,7 @@ void expectSameSettings(const Config& a, const Config& b) {
   EXPECT_EQ(a.renderer.shading, b.renderer.shading);
   EXPECT_EQ(a.renderer.preIntegration, b.renderer.preIntegration);
   EXPECT_EQ(a.renderer.earlyTermination, b.renderer.earlyTermination);
+  EXPECT_EQ(a.renderer.refinement, b.renderer.refinement);
   EXPECT_EQ(a.renderer.emptySpaceSkipping, b.renderer.emptySpaceSkipping);
   EXPECT_EQ(a.renderer.jitter, b.renderer.jitter);
   for (int i = 0; i < 4; ++i) EXPECT_EQ(a.renderer.background[i], b.renderer.background[i]) << i;
@@ -120,6 +121,7 @@ TEST(ConfigTest, defaultConfigFileHasTheDocumentedValues) {
   EXPECT_TRUE(config.renderer.shading);
   EXPECT_FALSE(config.renderer.preIntegration);
   EXPECT_EQ(config.renderer.earlyTermination, 0.99f);
+  EXPECT_EQ(config.renderer.refinement, 2u);
   EXPECT_TRUE(config.renderer.emptySpaceSkipping);
   EXPECT_TRUE(config.renderer.jitter);
   // Opaque black, as users expect of a picture.
@@ -181,7 +183,7 @@ TEST(ConfigTest, everyAttributeIsReadFromTheFile) {
       "          idleTimeoutMs=\"0\" maxConnections=\"65536\" forward=\"chain\"/>\n"
       "  <Renderer context=\"egl\" framebuffer=\"rgba16f\" slices=\"8192\" method=\"slicing\"\n"
       "            sampling=\"2.5\" shading=\"off\" preIntegration=\"on\" earlyTermination=\"1\"\n"
-      "            emptySpaceSkipping=\"off\" jitter=\"off\"\n"
+      "            emptySpaceSkipping=\"off\" jitter=\"off\" refinement=\"16\"\n"
       "            background=\"0.25 0.5  1\t0\"/>\n"
       "  <SortLast mode=\"directsend\" premultiplied=\"off\" order=\"centroid\" compose=\"gl\"\n"
       "            balance=\"blocks\"/>\n"
@@ -214,6 +216,7 @@ TEST(ConfigTest, everyAttributeIsReadFromTheFile) {
   EXPECT_EQ(config.renderer.earlyTermination, 1.0f);
   EXPECT_FALSE(config.renderer.emptySpaceSkipping);
   EXPECT_FALSE(config.renderer.jitter);
+  EXPECT_EQ(config.renderer.refinement, 16u);
   EXPECT_EQ(config.renderer.background[0], 0.25f);
   EXPECT_EQ(config.renderer.background[1], 0.5f);
   EXPECT_EQ(config.renderer.background[2], 1.0f);
@@ -519,7 +522,7 @@ TEST(ConfigTest, badOverridesAreRejectedWithExactMessages) {
       {"Renderer.framebufer=rgba32f",
        "command line:0: Renderer.framebufer: unknown attribute (expected one of: context, "
        "framebuffer, method, sampling, slices, shading, preIntegration, earlyTermination, "
-       "emptySpaceSkipping, jitter, background)"},
+       "refinement, emptySpaceSkipping, jitter, background)"},
       {"SortLast.balance=even",
        "command line:0: SortLast.balance: bad value \"even\" (expected one of: off, voxels, blocks)"},
       {"Renderer.framebuffer=rgba64",

@@ -201,6 +201,32 @@ std::shared_ptr<Texture> ball() {
 // With one t_k for all pixels the samples lie on shells around the eye,
 // and a thin surface shows where each shell meets it: rings, an error that
 // neighbouring pixels share. A per-pixel offset turns it into noise.
+// Refinement takes sub-samples only where a segment's ends show opacity,
+// and at sampling 1 that is where the error lies: the CT head comes much
+// nearer to sampling 8 with it than without.
+TEST(VolumeRender, refinementBringsSamplingOneNearTheConvergedImage) {
+  AURA_REQUIRE_DATA(ct, "ct-head.mhd");
+  auto texture = LoadTexture(ct);
+  const auto render = [&](float sampling, unsigned refinement) {
+    Config config = test::RenderConfig("rgba32f", 128, 128, "raycast");
+    config.renderer.sampling = sampling;
+    config.renderer.refinement = refinement;
+    Environment env(config, "default");
+    Scene scene;
+    scene.GetCamera()->LookAt({0.0f, -3.2f, 0.6f}, {0, 0, 0}, {0, 0, 1});
+    scene.GetCamera()->SetPerspective(0.6f, 0.1f, 20.0f);
+    scene.AddGraph(volume(texture, std::make_shared<TransferFunction>(TransferFunctionPreset("ct-bone")),
+                          VolumeBox(*texture, 2.0f)));
+    return test::Render(env, scene);
+  };
+  const Image reference = render(8.0f, 1);
+  const double plain = test::Compare(render(1.0f, 1), reference, 3).Psnr();
+  const double refined = test::Compare(render(1.0f, 2), reference, 3).Psnr();
+  std::printf("CT sampling 1 vs 8: %.1f dB, refinement 2: %.1f dB\n", plain, refined);
+  EXPECT_GE(refined, 40.0);
+  EXPECT_GE(refined, plain + 5.0);
+}
+
 TEST(VolumeRender, jitterTurnsRingsIntoNoise) {
   auto tf = std::make_shared<TransferFunction>(std::vector<TransferFunction::Point>{{0.0f, {0, 0, 0, 0}},
                                                                                     {0.45f, {0, 0, 0, 0}},

@@ -12,6 +12,7 @@ uniform float uStep;               // world distance between samples
 uniform float uTermination;        // stop at this opacity
 uniform bool uSkipping;
 uniform bool uJitter;
+uniform int uRefinement;            // sub-samples of a segment whose ends show opacity (point samples)
 uniform usampler3D uBlocks;        // skip radius r: the blocks within r - 1 are clear (BlockGrid)
 uniform vec3 uBlockScale;          // texture coordinates -> block coordinates
 uniform bool uMeshDepth;
@@ -68,22 +69,28 @@ void main() {
   vec3 ahead = step(vec3(0.0), tcD);                  // 1 on the axes the ray runs up
   ivec3 lastBlock = textureSize(uBlocks, 0) - 1;
   vec4 acc = vec4(0.0);
-  bool carried = false;  // pre-integration: sb holds the value at sample k
-  float sb = 0.0;
   float blockEnd = -1e30;
   float j = uJitter ? jitter(uvec2(gl_FragCoord.xy)) : 0.0;
+  // Segment k runs from t_k to t_k+1. Each step takes one sample: while
+  // priming, segment k's front value; at sub-sample 0, segment k+1's front
+  // value, which also decides how many sub-samples (1 or uRefinement)
+  // segment k gets: more where either end shows opacity; after that, the
+  // segment's inner sub-samples. Every sub-sample lies at a global ray
+  // parameter and counts only in the brick whose half-open box holds it, so
+  // the bricks still share the samples out exactly, segments that start
+  // before the box included.
   int kEnd = int(ceil(tHi / uStep - j));
-  for (int k = int(floor(tLo / uStep - j)); k <= kEnd; ++k) {
-    float t = (float(k) + j) * uStep;
-    vec3 q = o + t * dO;
-    if (t < tNear || t >= tFar || !owns(q)) {
-      carried = false;
-      continue;
-    }
-    vec3 tc = tcO + t * tcD;
+  int k = int(floor(tLo / uStep - j));
+  int i = 0, m = 1;
+  bool primed = false;
+  float sK = 0.0, sN = 0.0;          // the values at t_k and t_k+1
+  vec4 cK = vec4(0.0), cN = vec4(0.0);  // their classification, per opacity unit
+  while (k <= kEnd) {
+    float t = (float(k) + j + float(i) / float(m)) * uStep;
     // A block is looked up once, where the ray enters it: the samples
     // before blockEnd lie in one that may show something.
-    if (uSkipping && t >= blockEnd) {
+    if (uSkipping && i == 0 && t >= blockEnd) {
+      vec3 tc = tcO + t * tcD;
       ivec3 b = clamp(ivec3(floor(tc * uBlockScale)), ivec3(0), lastBlock);
       float r = float(texelFetch(uBlocks, b, 0).r);
       // Where the ray leaves the cube of blocks within r - 1 of b (b alone
@@ -97,29 +104,49 @@ void main() {
         // before it start and end inside, and add exactly nothing.
         int next = int(floor(tExit / uStep - j)) - 1;
         if (next > k) {
-          k = next - 1;
-          carried = false;
+          k = next;
+          primed = false;
           continue;
         }
       } else {
         blockEnd = tExit;
       }
     }
-#if AURA_PRE_INTEGRATION
-    float sf = carried ? sb : valueAt(tc);
-    sb = valueAt(tcO + ((float(k + 1) + j) * uStep) * tcD);
-    carried = true;
-#else
-    float sf = valueAt(tc);  // a point sample stands for its segment
+    float v = valueAt(tcO + (primed && i == 0 ? t + uStep : t) * tcD);
+    vec4 c = classify(v);
+    if (!primed) {
+      sK = v;
+      cK = c;
+      primed = true;
+      continue;
+    }
+    float sf = v;
+    if (i == 0) {
+      sN = v;
+      cN = c;
+#if !AURA_PRE_INTEGRATION
+      m = uRefinement > 1 && (cK.a > 0.0 || cN.a > 0.0) ? uRefinement : 1;
 #endif
-    vec4 c = segment(sf, sb, units);
-    if (c.a <= 0.0) continue;
+      sf = sK;
+      c = cK;
+    }
+    vec3 q = o + t * dO;
+    if (c.a > 0.0 && t >= tNear && t < tFar && owns(q)) {
+      c = segment(c, sf, sN, units / float(m));
 #if AURA_SHADING
-    float tS = t + deposit(sf, sb) * uStep;  // lit where the segment's opacity lies
-    c = shade(c, texCoordOf(o + tS * dO), origin + tS * dir, -dir);
+      float tS = t + deposit(sf, sN) * uStep;  // lit where the segment's opacity lies
+      c = shade(c, tcO + tS * tcD, origin + tS * dir, -dir);
 #endif
-    acc += (1.0 - acc.a) * c;
-    if (acc.a >= uTermination) break;
+      acc += (1.0 - acc.a) * c;
+      if (acc.a >= uTermination) break;
+    }
+    if (++i == m) {
+      i = 0;
+      m = 1;
+      ++k;
+      sK = sN;
+      cK = cN;
+    }
   }
   if (acc.a <= 0.0) discard;
   fragColor = acc;

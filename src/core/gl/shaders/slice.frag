@@ -31,7 +31,7 @@ void main() {
 #else
   float sb = sf;
 #endif
-  vec4 c = segment(sf, sb, along * length(dO) * uInverseUnit);
+  vec4 c = segment(classify(sf), sf, sb, along * length(dO) * uInverseUnit);
   if (c.a <= 0.0) discard;
   fragColor = shade(c, tc, p, -dir);
 }

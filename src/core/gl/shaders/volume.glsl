@@ -25,15 +25,25 @@ vec3 texCoordOf(vec3 q) { return uTexMin + (q - uBoxMin) * uTexScale; }
 bool owns(vec3 q) { return all(greaterThanEqual(q, uBoxMin)) && all(lessThan(q, uBoxMax)); }
 float valueAt(vec3 t) { return textureLod(uVolume, t, 0.0).r; }
 
+// The transfer function at value s: premultiplied RGBA per opacity unit.
+// Pre-integration classifies whole segments instead (segment()): here every
+// value may show something.
+vec4 classify(float s) {
+#if AURA_PRE_INTEGRATION
+  return vec4(1.0);
+#else
+  return textureLod(uTransfer, s * uTransferMap.x + uTransferMap.y, 0.0);
+#endif
+}
+
 // The premultiplied colour of a ray segment `units` opacity units long
-// along which the value runs from sf to sb.
-vec4 segment(float sf, float sb, float units) {
+// along which the value runs from sf, classified c, to sb.
+vec4 segment(vec4 c, float sf, float sb, float units) {
 #if AURA_PRE_INTEGRATION
   vec4 e = textureLod(uPreIntegrated, vec2(sf, sb) * uPreMap.x + uPreMap.y, 0.0);
   float a = 1.0 - exp(-e.a * units);
   return vec4(e.rgb * a, a);
 #else
-  vec4 c = textureLod(uTransfer, sf * uTransferMap.x + uTransferMap.y, 0.0);
   if (c.a <= 0.0) return vec4(0.0);
   float a = 1.0 - pow(max(1.0 - c.a, 0.0), units);
   return c * (a / c.a);
