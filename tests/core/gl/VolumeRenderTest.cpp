@@ -67,6 +67,17 @@ Image renderBlobs(Config config) {
   return test::Render(env, scene);
 }
 
+// The CT head (ct-bone) in its physical box, seen from the front.
+Image renderCtHead(const std::shared_ptr<Texture>& texture, const Config& config) {
+  Environment env(config, "default");
+  Scene scene;
+  scene.GetCamera()->LookAt({0.0f, -3.2f, 0.6f}, {0, 0, 0}, {0, 0, 1});
+  scene.GetCamera()->SetPerspective(0.6f, 0.1f, 20.0f);
+  scene.AddGraph(volume(texture, std::make_shared<TransferFunction>(TransferFunctionPreset("ct-bone")),
+                        VolumeBox(*texture, 2.0f)));
+  return test::Render(env, scene);
+}
+
 TEST(VolumeRender, emptySpaceSkippingGivesTheImageWithoutIt) {
   for (const char* format : {"rgba32f", "rgba8"}) {
     SCOPED_TRACE(format);
@@ -141,13 +152,7 @@ TEST_P(VolumeRenderMethod, theCtHeadConvergesWithSampling) {
   const auto render = [&](float sampling) {
     Config config = test::RenderConfig("rgba32f", 128, 128, GetParam());
     config.renderer.sampling = sampling;
-    Environment env(config, "default");
-    Scene scene;
-    scene.GetCamera()->LookAt({0.0f, -3.2f, 0.6f}, {0, 0, 0}, {0, 0, 1});
-    scene.GetCamera()->SetPerspective(0.6f, 0.1f, 20.0f);
-    scene.AddGraph(volume(texture, std::make_shared<TransferFunction>(TransferFunctionPreset("ct-bone")),
-                          VolumeBox(*texture, 2.0f)));
-    return test::Render(env, scene);
+    return renderCtHead(texture, config);
   };
   const Image reference = render(8.0f), coarse = render(2.0f);
   const test::ImageDiff d = test::Compare(coarse, reference, 3);
@@ -198,9 +203,6 @@ std::shared_ptr<Texture> ball() {
   return t;
 }
 
-// With one t_k for all pixels the samples lie on shells around the eye,
-// and a thin surface shows where each shell meets it: rings, an error that
-// neighbouring pixels share. A per-pixel offset turns it into noise.
 // Refinement takes sub-samples only where a segment's ends show opacity,
 // and at sampling 1 that is where the error lies: the CT head comes much
 // nearer to sampling 8 with it than without.
@@ -211,13 +213,7 @@ TEST(VolumeRender, refinementBringsSamplingOneNearTheConvergedImage) {
     Config config = test::RenderConfig("rgba32f", 128, 128, "raycast");
     config.renderer.sampling = sampling;
     config.renderer.refinement = refinement;
-    Environment env(config, "default");
-    Scene scene;
-    scene.GetCamera()->LookAt({0.0f, -3.2f, 0.6f}, {0, 0, 0}, {0, 0, 1});
-    scene.GetCamera()->SetPerspective(0.6f, 0.1f, 20.0f);
-    scene.AddGraph(volume(texture, std::make_shared<TransferFunction>(TransferFunctionPreset("ct-bone")),
-                          VolumeBox(*texture, 2.0f)));
-    return test::Render(env, scene);
+    return renderCtHead(texture, config);
   };
   const Image reference = render(8.0f, 1);
   const double plain = test::Compare(render(1.0f, 1), reference, 3).Psnr();
@@ -227,6 +223,9 @@ TEST(VolumeRender, refinementBringsSamplingOneNearTheConvergedImage) {
   EXPECT_GE(refined, plain + 5.0);
 }
 
+// With one t_k for all pixels the samples lie on shells around the eye,
+// and a thin surface shows where each shell meets it: rings, an error that
+// neighbouring pixels share. A per-pixel offset turns it into noise.
 TEST(VolumeRender, jitterTurnsRingsIntoNoise) {
   auto tf = std::make_shared<TransferFunction>(std::vector<TransferFunction::Point>{{0.0f, {0, 0, 0, 0}},
                                                                                     {0.45f, {0, 0, 0, 0}},
