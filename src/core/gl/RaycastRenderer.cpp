@@ -34,8 +34,7 @@ RaycastRenderer::Uniforms RaycastRenderer::locate(const VolumeProgram& program) 
   const auto u = [&](const char* name) { return program.Uniform(name); };
   return {.mvp = u("uMVP"), .depthRange = u("uDepthRange"), .step = u("uStep"), .termination = u("uTermination"),
           .skipping = u("uSkipping"), .jitter = u("uJitter"), .refinement = u("uRefinement"),
-          .blockScale = u("uBlockScale"),
-          .meshDepth = u("uMeshDepth")};
+          .blockScale = u("uBlockScale"), .meshDepth = u("uMeshDepth")};
 }
 
 RaycastRenderer::RaycastRenderer(const GL& gl)

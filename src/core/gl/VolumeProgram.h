@@ -75,12 +75,11 @@ class VolumePrograms {
                  Locations (*locate)(const VolumeProgram&))
       : gl_(gl), vertex_(vertexSource), fragment_(fragmentBody), what_(what), locate_(locate) {}
 
-  // The program for these settings, bound.
+  // The program for these settings; its SetFrame() binds it.
   const Entry& For(const Config::Renderer& settings) {
     const VolumeFeatures features = VolumeFeatures::Of(settings);
     std::unique_ptr<Entry>& entry = entries_[features.Index()];
     if (!entry) entry = std::make_unique<Entry>(gl_, vertex_, fragment_, what_, features, locate_);
-    gl_.UseProgram(entry->program.Id());
     return *entry;
   }
 
