@@ -88,8 +88,11 @@ struct MpiCommunicator::Impl {
   std::list<Pending> pending;
   PerformanceMonitor* monitor = nullptr;
 
-  void check(int code, const std::string& what) const {
-    if (code != MPI_SUCCESS) throw net::NetError(who + ": " + what + ": " + mpiText(code));
+  // `what`, and the peer when there is one, e.g. "send to rank 2"; the text
+  // is built only on failure, since the waits call this for every poll.
+  void check(int code, const char* what, int peer = -1) const {
+    if (code != MPI_SUCCESS)
+      throw net::NetError(who + ": " + what + (peer >= 0 ? " " + RankText(peer) : "") + ": " + mpiText(code));
   }
 
   // Everything that arrived goes into the mailbox, oversized messages
@@ -116,12 +119,12 @@ struct MpiCommunicator::Impl {
       }
       std::vector<std::byte> bytes(std::size_t(count), std::byte{0});
       MPI_Request request;
-      check(MPI_Imrecv(bytes.data(), count, MPI_BYTE, &message, &request), "receive from " + RankText(source));
+      check(MPI_Imrecv(bytes.data(), count, MPI_BYTE, &message, &request), "receive from", source);
       // The data of a long message comes once the sender's MPI moves it.
       const auto deadline = Clock::now() + options.timeout;
       Backoff backoff;
       for (int done = 0;;) {
-        check(MPI_Test(&request, &done, MPI_STATUS_IGNORE), "receive from " + RankText(source));
+        check(MPI_Test(&request, &done, MPI_STATUS_IGNORE), "receive from", source);
         if (done) break;
         if (Clock::now() >= deadline) {
           MPI_Cancel(&request);
@@ -256,7 +259,7 @@ void MpiCommunicator::doSend(int rank, std::uint32_t tag, std::vector<std::byte>
   const auto deadline = Clock::now() + Timeout();
   Backoff backoff;
   for (int done = 0;;) {
-    impl_->check(MPI_Test(&p.request, &done, MPI_STATUS_IGNORE), "send to " + RankText(rank));
+    impl_->check(MPI_Test(&p.request, &done, MPI_STATUS_IGNORE), "send to", rank);
     if (done) break;
     if (Clock::now() >= deadline)
       throw net::NetError(Who() + ": send to " + RankText(rank) + " did not complete within " +
@@ -274,7 +277,7 @@ bool MpiCommunicator::doReceive(int rank, std::uint32_t tag, std::chrono::millis
   for (;;) {
     impl_->drain();
     impl_->reap();
-    if (impl_->mailbox.Take(rank, tag, Frame(), std::chrono::milliseconds(0), out, Who())) return true;
+    if (impl_->mailbox.Take(rank, tag, Frame(), std::chrono::milliseconds(0), out, impl_->who)) return true;
     if (Clock::now() >= deadline) return false;
     backoff.Pause();
   }
