@@ -57,6 +57,7 @@ class ByteWriter {
   void PutArray(const T* values, std::size_t n) {  // raw arithmetic array, no count
     PutBytes(std::as_bytes(std::span(values, n)));
   }
+  void Reserve(std::size_t n) { bytes_.reserve(n); }
   std::vector<std::byte>& Bytes() { return bytes_; }
   std::vector<std::byte> Take() { return std::move(bytes_); }
   std::size_t Size() const { return bytes_.size(); }

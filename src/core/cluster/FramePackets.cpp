@@ -1,6 +1,7 @@
 #include "core/cluster/FramePackets.h"
 
 #include "core/base/Lz4.h"
+#include "core/compositing/Communicator.h"
 
 namespace aura {
 namespace {
@@ -9,6 +10,8 @@ constexpr std::uint32_t kMaxEvents = 1u << 16;
 constexpr const char* kDisplayTiles = "DisplayTiles message";
 // i32 layer, 4 x u32 region, u8 format: the bytes of a tile without pixels.
 constexpr std::size_t kTileHeaderBytes = 21;
+// 4 x u32 rank, world size, width, height, u8 format, u32 tile count.
+constexpr std::size_t kPieceHeaderBytes = 21;
 
 constexpr std::uint32_t kMaxFrameSide = 16384;  // Config's Display width and height limit
 
@@ -113,7 +116,13 @@ std::vector<ReplicaReport> UnpackFrameDone(const net::Message& message) {
 }
 
 net::Message PackDisplayTiles(const DisplayPiece& piece, std::uint64_t frame, Compress compress) {
+  // Reserved whole, so that the frame's pixels are copied in once and a
+  // communicator's trailer (kSendSpare) fits behind them without moving them.
+  std::size_t bytes = kPieceHeaderBytes + kSendSpare;
+  for (const Tile& tile : piece.tiles)
+    bytes += kTileHeaderBytes + tile.pixels.ByteSize() + tile.depth.size() * sizeof(float);
   ByteWriter w;
+  w.Reserve(bytes);
   w.Put(piece.rank);
   w.Put(piece.worldSize);
   w.Put(piece.width);
