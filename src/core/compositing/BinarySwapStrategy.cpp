@@ -49,7 +49,8 @@ class BinarySwapStrategy final : public CompositingStrategy {
       exchange.Send(x.partner, tag, round.send);
       exchange.Receive(x.partner, tag, round.keep, x.partnerInFront ? Side::Front : Side::Behind);
     }
-    if (!schedule.tile.Empty()) result.tiles.push_back(Tile{schedule.tile, CopyRegion(image, schedule.tile)});
+    const Region sent = SentRegion(image, schedule.tile, ctx);
+    if (!sent.Empty()) result.tiles.push_back(Tile{sent, CopyRegion(image, sent)});
     return result;
   }
 };

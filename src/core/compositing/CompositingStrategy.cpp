@@ -37,6 +37,10 @@ int PositionOf(std::span<const int> order, int rank) {
   return -1;
 }
 
+Region SentRegion(const Image& image, const Region& region, const CompositeContext& ctx) {
+  return ctx.sparse == Sparse::Off ? region : ActiveBounds(image, region);
+}
+
 std::unique_ptr<CompositingStrategy> CreateStrategy(std::string_view name) {
   const StrategyInfo* s = FindStrategy(name);
   AURA_ASSERT(s, "aura::CreateStrategy(): unknown compositing strategy \"" + std::string(name) + "\" (known: " +

@@ -67,4 +67,10 @@ std::unique_ptr<CompositingStrategy> MakeStencilStrategy();
 // permutation).
 int PositionOf(std::span<const int> order, int rank);
 
+// For the strategy files: the part of `region` a rank sends to the display.
+// Off: all of it. With a sparse setting, the bounding rectangle of its pixels
+// with alpha != 0 (empty if there are none): the tile format carries any
+// region, and the display's image is transparent where no tile lands.
+Region SentRegion(const Image& image, const Region& region, const CompositeContext& ctx);
+
 }  // namespace aura

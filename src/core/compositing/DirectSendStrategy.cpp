@@ -30,7 +30,8 @@ class DirectSendStrategy final : public CompositingStrategy {
     for (int q = position + 1; q < n; ++q) exchange.Receive(ctx.order[q], kStripTag, mine, Side::Front);
 
     CompositeResult result;
-    if (!mine.Empty()) result.tiles.push_back(Tile{mine, CopyRegion(image, mine)});
+    const Region sent = SentRegion(image, mine, ctx);
+    if (!sent.Empty()) result.tiles.push_back(Tile{sent, CopyRegion(image, sent)});
     return result;
   }
 };

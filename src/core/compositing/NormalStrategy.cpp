@@ -1,10 +1,8 @@
 // Normal mode (thesis 4.3.1): no compositing among the ranks. Each rank's
 // whole image goes to the display as a layer at its position in the order;
 // the display composites the n layers back to front (AssembleFinalImage).
-// With a sparse setting the layer shrinks to the bounding rectangle of the
-// image's pixels with alpha != 0 (none if there are none): the tile format
-// carries any region, and what it leaves out is transparent, which `over`
-// leaves unchanged.
+// With a sparse setting the layer shrinks to SentRegion: what it leaves out
+// is transparent, which `over` leaves unchanged.
 #include "core/compositing/CompositingStrategy.h"
 
 namespace aura {
@@ -14,7 +12,7 @@ class NormalStrategy final : public CompositingStrategy {
   CompositeResult doComposite(Image& image, const CompositeContext& ctx, const Compositor&) const override {
     CompositeResult result;
     const Region whole = FullRegion(image);
-    const Region layer = ctx.sparse == Sparse::Off ? whole : ActiveBounds(image, whole);
+    const Region layer = SentRegion(image, whole, ctx);
     const int position = PositionOf(ctx.order, ctx.comm.Rank());
     if (layer == whole)
       result.tiles.push_back(Tile{whole, std::move(image), position});

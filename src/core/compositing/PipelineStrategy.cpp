@@ -53,7 +53,8 @@ class PipelineStrategy final : public CompositingStrategy {
 
     CompositeResult result;
     const Region finished = strip(current);
-    if (!finished.Empty()) result.tiles.push_back(Tile{finished, CopyRegion(image, finished)});
+    const Region sent = SentRegion(image, finished, ctx);
+    if (!sent.Empty()) result.tiles.push_back(Tile{sent, CopyRegion(image, sent)});
     return result;
   }
 };
