@@ -9,8 +9,11 @@
 # OUT/icet.md. Benchmark-only: without mpirun or aura-bench-icet (built when
 # IceT and MPI are installed, bench/setup-paraview.sh) it says so and exits 0.
 #
-#   bench/compare-icet.sh [--ranks "2 4 8"] [--sizes "512 1024"] [--frames 25] [--warmup 3]
-#                         [--build build] [--out BUILD/bench/compare-icet]
+# Aura runs with each SortLast sparse form of --sparse (IceT always
+# composites its sparse images: rle is the like for like).
+#
+#   bench/compare-icet.sh [--ranks "2 4 8"] [--sizes "512 1024"] [--sparse "off rle"] [--frames 25]
+#                         [--warmup 3] [--build build] [--out BUILD/bench/compare-icet]
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 cd "$root"
@@ -18,6 +21,7 @@ source bench/lib.sh
 
 ranks="2 4 8"
 sizes="512 1024"
+sparse="off rle"
 frames=25
 warmup=3
 build=build
@@ -26,11 +30,12 @@ while (($#)); do
   case "$1" in
     --ranks) ranks=$2; shift 2 ;;
     --sizes) sizes=$2; shift 2 ;;
+    --sparse) sparse=$2; shift 2 ;;
     --frames) frames=$2; shift 2 ;;
     --warmup) warmup=$2; shift 2 ;;
     --build) build=$2; shift 2 ;;
     --out) out=$2; shift 2 ;;
-    -h|--help) sed -n '2,13p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,16p' "$0"; exit 0 ;;
     *) echo "compare-icet: unknown option $1 (see --help)" >&2; exit 2 ;;
   esac
 done
@@ -74,7 +79,8 @@ for size in $sizes; do
       extra=(--aura tcp mpi)
       [ "$transport" = vader ] || extra=(--aura mpi)  # Aura's own TCP is the same either way: timed once
       bench=("${mpi[@]}" "${btl[@]}" -np "$n" "$build/bench/aura-bench-icet" --images "$images" --frames "$frames"
-             --warmup "$warmup" --csv "$csv" --transport "$transport" --out "$out/final-$n-$size-$transport" "${extra[@]}")
+             --warmup "$warmup" --csv "$csv" --transport "$transport" --out "$out/final-$n-$size-$transport" "${extra[@]}"
+             --sparse $sparse)
       echo "compare-icet: n=$n ${size}x${size}: compositing, MPI over $transport"
       "${bench[@]}" >"$out/bench-$n-$size-$transport.log" 2>&1 || {
         echo "compare-icet: aura-bench-icet failed, see $out/bench-$n-$size-$transport.log" >&2

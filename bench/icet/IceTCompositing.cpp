@@ -64,6 +64,7 @@ struct Options {
   std::string out;
   std::string transport = "default";
   std::vector<std::string> auraTransports{"tcp", "mpi"};  // Aura's transports to time
+  std::vector<std::string> sparse{"off"};                 // the SortLast sparse forms Aura's strategies use
 };
 
 struct IceTConfig {
@@ -294,9 +295,10 @@ Image gatherTiles(aura::Communicator& comm, aura::CompositeResult result, unsign
   return aura::AssembleFinalImage(width, height, Image::Format::RGBA8, tiles, aura::CpuCompositor());
 }
 
-// Aura's strategies over `comm`; `library` names the transport in the CSV.
-void runAura(const Options& o, aura::Communicator& comm, const std::string& library, const Image& mine,
-             const std::vector<int>& order, Report& report) {
+// Aura's strategies over `comm` with the sparse form `form`; `library` names
+// the transport in the CSV, "+form" the form unless it is off.
+void runAura(const Options& o, aura::Communicator& comm, const std::string& library, const std::string& form,
+             const Image& mine, const std::vector<int>& order, Report& report) {
   // The k-d tree's pairing when the order comes from it (the bsp order does), else one from the order.
   aura::SwapPlan plan;
   std::string planName = "tree plan";
@@ -306,8 +308,8 @@ void runAura(const Options& o, aura::Communicator& comm, const std::string& libr
     plan = aura::SwapPlanFromOrder(order);
     planName = "order plan";
   }
-  const aura::CompositeContext context{comm, order, &plan, nullptr};
-  std::uint64_t frame = 0;
+  const aura::CompositeContext context{comm, order, &plan, nullptr, {}, aura::FindSparse(form)->sparse};
+  const std::string label = form == "off" ? library : library + "+" + form;
   for (const aura::StrategyInfo& info : aura::Strategies()) {
     if (info.needsDepth) continue;  // colour + depth: not a blending strategy
     const auto strategy = info.create();
@@ -317,14 +319,14 @@ void runAura(const Options& o, aura::Communicator& comm, const std::string& libr
       const auto ms = timeFrames(
           o, auraSync(comm),
           [&] {
-            comm.SetFrame(++frame);
+            comm.SetFrame(comm.Frame() + 1);
             work = mine;
           },
           [&] {
             aura::CompositeResult result = strategy->Composite(std::move(work), context);
             if (gather) final = gatherTiles(comm, std::move(result), mine.Width(), mine.Height());
           });
-      report.Add(library, std::string(info.name), info.usesSwapPlan ? planName : "", ms, gather ? &final : nullptr);
+      report.Add(label, std::string(info.name), info.usesSwapPlan ? planName : "", ms, gather ? &final : nullptr);
     }
   }
 }
@@ -340,13 +342,13 @@ void runAuraTcp(const Options& o, const Image& mine, const std::vector<int>& ord
   std::vector<aura::Endpoint> peers;
   for (const int p : ports) peers.push_back({"127.0.0.1", std::uint16_t(p)});
   comm.SetPeers(std::move(peers));
-  runAura(o, comm, "aura", mine, order, report);
+  for (const std::string& form : o.sparse) runAura(o, comm, "aura", form, mine, order, report);
 }
 
 // Over the MpiCommunicator: the same MPI transport as IceT's run.
 void runAuraMpi(const Options& o, const Image& mine, const std::vector<int>& order, Report& report) {
   aura::MpiCommunicator comm(worldRank(), worldSize(), {std::chrono::milliseconds(60000), 512u << 20});
-  runAura(o, comm, "aura-mpi", mine, order, report);
+  for (const std::string& form : o.sparse) runAura(o, comm, "aura-mpi", form, mine, order, report);
 }
 
 int run(const Options& o) {
@@ -391,6 +393,9 @@ int main(int argc, char** argv) {
   cli.add_option("--aura", o.auraTransports, "Aura's transports to time: tcp (its own, loopback), mpi (MpiCommunicator); none: IceT only")
       ->check(CLI::IsMember({"tcp", "mpi"}))
       ->expected(0, 2)
+      ->capture_default_str();
+  cli.add_option("--sparse", o.sparse, "the sparse forms (SortLast sparse) Aura's strategies use: off, rect, rle")
+      ->check(CLI::IsMember({"off", "rect", "rle"}))
       ->capture_default_str();
   int status = 0;
   try {

@@ -8,7 +8,8 @@ one round in which every rank receives 1/n of the image from all others,
 i.e. direct send; pipeline, which IceT lacks, with IceT's automatic choice.
 Aura runs over its own loopback TCP (library aura) and over MPI (aura-mpi,
 on the MPI transport of the row's run): Aura/IceT is given for both, the
-latter on the same transport."""
+latter on the same transport. A library "aura-mpi+rle" is Aura with that
+SortLast sparse form (aura-bench-icet --sparse): one row per form."""
 import collections
 import csv
 import sys
@@ -26,9 +27,15 @@ def main():
     diff_icet = {}
     details = {}
     transports = []
+    forms = []
     for r in rows:
+        library, _, form = r['library'].partition('+')
+        form = form or 'off'
+        if library != 'icet' and form not in forms:
+            forms.append(form)
+        r['library'] = library if library == 'icet' else library + '+' + form
         key = (int(r['ranks']), int(r['width']), r['library'], r['strategy'], r['result'])
-        transport = 'tcp-loopback' if r['library'] == 'aura' else r['transport']
+        transport = 'tcp-loopback' if library == 'aura' else r['transport']
         if r['library'] == 'icet' and transport not in transports:
             transports.append(transport)
         ms[key + (transport,)] = float(r['median_ms'])
@@ -39,7 +46,7 @@ def main():
 
     for result, title in (('image', 'final image on rank 0'), ('tiles', 'tiles only (no gather to rank 0)')):
         print('#### %s: median ms per frame\n' % title.capitalize())
-        head = ['n', 'size', 'Aura strategy', 'Aura ms', 'IceT strategy']
+        head = ['n', 'size', 'Aura strategy', 'sparse', 'Aura ms', 'IceT strategy']
         for t in transports:
             head += ['IceT ms (%s)' % t, 'Aura/IceT (%s)' % t, 'Aura-MPI ms (%s)' % t, 'Aura-MPI/IceT (%s)' % t]
         if result == 'image':
@@ -47,22 +54,23 @@ def main():
         print('| ' + ' | '.join(head) + ' |')
         print('|' + '---|' * len(head))
         for n, size in cases:
-            for aura, icet in PAIRS:
+            for (aura, icet), form in [(p, f) for p in PAIRS for f in forms]:
                 if result == 'tiles' and aura == 'normal':
                     continue  # normal leaves all the blending to rank 0: nothing to time without the gather
-                a = ms.get((n, size, 'aura', aura, result, 'tcp-loopback'))
+                own, mpi = 'aura+' + form, 'aura-mpi+' + form
+                a = ms.get((n, size, own, aura, result, 'tcp-loopback'))
                 if a is None:
                     continue
-                cells = [str(n), '%d²' % size, aura, '%.2f' % a, icet]
+                cells = [str(n), '%d²' % size, aura, form, '%.2f' % a, icet]
                 for t in transports:
                     i = ms.get((n, size, 'icet', icet, result, t))
-                    m = ms.get((n, size, 'aura-mpi', aura, result, t))
+                    m = ms.get((n, size, mpi, aura, result, t))
                     cells += ['%.2f' % i, '%.2f' % (a / i)] if i else ['-', '-']
                     cells += ['%.2f' % m, '%.2f' % (m / i)] if i and m else ['-', '-']
                 if result == 'image':
-                    cells.append('%s, %s' % (diff[(n, size, 'aura', aura, result, 'tcp-loopback')],
+                    cells.append('%s, %s' % (diff[(n, size, own, aura, result, 'tcp-loopback')],
                                              diff.get((n, size, 'icet', icet, result, transports[0]), '-')))
-                    cells.append(diff_icet[(n, size, 'aura', aura, result)] or '-')
+                    cells.append(diff_icet[(n, size, own, aura, result)] or '-')
                 print('| ' + ' | '.join(cells) + ' |')
         print()
 
