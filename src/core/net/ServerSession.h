@@ -1,6 +1,7 @@
 // The internals of Server: its state (Server.cpp: accepting, stopping) and
 // one accepted peer's session (ServerSession.cpp: the hello, reads, queued
-// writes, timeouts and the close). Included by those two files only.
+// writes and the close; ServerSessionTimers.cpp: its timeouts and
+// heartbeat). Included by those three files only.
 #pragma once
 
 #include "core/net/Asio.h"
@@ -153,5 +154,16 @@ class SessionImpl : public Session, public std::enable_shared_from_this<SessionI
   Hello peerHello_;
   HelloAcceptor helloCheck_;
 };
+
+template <class F>
+void SessionImpl::guard(F&& f) {
+  try {
+    f();
+  } catch (const std::exception& e) {
+    fail(std::string("internal error: ") + e.what());
+  } catch (...) {
+    fail("internal error");
+  }
+}
 
 }  // namespace aura::net
