@@ -46,6 +46,7 @@ if(Python3_Interpreter_FOUND)
 endif()
 
 aura_add_test(core/base/EndpointTest.cpp)
+aura_add_test(core/base/BackgroundJobTest.cpp)
 aura_add_test(core/scene/SceneGraphTest.cpp)
 aura_add_test(core/scene/TextureTest.cpp)
 aura_add_test(core/io/ImageTest.cpp)

@@ -85,6 +85,7 @@ struct Config {
     Sparse sparse = Sparse::Off;          // off | rect | rle: how ranks send mostly transparent images
     Compress compress = Compress::Off;    // off | lz4: every pixel message compressed, also to the display
     std::string transport = "tcp";        // tcp | mpi: how the slaves reach each other (mpi: under mpirun)
+    bool overlap = false;                 // frame N composites on a thread of its own while N+1 renders
   } sortLast;
   std::vector<ViewportConfig> viewports;  // at most one per type
   std::vector<std::string> plugins;       // shared libraries, resolved against the config's folder

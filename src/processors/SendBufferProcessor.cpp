@@ -42,6 +42,7 @@ void SendBufferProcessor::doConfigure(ProcessorParams& params, Environment& envi
   PerformanceMonitor* performance = environment.Performance().Enabled() ? &environment.Performance() : nullptr;
   compositor_->SetMonitor(performance);
   display_->SetMonitor(performance);
+  if (config.sortLast.overlap) worker_ = std::make_unique<BackgroundJob>();
 }
 
 void SendBufferProcessor::doProcess(Frame& frame) {
@@ -51,12 +52,25 @@ void SendBufferProcessor::doProcess(Frame& frame) {
   }
   Image image = std::move(*frame.image);
   frame.image.reset();
+  std::vector<int> order(session_->Visibility().begin(), session_->Visibility().end());
+  AURA_ASSERT(order.size() == session_->WorldSize(),
+              "aura::SendBufferProcessor: no visibility order (put sort_last before opengl)");
+  std::vector<float> depth;
+  if (info_->needsDepth) {
+    const PerfScope scope(&frame.environment.Performance(), "readback");
+    depth = frame.target.ReadDepth();
+  }
+  if (!worker_) return compositeAndSend(std::move(image), order, depth, frame.number);
+  // The previous frame's compositing ends first (and throws here if it failed).
+  worker_->Start([this, image = std::move(image), order = std::move(order), depth = std::move(depth),
+                  number = frame.number]() mutable { compositeAndSend(std::move(image), order, depth, number); });
+}
+
+void SendBufferProcessor::compositeAndSend(Image image, const std::vector<int>& order, const std::vector<float>& depth,
+                                           std::uint64_t frame) {
   // The render is premultiplied; the straight `over` wants straight colour
   // (the display converts the final image back).
   if (straight_) ToStraightAlpha(image);
-  const std::vector<int> order(session_->Visibility().begin(), session_->Visibility().end());
-  AURA_ASSERT(order.size() == session_->WorldSize(),
-              "aura::SendBufferProcessor: no visibility order (put sort_last before opengl)");
   DisplayPiece piece;
   piece.rank = session_->Rank();
   piece.worldSize = session_->WorldSize();
@@ -65,7 +79,7 @@ void SendBufferProcessor::doProcess(Frame& frame) {
   piece.format = image.GetFormat();
 
   Communicator& peers = session_->Peers();
-  peers.SetFrame(frame.number);
+  peers.SetFrame(frame);
   SwapPlan plan;
   if (info_->usesSwapPlan) plan = treeOrder_ ? SwapPlanFromTree(order) : SwapPlanFromOrder(order);
   CompositeContext ctx{.comm = peers, .order = order};
@@ -73,16 +87,14 @@ void SendBufferProcessor::doProcess(Frame& frame) {
   ctx.compositor = compositor_.get();
   ctx.sparse = sparse_;
   ctx.compress = compress_;
-  std::vector<float> depth;
-  if (info_->needsDepth) {
-    const PerfScope scope(&frame.environment.Performance(), "readback");
-    depth = frame.target.ReadDepth();
-  }
   ctx.depth = depth;
   piece.tiles = strategy_->Composite(std::move(image), ctx).tiles;
-  display_->Send(PackDisplayTiles(piece, frame.number, compress_));
+  display_->Send(PackDisplayTiles(piece, frame, compress_));
 }
 
-void SendBufferProcessor::doFinish() { display_->Close(); }
+void SendBufferProcessor::doFinish() {
+  if (worker_) worker_->Wait();
+  display_->Close();
+}
 
 }  // namespace aura

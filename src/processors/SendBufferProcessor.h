@@ -2,9 +2,12 @@
 // with the other ranks' (<SortLast mode>), sending the result to the display.
 #pragma once
 
+#include <cstdint>
 #include <memory>
+#include <vector>
 
 #include "aura/sdk/Processor.h"
+#include "core/base/BackgroundJob.h"
 #include "core/compositing/CompositingStrategy.h"
 
 namespace aura {
@@ -23,7 +26,9 @@ class Connection;
 // it is empty (binary swap's folded ranks), so the display knows the rank is
 // alive. A mode that needs depth (stencil) also reads the depth buffer back
 // for the strategy; <SortLast compose="gl"> blends with a GlCompositor in
-// this slave's own context. docs/processors/send_buffer.md.
+// this slave's own context. With <SortLast overlap="on"> the compositing and
+// the send run on a thread of their own (BackgroundJob) while the chain goes
+// on with the next frame. docs/processors/send_buffer.md.
 class SendBufferProcessor : public Processor {
  public:
   SendBufferProcessor();
@@ -33,6 +38,9 @@ class SendBufferProcessor : public Processor {
   void doConfigure(ProcessorParams& params, Environment& environment) override;
   void doProcess(Frame& frame) override;
   void doFinish() override;
+  // Composites this rank's image of `frame` and sends the result to the display.
+  void compositeAndSend(Image image, const std::vector<int>& order, const std::vector<float>& depth,
+                        std::uint64_t frame);
 
   ClusterSession* session_ = nullptr;
   const StrategyInfo* info_ = nullptr;
@@ -43,6 +51,8 @@ class SendBufferProcessor : public Processor {
   bool straight_ = false;  // <SortLast premultiplied="off">: composite straight colour
   bool treeOrder_ = true;  // the order is the k-d tree's (bsp): binary swap pairs by the tree
   net::Connection* display_ = nullptr;  // the session's (ClusterSession::Display)
+  // overlap: the thread of compositeAndSend; last, so that it ends first.
+  std::unique_ptr<BackgroundJob> worker_;
 };
 
 }  // namespace aura

@@ -252,12 +252,18 @@ TEST(Cluster, aSilentConnectionDuringWiringDoesNotKeepTheMasterOut) {
 // Sort-last in binary swap: a slave killed mid-session leaves its peers'
 // frame unfinished, and the display server names the ranks that did not
 // deliver once the frame is past Server timeoutMs, then stops with the master.
-TEST(Cluster, aSlaveKilledMidFrameIsReportedByTheDisplayServerAsMissing) {
-  const std::string dir = test::TempDir("ClusterDisplayMissing");
+// With SortLast overlap="on" too, where the peers learn it on their
+// compositing thread and report it at their next frame.
+class SlaveKilledMidFrame : public ::testing::TestWithParam<bool> {};
+
+TEST_P(SlaveKilledMidFrame, isReportedByTheDisplayServerAsMissing) {
+  const bool overlap = GetParam();
+  const std::string dir = test::TempDir(std::string("ClusterDisplayMissing") + (overlap ? "Overlap" : ""));
   const std::string cfg = writeConfig(dir, "tree", true, true, "binaryswap");
   const std::string vol = writeVolume(dir);
   const std::vector<std::string> env = {"AURA_TOKEN=missing-test", "LP_NUM_THREADS=1"};
   const std::vector<std::string> fast = {"--set", "Server.timeoutMs=1500"};
+  const std::string overlapSet = std::string("SortLast.overlap=") + (overlap ? "on" : "off");
   auto address = [](const test::Process& p, const std::string& what) {
     std::smatch m;
     const std::string log = p.Log();
@@ -275,7 +281,7 @@ TEST(Cluster, aSlaveKilledMidFrameIsReportedByTheDisplayServerAsMissing) {
   for (int r = 0; r < 4; ++r)
     slaves.push_back(std::make_unique<test::Process>(
         std::vector<std::string>{test::Program("aura-slave"), "--config", cfg, "--set", arsSet, "--set", displaySet,
-                                 fast[0], fast[1], "--rank-hint", std::to_string(r)},
+                                 fast[0], fast[1], "--set", overlapSet, "--rank-hint", std::to_string(r)},
         dir + "/slave" + std::to_string(r) + ".log", env));
   test::Process master({test::Program("aura-volume"), "--config", cfg, "--set", "Server.mode=remote", "--set", arsSet,
                         "--set", displaySet, fast[0], fast[1], "--volume", vol, "--frames", "100000"},
@@ -300,7 +306,11 @@ TEST(Cluster, aSlaveKilledMidFrameIsReportedByTheDisplayServerAsMissing) {
   // The peers fail their frame too, and the master reports the failure and exits.
   EXPECT_EQ(master.Wait(10), 1) << master.Log();
   EXPECT_EQ(display.Wait(10), 0) << display.Log();
+  for (int r : {0, 1, 3}) EXPECT_NE(slaves[std::size_t(r)]->Wait(10), 0) << slaves[std::size_t(r)]->Log();
 }
+
+INSTANTIATE_TEST_SUITE_P(Overlap, SlaveKilledMidFrame, ::testing::Bool(),
+                         [](const auto& info) { return std::string(info.param ? "on" : "off"); });
 
 // A frozen slave (SIGSTOP) closes nothing: its peers time out on it and say
 // so before they go, to the display and up the tree, so the display and the

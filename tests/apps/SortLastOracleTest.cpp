@@ -24,7 +24,8 @@ void checkOracle(const test::VolumeOracle& o, int ranks) {
   const std::string dir = test::TempDir("SortLastOracle-" + o.method + "-" + o.mode + "-" + std::to_string(ranks) +
                                         "-" + o.framebuffer + (o.volume.empty() ? "" : "-ct") +
                                         (o.premultiplied ? "" : "-straight") + "-" + o.sparse + "-" + o.compress +
-                                        (o.lopsided ? "-lopsided-" : "-") + o.balance + "-" + o.transport);
+                                        (o.lopsided ? "-lopsided-" : "-") + o.balance + "-" + o.transport +
+                                        (o.overlap ? "-overlap" : ""));
   const test::OracleScene scene = test::WriteVolumeScene(dir, o);
   ASSERT_NO_FATAL_FAILURE(test::RenderReference(scene));
   ASSERT_NO_FATAL_FAILURE(test::RenderOnRanks(scene, ranks, "sortlast"));
@@ -99,6 +100,20 @@ INSTANTIATE_TEST_SUITE_P(EveryMode, SortLastOracleLz4,
                          ::testing::Combine(::testing::Values("normal", "binaryswap", "directsend", "pipeline"),
                                             ::testing::Values("off", "rle")),
                          [](const auto& info) { return std::get<0>(info.param) + "_" + std::get<1>(info.param); });
+
+// overlap="on": each slave composites frame N on its own thread while it
+// renders frame N+1; every mode, on 3 ranks (binary swap folds one).
+class SortLastOracleOverlap : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(SortLastOracleOverlap, nRanksCompositeToTheOneRankImage) {
+  test::VolumeOracle o;
+  o.mode = GetParam();
+  o.overlap = true;
+  checkOracle(o, 3);
+}
+
+INSTANTIATE_TEST_SUITE_P(EveryMode, SortLastOracleOverlap,
+                         ::testing::Values("normal", "binaryswap", "directsend", "pipeline"));
 
 // Balanced cuts (the default, <SortLast balance="voxels">) on a volume whose
 // content lies in 20 of its 48 x layers, so that the cuts move far from the

@@ -63,7 +63,7 @@ OracleScene WriteVolumeScene(const std::string& dir, const VolumeOracle& o) {
       << "\" earlyTermination=\"1\" background=\"0 0 0 0\"/>\n"
       << "  <SortLast mode=\"" << o.mode << "\" order=\"bsp\" premultiplied=\"" << (o.premultiplied ? "on" : "off")
       << "\" sparse=\"" << o.sparse << "\" compress=\"" << o.compress << "\" balance=\"" << o.balance
-      << "\" transport=\"" << o.transport << "\"/>\n"
+      << "\" transport=\"" << o.transport << "\" overlap=\"" << (o.overlap ? "on" : "off") << "\"/>\n"
       << kViewports << "</Aura>\n";
   // Along -y, oblique, and close on the diagonal (volume radius 1).
   OracleScene scene{dir, dir + "/aura.cfg",

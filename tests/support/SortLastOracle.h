@@ -45,6 +45,7 @@ struct VolumeOracle {
   std::string balance = "voxels";  // SortLast balance
   std::string transport = "tcp";   // SortLast transport; mpi: the slaves under mpirun
   bool lopsided = false;           // the synthetic volume 48x24x16, clear (0) but for x < 20
+  bool overlap = false;            // SortLast overlap: compositing on its own thread
 };
 
 // The synthetic volume WriteVolumeScene writes into dir (vol.mhd), its path.

@@ -4,4 +4,4 @@
 # tuning of the long-running processes, and LZ4 blocks (Lz4.h) for the
 # pixel messages.
 # may include: (nothing)
-target_sources(aura PRIVATE Error.cpp Image.cpp Endpoint.cpp Allocator.cpp Lz4.cpp)
+target_sources(aura PRIVATE Error.cpp Image.cpp Endpoint.cpp Allocator.cpp Lz4.cpp BackgroundJob.cpp)

@@ -207,6 +207,7 @@ const std::vector<AttributeRule>& attributeRules() {
       {"SortLast", "sparse", sparse()},
       {"SortLast", "compress", compress()},
       {"SortLast", "transport", choice(&C::sortLast, &C::SortLast::transport, {"tcp", "mpi"})},
+      {"SortLast", "overlap", onOff(&C::sortLast, &C::SortLast::overlap)},
 
       {"Performance", "enabled", onOff(&C::performance, &C::Performance::enabled)},
       {"Performance", "interval",

@@ -75,6 +75,12 @@ void CheckConfigRules(const Config& config) {
                       "\"tcp\": this Aura was built without MPI (install libopenmpi-dev and configure with "
                       "-DAURA_WITH_MPI=ON)");
   }
+  if (config.sortLast.overlap && config.sortLast.compose == "gl") {
+    const Where w = blame(config, "SortLast.overlap", "SortLast.compose");
+    throw ConfigError(w.file, w.line, "SortLast.overlap", "on",
+                      "compose=\"cpu\": overlap composites on a thread of its own, which has no GL context; or "
+                      "overlap=\"off\"");
+  }
   // The render target holds RGBA32F for rgba8 and rgba32f (GLRenderTarget).
   const std::uint64_t bytesPerPixel = config.renderer.framebuffer == "rgba16f" ? 8 : 16;
   const std::uint64_t bytes = std::uint64_t(config.display.width) * config.display.height * bytesPerPixel;

@@ -54,6 +54,16 @@ TEST(ConfigRules, aWindowNeedsGlfwAndTheErrorNamesTheLastOfTheTwoSettings) {
   EXPECT_EQ(ruleError(c).rfind("win.cfg:3: Display.mode: bad value \"window\"", 0), 0u) << ruleError(c);
 }
 
+// overlap composites on a thread without a GL context: not with compose="gl".
+TEST(ConfigRules, overlapNeedsCpuBlending) {
+  Config c = ParseConfig("<Aura>\n<SortLast overlap=\"on\"/>\n</Aura>\n", "overlap.cfg");
+  EXPECT_TRUE(c.sortLast.overlap);
+  EXPECT_NO_THROW(CheckConfigRules(c));
+  ApplyOverride(c, "SortLast.compose=gl");
+  EXPECT_EQ(ruleError(c), "command line:0: SortLast.overlap: bad value \"on\" (expected compose=\"cpu\": overlap "
+                          "composites on a thread of its own, which has no GL context; or overlap=\"off\")");
+}
+
 // transport="mpi" needs a build with MPI; the error names the line.
 TEST(ConfigRules, theMpiTransportNeedsABuildWithMpi) {
   const Config c = ParseConfig("<Aura>\n<SortLast transport=\"mpi\"/>\n</Aura>\n", "mpi.cfg");

@@ -79,6 +79,7 @@ void expectSameSettings(const Config& a, const Config& b) {
   EXPECT_EQ(a.sortLast.sparse, b.sortLast.sparse);
   EXPECT_EQ(a.sortLast.compress, b.sortLast.compress);
   EXPECT_EQ(a.sortLast.transport, b.sortLast.transport);
+  EXPECT_EQ(a.sortLast.overlap, b.sortLast.overlap);
   EXPECT_EQ(a.performance.enabled, b.performance.enabled);
   EXPECT_EQ(a.performance.interval, b.performance.interval);
   EXPECT_EQ(a.performance.output, b.performance.output);
@@ -132,6 +133,7 @@ TEST(ConfigTest, defaultConfigFileHasTheDocumentedValues) {
   EXPECT_EQ(config.sortLast.order, "bsp");
   EXPECT_EQ(config.sortLast.balance, "blocks");
   EXPECT_EQ(config.sortLast.compose, "cpu");
+  EXPECT_FALSE(config.sortLast.overlap);
   EXPECT_FALSE(config.performance.enabled);
   EXPECT_EQ(config.performance.interval, 1u);
   EXPECT_EQ(config.performance.output, "aura-perf-%s.csv");
