@@ -82,7 +82,7 @@ struct Config {
     std::string order = "bsp";            // bsp | centroid
     std::string balance = "blocks";       // off | voxels | blocks: k-d cuts by voxel count or by work under the tf
     std::string compose = "cpu";          // cpu | gl
-    Sparse sparse = Sparse::Off;          // off | rect | rle: how ranks send mostly transparent images
+    Sparse sparse = Sparse::Rle;          // off | rect | rle: how ranks send mostly transparent images
     Compress compress = Compress::Off;    // off | lz4: every pixel message compressed, also to the display
     std::string transport = "tcp";        // tcp | mpi: how the slaves reach each other (mpi: under mpirun)
     bool overlap = false;                 // frame N composites on a thread of its own while N+1 renders
