@@ -306,7 +306,12 @@ TEST_P(SlaveKilledMidFrame, isReportedByTheDisplayServerAsMissing) {
   // The peers fail their frame too, and the master reports the failure and exits.
   EXPECT_EQ(master.Wait(10), 1) << master.Log();
   EXPECT_EQ(display.Wait(10), 0) << display.Log();
-  for (int r : {0, 1, 3}) EXPECT_NE(slaves[std::size_t(r)]->Wait(10), 0) << slaves[std::size_t(r)]->Log();
+  // The peers end too, neither hung nor crashed: with their own failure (1)
+  // or, when the master's goodbye comes first, cleanly (0).
+  for (int r : {0, 1, 3}) {
+    const int status = slaves[std::size_t(r)]->Wait(10);
+    EXPECT_TRUE(status == 0 || status == 1) << "slave " << r << ": " << status << "\n" << slaves[std::size_t(r)]->Log();
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Overlap, SlaveKilledMidFrame, ::testing::Bool(),
