@@ -18,8 +18,6 @@ using Clock = std::chrono::steady_clock;
 // that message before the peer reads it; this long at most.
 constexpr Ms kLinger{1000};
 
-std::string ms(Ms t) { return std::to_string(t.count()) + " ms"; }
-
 }  // namespace
 
 SessionImpl::SessionImpl(Server::Impl& server, tcp::socket socket, std::uint64_t id)

@@ -26,6 +26,9 @@ namespace aura::net {
 
 class SessionImpl;
 
+// "1500 ms": how the session's messages name a limit.
+inline std::string ms(std::chrono::milliseconds t) { return std::to_string(t.count()) + " ms"; }
+
 struct Server::Impl {
   Impl(ServerOptions o, ServerHandlers h) : options(std::move(o)), handlers(std::move(h)) {}
 

@@ -48,7 +48,7 @@ void SessionImpl::armSilence() {
       // Bytes this thread was too busy to read yet are no silence.
       boost::system::error_code e;
       if (self->stream_.Socket().available(e) > 0) return self->armSilence();
-      self->fail("silent for " + std::to_string(self->server_.options.timeout.count()) + " ms");
+      self->fail("silent for " + ms(self->server_.options.timeout));
     });
   });
 }
