@@ -14,7 +14,7 @@
 // peer_bytes: the most one rank sent to its peers per frame; display_bytes:
 // what the display received per frame (payloads).
 //   aura-bench-netcomposite --hosts "A0 A1 ... An" (--rank R | --display) --images DIR --mode M
-//                           [--sparse off|rect|rle] [--compress off|lz4] [--frames 8] [--warmup 2] [--port 7710]
+//                           [--sparse off|rect|rle] [--compress off|lz4|auto] [--frames 8] [--warmup 2] [--port 7710]
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
@@ -24,6 +24,7 @@
 #include <fstream>
 #include <iostream>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -100,7 +101,8 @@ void runRank(const Options& o) {
   const aura::SwapPlan plan = aura::SwapPlanFromTree(order);
   auto comm = connect(o, o.rank, n, o.port);
   auto link = connect(o, o.rank, n + 1, std::uint16_t(o.port + 1));
-  const aura::CompositeContext context{*comm, order, &plan, nullptr, {}, sparse->sparse, compress->compress};
+  aura::LinkModel links;
+  const aura::CompositeContext context{*comm, order, &plan, nullptr, {}, sparse->sparse, compress->compress, &links};
   link->Send(n, kReadyTag, {});  // both listen: the peers may connect (lazily, on their first send)
   for (std::uint64_t f = 1; f <= o.warmup + o.frames; ++f) {
     comm->SetFrame(f);
@@ -110,7 +112,12 @@ void runRank(const Options& o) {
     aura::CompositeResult result = strategy->Composite(mine, context);
     const aura::DisplayPiece piece{std::uint32_t(o.rank), std::uint32_t(n), mine.Width(), mine.Height(),
                                    Image::Format::RGBA8, std::move(result.tiles)};
-    link->Send(n, kTilesTag, aura::PackDisplayTiles(piece, f, compress->compress).payload);
+    aura::net::Message tiles = compress->compress == aura::Compress::Auto
+                                   ? aura::PackDisplayTilesAuto(piece, f, links, link->LinkRate(n))
+                                   : aura::PackDisplayTiles(piece, f, compress->compress);
+    // The type last (compress="auto" varies it per frame), where the display pops it.
+    tiles.payload.push_back(std::byte(tiles.type));
+    link->Send(n, kTilesTag, std::move(tiles.payload));
   }
   link->Send(n, kBytesTag, u64(comm->BytesSent() / o.frames));
   link->Receive(n, kGoTag);  // the display has everything: the links may close
@@ -130,7 +137,6 @@ Image sequentialComposite(const Options& o, const std::vector<int>& order) {
 void runDisplay(const Options& o) {
   const int n = ranks(o);
   const std::vector<int> order = aura::bench::ReadRankOrder(imagePath(o, "order") + ".txt", n);
-  const auto type = o.compress == "lz4" ? aura::net::MessageType::DisplayTilesLz4 : aura::net::MessageType::DisplayTiles;
   auto link = connect(o, n, n + 1, std::uint16_t(o.port + 1));
   std::cout << "listening" << std::endl;  // the ranks may start
   for (int r = 0; r < n; ++r) link->Receive(r, kReadyTag);
@@ -144,7 +150,11 @@ void runDisplay(const Options& o) {
     std::vector<aura::Tile> tiles;
     unsigned width = 0, height = 0;
     for (int r = 0; r < n; ++r) {
-      const aura::net::Message message{type, f, link->Receive(r, kTilesTag)};
+      std::vector<std::byte> payload = link->Receive(r, kTilesTag);
+      if (payload.empty()) throw std::runtime_error("rank " + std::to_string(r) + " sent no tiles message");
+      const auto type = aura::net::MessageType(payload.back());
+      payload.pop_back();
+      const aura::net::Message message{type, f, std::move(payload)};
       aura::DisplayPiece piece = aura::UnpackDisplayTiles(message);
       width = piece.width;
       height = piece.height;

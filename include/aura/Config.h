@@ -30,9 +30,10 @@ struct ViewportConfig {
 // rows, or only the pixels with alpha != 0. Its aura.cfg names are in the
 // compositing strategy table.
 enum class Sparse : std::uint8_t { Off, Rect, Rle };
-// LZ4 on top of that form (SortLast compress), for slow links; names in the
-// same table.
-enum class Compress : std::uint8_t { Off, Lz4 };
+// LZ4 on top of that form (SortLast compress), for slow links: never, on
+// every message, or per message where the link's measured rate says it pays
+// (Auto, core/compositing/LinkModel.h); names in the same table.
+enum class Compress : std::uint8_t { Off, Lz4, Auto };
 
 // Every field has the default that config/aura.cfg documents. Values are
 // parsed once, when the file is read: the fields hold typed values.
@@ -83,7 +84,7 @@ struct Config {
     std::string balance = "blocks";       // off | voxels | blocks: k-d cuts by voxel count or by work under the tf
     std::string compose = "cpu";          // cpu | gl
     Sparse sparse = Sparse::Rle;          // off | rect | rle: how ranks send mostly transparent images
-    Compress compress = Compress::Off;    // off | lz4: every pixel message compressed, also to the display
+    Compress compress = Compress::Off;    // off | lz4 | auto: LZ4 on the pixel messages, also to the display
     std::string transport = "tcp";        // tcp | mpi: how the slaves reach each other (mpi: under mpirun)
     bool overlap = false;                 // frame N composites on a thread of its own while N+1 renders
   } sortLast;

@@ -87,9 +87,12 @@ void SendBufferProcessor::compositeAndSend(Image image, const std::vector<int>& 
   ctx.compositor = compositor_.get();
   ctx.sparse = sparse_;
   ctx.compress = compress_;
+  ctx.links = &links_;
   ctx.depth = depth;
   piece.tiles = strategy_->Composite(std::move(image), ctx).tiles;
-  display_->Send(PackDisplayTiles(piece, frame, compress_));
+  display_->Send(compress_ == Compress::Auto
+                     ? PackDisplayTilesAuto(piece, frame, links_, display_->DeliveryRate())
+                     : PackDisplayTiles(piece, frame, compress_));
 }
 
 void SendBufferProcessor::doFinish() {

@@ -9,6 +9,7 @@
 #include "aura/sdk/Processor.h"
 #include "core/base/BackgroundJob.h"
 #include "core/compositing/CompositingStrategy.h"
+#include "core/compositing/LinkModel.h"
 
 namespace aura {
 
@@ -48,6 +49,7 @@ class SendBufferProcessor : public Processor {
   std::unique_ptr<Compositor> compositor_;
   Sparse sparse_ = Sparse::Off;
   Compress compress_ = Compress::Off;
+  LinkModel links_;  // compress="auto": what it measured, across frames
   bool straight_ = false;  // <SortLast premultiplied="off">: composite straight colour
   bool treeOrder_ = true;  // the order is the k-d tree's (bsp): binary swap pairs by the tree
   net::Connection* display_ = nullptr;  // the session's (ClusterSession::Display)

@@ -101,6 +101,22 @@ INSTANTIATE_TEST_SUITE_P(EveryMode, SortLastOracleLz4,
                                             ::testing::Values("off", "rle")),
                          [](const auto& info) { return std::get<0>(info.param) + "_" + std::get<1>(info.param); });
 
+// compress="auto": each message dense or LZ4 as its link's measured rate
+// says (on loopback mostly dense, after each link's first, compressed,
+// message), with the marker between slaves and either message type to the
+// display; normal mode decides on the display link alone.
+class SortLastOracleAuto : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(SortLastOracleAuto, nRanksCompositeToTheOneRankImage) {
+  test::VolumeOracle o;
+  o.mode = GetParam();
+  o.sparse = "rle";
+  o.compress = "auto";
+  checkOracle(o, 4);
+}
+
+INSTANTIATE_TEST_SUITE_P(TwoModes, SortLastOracleAuto, ::testing::Values("normal", "binaryswap"));
+
 // overlap="on": each slave composites frame N on its own thread while it
 // renders frame N+1; every mode, on 3 ranks (binary swap folds one).
 class SortLastOracleOverlap : public ::testing::TestWithParam<std::string> {};

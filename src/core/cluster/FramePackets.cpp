@@ -1,5 +1,7 @@
 #include "core/cluster/FramePackets.h"
 
+#include <chrono>
+
 #include "core/base/Lz4.h"
 #include "core/compositing/Communicator.h"
 
@@ -8,8 +10,6 @@ namespace {
 
 constexpr std::uint32_t kMaxEvents = 1u << 16;
 constexpr const char* kDisplayTiles = "DisplayTiles message";
-// i32 layer, 4 x u32 region, u8 format: the bytes of a tile without pixels.
-constexpr std::size_t kTileHeaderBytes = 21;
 // 4 x u32 rank, world size, width, height, u8 format, u32 tile count.
 constexpr std::size_t kPieceHeaderBytes = 21;
 
@@ -115,14 +115,17 @@ std::vector<ReplicaReport> UnpackFrameDone(const net::Message& message) {
   return reports;
 }
 
+std::size_t DisplayTilesBytes(const DisplayPiece& piece) {
+  std::size_t bytes = kPieceHeaderBytes;
+  for (const Tile& tile : piece.tiles) bytes += TileWireBytes(tile);
+  return bytes;
+}
+
 net::Message PackDisplayTiles(const DisplayPiece& piece, std::uint64_t frame, Compress compress) {
+  ByteWriter w;
   // Reserved whole, so that the frame's pixels are copied in once and a
   // communicator's trailer (kSendSpare) fits behind them without moving them.
-  std::size_t bytes = kPieceHeaderBytes + kSendSpare;
-  for (const Tile& tile : piece.tiles)
-    bytes += kTileHeaderBytes + tile.pixels.ByteSize() + tile.depth.size() * sizeof(float);
-  ByteWriter w;
-  w.Reserve(bytes);
+  w.Reserve(DisplayTilesBytes(piece) + kSendSpare);
   w.Put(piece.rank);
   w.Put(piece.worldSize);
   w.Put(piece.width);
@@ -132,6 +135,17 @@ net::Message PackDisplayTiles(const DisplayPiece& piece, std::uint64_t frame, Co
   for (const Tile& tile : piece.tiles) WriteTile(w, tile);
   if (compress == Compress::Lz4) return net::Message{net::MessageType::DisplayTilesLz4, frame, Lz4Compress(w.Take())};
   return net::Message{net::MessageType::DisplayTiles, frame, w.Take()};
+}
+
+net::Message PackDisplayTilesAuto(const DisplayPiece& piece, std::uint64_t frame, LinkModel& links,
+                                  std::optional<double> rate) {
+  const std::size_t dense = DisplayTilesBytes(piece);
+  if (!links.ShouldCompress(LinkModel::kDisplayLink, dense, rate)) return PackDisplayTiles(piece, frame);
+  const auto start = std::chrono::steady_clock::now();
+  net::Message m = PackDisplayTiles(piece, frame, Compress::Lz4);
+  links.Compressed(LinkModel::kDisplayLink, dense, m.payload.size(),
+                   std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  return m;
 }
 
 DisplayPiece UnpackDisplayTiles(const net::Message& message, std::size_t maxBytes) {

@@ -7,11 +7,13 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "aura/Config.h"
 #include "aura/Event.h"
 #include "aura/Image.h"
+#include "core/compositing/LinkModel.h"
 #include "core/compositing/Tile.h"
 #include "core/net/Message.h"
 
@@ -57,7 +59,15 @@ struct DisplayPiece {
 // 1 RGBA32F), u32 tileCount, then the tiles (WriteTile); the frame is in
 // the header. With Compress::Lz4 a DisplayTilesLz4 message: that payload as
 // an LZ4 block (core/base/Lz4.h).
+// Compress::Auto sends dense here; PackDisplayTilesAuto decides.
 net::Message PackDisplayTiles(const DisplayPiece& piece, std::uint64_t frame, Compress compress = Compress::Off);
+// compress="auto" on the display link: dense, or DisplayTilesLz4 where
+// `links` finds that LZ4 pays at the link's `rate` (LinkModel::kDisplayLink;
+// the compression is timed with the packing's one copy, which the dense
+// message also makes, so it errs towards dense).
+net::Message PackDisplayTilesAuto(const DisplayPiece& piece, std::uint64_t frame, LinkModel& links,
+                                  std::optional<double> rate);
+std::size_t DisplayTilesBytes(const DisplayPiece& piece);  // the dense payload's size
 // Either type; an LZ4 payload decompresses to at most `maxBytes` (the
 // display's maxMessageBytes, the bound of an uncompressed one). DecodeError
 // "DisplayTiles message: <field>: <what>" if malformed.

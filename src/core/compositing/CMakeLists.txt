@@ -7,7 +7,7 @@ target_sources(aura PRIVATE
   OverKernels.cpp AlphaConversion.cpp Region.cpp Tile.cpp Compositor.cpp CpuCompositor.cpp GlCompositor.cpp
   Sparse.cpp SparseRect.cpp SparseRle.cpp
   Communicator.cpp Mailbox.cpp InProcessGroup.cpp TcpCommunicator.cpp
-  CompositingStrategy.cpp StrategyTable.cpp PixelExchange.cpp SwapPlan.cpp
+  CompositingStrategy.cpp StrategyTable.cpp PixelExchange.cpp LinkModel.cpp SwapPlan.cpp
   NormalStrategy.cpp BinarySwapStrategy.cpp DirectSendStrategy.cpp PipelineStrategy.cpp
   StencilStrategy.cpp)
 if(AURA_WITH_MPI)

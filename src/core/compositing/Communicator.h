@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -43,6 +44,11 @@ class Communicator {
   // to Timeout() for it.
   std::vector<std::byte> Receive(int rank, std::uint32_t tag);
 
+  // The measured bytes per second of the link from this rank to `rank`
+  // (the kernel's delivery rate for TCP); nothing if unknown, not yet sent
+  // on, or not measurable (in process, MPI). compress="auto" decides by it.
+  std::optional<double> LinkRate(int rank) const { return doLinkRate(rank); }
+
   void SetFrame(std::uint64_t frame);
   std::uint64_t Frame() const { return frame_; }
   void SetTimeout(std::chrono::milliseconds timeout) { timeout_ = timeout; }
@@ -77,6 +83,7 @@ class Communicator {
                          std::vector<std::byte>& out) = 0;
   virtual void doSetFrame(std::uint64_t frame) = 0;
   virtual void doSetMonitor(PerformanceMonitor*) {}
+  virtual std::optional<double> doLinkRate(int) const { return std::nullopt; }
 
   int rank_;
   int size_;

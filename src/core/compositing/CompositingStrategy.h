@@ -21,6 +21,7 @@
 namespace aura {
 
 struct SwapPlan;  // SwapPlan.h
+class LinkModel;  // LinkModel.h
 
 // Everything a strategy needs besides the image.
 struct CompositeContext {
@@ -31,6 +32,7 @@ struct CompositeContext {
   std::span<const float> depth{};        // this rank's window depths, rows as the image's (needsDepth)
   Sparse sparse = Sparse::Off;           // the form of every pixel message between ranks (SortLast sparse)
   Compress compress = Compress::Off;     // LZ4 on top of it (SortLast compress)
+  LinkModel* links = nullptr;            // compress Auto: decides per message; kept across frames
 };
 
 // What one rank sends to the display (possibly nothing).

@@ -9,6 +9,7 @@ namespace aura {
 
 struct InProcessGroup::Shared {
   std::vector<std::unique_ptr<Mailbox>> boxes;
+  std::optional<double> linkRate;
 };
 
 namespace {
@@ -17,8 +18,8 @@ using Ms = std::chrono::milliseconds;
 
 class InProcessCommunicator final : public Communicator {
  public:
-  InProcessCommunicator(int rank, int size, Ms timeout, std::vector<std::unique_ptr<Mailbox>>& boxes)
-      : Communicator(rank, size, timeout), boxes_(boxes) {}
+  InProcessCommunicator(int rank, int size, Ms timeout, InProcessGroup::Shared& shared)
+      : Communicator(rank, size, timeout), boxes_(shared.boxes), rate_(shared.linkRate) {}
 
  private:
   void doSend(int rank, std::uint32_t tag, std::vector<std::byte> bytes) override {
@@ -28,8 +29,10 @@ class InProcessCommunicator final : public Communicator {
     return boxes_[Rank()]->Take(rank, tag, Frame(), timeout, out, Who());
   }
   void doSetFrame(std::uint64_t frame) override { boxes_[Rank()]->Purge(frame); }
+  std::optional<double> doLinkRate(int) const override { return rate_; }
 
   std::vector<std::unique_ptr<Mailbox>>& boxes_;
+  const std::optional<double>& rate_;
 };
 
 }  // namespace
@@ -38,10 +41,12 @@ InProcessGroup::InProcessGroup(int size, std::chrono::milliseconds timeout) : sh
   AURA_ASSERT(size >= 1, "aura::InProcessGroup: a world of " + std::to_string(size) + " ranks");
   for (int r = 0; r < size; ++r) shared_->boxes.push_back(std::make_unique<Mailbox>());
   for (int r = 0; r < size; ++r)
-    ranks_.push_back(std::make_unique<InProcessCommunicator>(r, size, timeout, shared_->boxes));
+    ranks_.push_back(std::make_unique<InProcessCommunicator>(r, size, timeout, *shared_));
 }
 
 InProcessGroup::~InProcessGroup() = default;
+
+void InProcessGroup::SetLinkRate(std::optional<double> bytesPerSecond) { shared_->linkRate = bytesPerSecond; }
 
 Communicator& InProcessGroup::At(int rank) {
   AURA_ASSERT(rank >= 0 && rank < Size(), "aura::InProcessGroup::At(): rank " + std::to_string(rank) +

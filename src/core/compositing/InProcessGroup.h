@@ -3,6 +3,7 @@
 
 #include <chrono>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "core/compositing/Communicator.h"
@@ -20,9 +21,14 @@ class InProcessGroup {
 
   int Size() const { return int(ranks_.size()); }
   Communicator& At(int rank);
+  // What every rank's LinkRate() says from now on (default: nothing), as a
+  // link of that many bytes per second would: for compress="auto" tests.
+  // Before the ranks' threads start.
+  void SetLinkRate(std::optional<double> bytesPerSecond);
+
+  struct Shared;  // internal
 
  private:
-  struct Shared;
   std::shared_ptr<Shared> shared_;
   std::vector<std::unique_ptr<Communicator>> ranks_;
 };

@@ -1,14 +1,25 @@
 #include "core/compositing/PixelExchange.h"
 
+#include <chrono>
 #include <string>
+
+#include "aura/Error.h"
 
 #include "core/base/Bytes.h"
 #include "core/base/Lz4.h"
 #include "core/compositing/CompositingStrategy.h"
+#include "core/compositing/LinkModel.h"
 #include "core/compositing/Sparse.h"
 #include "core/net/Message.h"
 
 namespace aura {
+namespace {
+
+double secondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+}  // namespace
 
 std::vector<std::byte> ReceiveRegion(Communicator& comm, int from, std::uint32_t tag, const Region& region,
                                      Image::Format format) {
@@ -23,13 +34,34 @@ std::vector<std::byte> ReceiveRegion(Communicator& comm, int from, std::uint32_t
 }
 
 PixelExchange::PixelExchange(Image& image, const CompositeContext& ctx, const Compositor& compositor)
-    : image_(image), comm_(ctx.comm), compositor_(compositor), sparse_(ctx.sparse), compress_(ctx.compress) {}
+    : image_(image),
+      comm_(ctx.comm),
+      compositor_(compositor),
+      sparse_(ctx.sparse),
+      compress_(ctx.compress),
+      links_(ctx.links) {
+  AURA_ASSERT(compress_ != Compress::Auto || links_, "aura::PixelExchange: compress Auto without a LinkModel");
+}
 
 void PixelExchange::Send(int rank, std::uint32_t tag, const Region& region) {
-  const std::size_t spare = compress_ == Compress::Off ? kSendSpare : 0;
+  const std::size_t spare = compress_ == Compress::Lz4 ? 0 : kSendSpare;
   std::vector<std::byte> bytes = sparse_ == Sparse::Off ? PackRegion(image_, region, spare)
                                                         : EncodeRegion(image_, region, sparse_, spare);
   if (compress_ == Compress::Lz4) bytes = Lz4Compress(bytes, kSendSpare);
+  if (compress_ == Compress::Auto) {
+    std::byte marker = kDenseMarker;
+    if (links_->ShouldCompress(rank, bytes.size(), comm_.LinkRate(rank))) {
+      const auto start = std::chrono::steady_clock::now();
+      std::vector<std::byte> compressed = Lz4Compress(bytes, kSendSpare);
+      links_->Compressed(rank, bytes.size(), compressed.size(), secondsSince(start));
+      // A probe that did not shrink the message sends it dense.
+      if (compressed.size() < bytes.size()) {
+        bytes = std::move(compressed);
+        marker = kLz4Marker;
+      }
+    }
+    bytes.push_back(marker);  // within the spare capacity
+  }
   comm_.Send(rank, tag, std::move(bytes));
 }
 
@@ -41,9 +73,21 @@ void PixelExchange::bad(int rank, const std::string& what) const {
 std::vector<std::byte> PixelExchange::receive(int rank, std::uint32_t tag, const Region& region,
                                               std::size_t maxBytes) {
   if (compress_ == Compress::Off) return comm_.Receive(rank, tag);
-  const std::vector<std::byte> compressed = comm_.Receive(rank, tag);
+  std::vector<std::byte> message = comm_.Receive(rank, tag);
+  if (compress_ == Compress::Auto) {
+    if (message.empty()) bad(rank, "message for region " + region.ToString() + ": no compression marker");
+    const std::byte marker = message.back();
+    message.pop_back();
+    if (marker == kDenseMarker) return message;
+    if (marker != kLz4Marker)
+      bad(rank, "message for region " + region.ToString() + ": compression marker " +
+                    std::to_string(unsigned(marker)) + " (expected 0, dense, or 1, LZ4)");
+  }
   try {
-    return Lz4Decompress(compressed, maxBytes, "LZ4 message for region " + region.ToString());
+    const auto start = std::chrono::steady_clock::now();
+    std::vector<std::byte> bytes = Lz4Decompress(message, maxBytes, "LZ4 message for region " + region.ToString());
+    if (links_) links_->Decompressed(bytes.size(), secondsSince(start));
+    return bytes;
   } catch (const DecodeError& e) {
     bad(rank, e.what());
   }

@@ -15,6 +15,11 @@
 namespace aura {
 
 struct CompositeContext;  // CompositingStrategy.h
+class LinkModel;         // LinkModel.h
+
+// compress="auto": the byte after a message's bytes.
+inline constexpr std::byte kDenseMarker{0};
+inline constexpr std::byte kLz4Marker{1};
 
 // The message from `from` with `tag`, which must hold `region`'s pixels in
 // `format`: NetError "rank 0: rank 2 sent 100 bytes for region 8x8+0+0
@@ -31,7 +36,9 @@ std::vector<std::byte> ReceiveRegion(Communicator& comm, int from, std::uint32_t
 // arriving where the image is still transparent is pasted (PasteEncoded)
 // instead of blended: the same pixels, bit for bit when premultiplied.
 // With ctx.compress Lz4 every message is an LZ4 block of that form
-// (core/base/Lz4.h), decompressed to at most the region's dense size.
+// (core/base/Lz4.h), decompressed to at most the region's dense size. With
+// Auto, ctx.links decides per message, and a last byte says which it is
+// (kDenseMarker or kLz4Marker).
 class PixelExchange {
  public:
   PixelExchange(Image& image, const CompositeContext& ctx, const Compositor& compositor);
@@ -51,6 +58,7 @@ class PixelExchange {
 
   Sparse sparse_;
   Compress compress_;
+  LinkModel* links_;
   Region known_;   // the region whose active pixels `active_` bounds
   Region active_;  // holds every pixel of image_ inside known_ with alpha != 0
 };

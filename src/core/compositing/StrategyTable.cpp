@@ -27,6 +27,7 @@ constexpr std::array kSparseModes{
 constexpr std::array kCompressModes{
     CompressInfo{"off", Compress::Off},
     CompressInfo{"lz4", Compress::Lz4},
+    CompressInfo{"auto", Compress::Auto},
 };
 
 template <class Entry, std::size_t N>

@@ -199,6 +199,12 @@ bool TcpCommunicator::doReceive(int rank, std::uint32_t tag, std::chrono::millis
 
 void TcpCommunicator::doSetFrame(std::uint64_t frame) { impl_->mailbox.Purge(frame); }
 
+std::optional<double> TcpCommunicator::doLinkRate(int rank) const {
+  if (rank < 0 || rank >= Size()) return std::nullopt;
+  const auto& c = impl_->out[std::size_t(rank)];
+  return c ? c->DeliveryRate() : std::nullopt;
+}
+
 void TcpCommunicator::doSetMonitor(PerformanceMonitor* monitor) {
   {
     std::lock_guard lock(impl_->monitorMutex);

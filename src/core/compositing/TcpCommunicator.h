@@ -53,6 +53,7 @@ class TcpCommunicator final : public Communicator {
                  std::vector<std::byte>& out) override;
   void doSetFrame(std::uint64_t frame) override;
   void doSetMonitor(PerformanceMonitor* monitor) override;
+  std::optional<double> doLinkRate(int rank) const override;
 
   std::unique_ptr<Impl> impl_;
 };

@@ -61,6 +61,10 @@ void WriteTile(ByteWriter& w, const Tile& tile) {
   if (depth) w.PutArray(tile.depth.data(), tile.depth.size());
 }
 
+std::size_t TileWireBytes(const Tile& tile) {
+  return kTileHeaderBytes + tile.pixels.ByteSize() + tile.depth.size() * sizeof(float);
+}
+
 Tile ReadTile(ByteReader& r) {
   Tile tile;
   tile.layer = r.Get<std::int32_t>("layer");

@@ -2,6 +2,7 @@
 // display's assembly of them into the final image.
 #pragma once
 
+#include <cstddef>
 #include <span>
 #include <vector>
 
@@ -42,5 +43,7 @@ Image AssembleFinalImage(unsigned width, unsigned height, Image::Format format, 
 // wrong size.
 void WriteTile(ByteWriter& w, const Tile& tile);
 Tile ReadTile(ByteReader& r);
+inline constexpr std::size_t kTileHeaderBytes = 21;  // i32 layer, 4 x u32 region, u8 format
+std::size_t TileWireBytes(const Tile& tile);         // all it writes
 
 }  // namespace aura

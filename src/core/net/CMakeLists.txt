@@ -4,4 +4,4 @@
 # values and never reads the config or the environment (docs/protocol.md).
 # may include: base perf
 target_sources(aura PRIVATE
-  MessageTable.cpp Framing.cpp MessageBodies.cpp Hello.cpp Connection.cpp Listener.cpp Server.cpp ServerSession.cpp ServerSessionTimers.cpp TlsContext.cpp)
+  MessageTable.cpp Framing.cpp MessageBodies.cpp Hello.cpp Connection.cpp TcpInfo.cpp Listener.cpp Server.cpp ServerSession.cpp ServerSessionTimers.cpp TlsContext.cpp)

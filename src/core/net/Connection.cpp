@@ -2,6 +2,7 @@
 
 #include "core/net/ConnectionImpl.h"
 #include "core/net/Handshake.h"
+#include "core/net/TcpInfo.h"
 
 namespace aura::net {
 
@@ -127,6 +128,10 @@ std::string Connection::Describe() const { return impl_->describe(); }
 const Hello& Connection::PeerHello() const { return impl_->peerHello; }
 std::uint64_t Connection::BytesSent() const { return impl_->sent; }
 std::uint64_t Connection::BytesReceived() const { return impl_->received; }
+std::optional<double> Connection::DeliveryRate() const {
+  if (!impl_->open) return std::nullopt;
+  return TcpDeliveryRate(impl_->stream.Socket().native_handle());
+}
 void Connection::SetMonitor(PerformanceMonitor* monitor) { impl_->monitor = monitor; }
 void Connection::StartHeartbeat(std::chrono::milliseconds silence) {
   if (!impl_->stream.CarriesHeartbeats()) return;

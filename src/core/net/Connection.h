@@ -54,6 +54,10 @@ class Connection {
   const Hello& PeerHello() const;     // the peer's Hello (or Welcome), token cleared
   std::uint64_t BytesSent() const;    // every byte written, headers and hello included
   std::uint64_t BytesReceived() const;
+  // The kernel's latest measure of the bytes per second this connection
+  // delivers to the peer (Linux TCP_INFO's delivery rate, from the ACKs);
+  // nothing before any data was acknowledged or where the kernel has none.
+  std::optional<double> DeliveryRate() const;
   // Also adds every later byte to `monitor`'s counters (null: stop).
   void SetMonitor(PerformanceMonitor* monitor);
   std::chrono::milliseconds Timeout() const;

@@ -67,6 +67,27 @@ TEST(FramePackets, anLz4DisplayTilesMessageCarriesTheSamePiece) {
   }
 }
 
+// compress="auto" on the display link: LZ4 on a slow link, dense on a fast
+// one once the first message has been probed, dense at an unknown rate;
+// the same piece either way.
+TEST(FramePackets, autoPacksDisplayTilesAsTheLinkModelDecides) {
+  const DisplayPiece p = piece(1, 2, {test::SolidTile(Region{0, 0, kW, kH}, {0, 0, 0, 0}, 1)});
+  const net::Message plain = PackDisplayTiles(p, 7);
+  EXPECT_EQ(DisplayTilesBytes(p), plain.payload.size());
+  const auto typeOf = [&](LinkModel& links, std::optional<double> rate) {
+    const net::Message m = PackDisplayTilesAuto(p, 7, links, rate);
+    const DisplayPiece q = UnpackDisplayTiles(m);
+    EXPECT_EQ(std::memcmp(q.tiles.at(0).pixels.Data(), p.tiles[0].pixels.Data(), p.tiles[0].pixels.ByteSize()), 0);
+    return m.type;
+  };
+  LinkModel unknown, slow, fast;
+  EXPECT_EQ(typeOf(unknown, std::nullopt), net::MessageType::DisplayTiles);
+  for (int frame = 0; frame < 3; ++frame) EXPECT_EQ(typeOf(slow, 1e6), net::MessageType::DisplayTilesLz4) << frame;
+  EXPECT_EQ(typeOf(fast, 1e13), net::MessageType::DisplayTilesLz4);  // the probe
+  for (int frame = 1; frame < 3; ++frame) EXPECT_EQ(typeOf(fast, 1e13), net::MessageType::DisplayTiles) << frame;
+  EXPECT_TRUE(fast.Ratio(LinkModel::kDisplayLink));
+}
+
 TEST(FramePackets, malformedDisplayTilesNameTheField) {
   net::Message m = PackDisplayTiles(piece(0, 1, {test::SolidTile(Region{0, 0, 2, 2}, {1, 1, 1, 1})}), 0);
   m.payload.resize(m.payload.size() - 1);

@@ -638,12 +638,13 @@ TEST(Config, addressesAndSparseFormsAreParsedOnce) {
   EXPECT_EQ(Config().sortLast.sparse, Sparse::Rle);
   EXPECT_EQ(Config().sortLast.compress, Compress::Off);
   EXPECT_EQ(ParseConfig("<Aura><SortLast compress=\"lz4\"/></Aura>", "aura.cfg").sortLast.compress, Compress::Lz4);
+  EXPECT_EQ(ParseConfig("<Aura><SortLast compress=\"auto\"/></Aura>", "aura.cfg").sortLast.compress, Compress::Auto);
   EXPECT_EQ(Config().sortLast.transport, "tcp");
   EXPECT_EQ(ParseConfig("<Aura><SortLast transport=\"mpi\"/></Aura>", "aura.cfg").sortLast.transport, "mpi");
   EXPECT_EQ(parseError("<Aura><SortLast transport=\"ib\"/></Aura>"),
             "aura.cfg:1: SortLast.transport: bad value \"ib\" (expected one of: tcp, mpi)");
   EXPECT_EQ(parseError("<Aura><SortLast compress=\"zstd\"/></Aura>"),
-            "aura.cfg:1: SortLast.compress: bad value \"zstd\" (expected one of: off, lz4)");
+            "aura.cfg:1: SortLast.compress: bad value \"zstd\" (expected one of: off, lz4, auto)");
   EXPECT_EQ(parseError("<Aura><SortLast sparse=\"RLE\"/></Aura>"),
             "aura.cfg:1: SortLast.sparse: bad value \"RLE\" (expected one of: off, rect, rle)");
   EXPECT_EQ(parseError("<Aura><Server display=\"node 3:7900\"/></Aura>"),

@@ -201,6 +201,20 @@ TEST(Connection, byteCountersEqualWhatThePeerReceived) {
   EXPECT_EQ(p.server->BytesSent(), welcome + kHeaderSize);
 }
 
+// compress="auto" rates a link by it: the kernel's measure, from the ACKs.
+TEST(Connection, deliveryRateIsTheKernelsMeasureWhileOpen) {
+  Pair p;
+  p.client->Send(Message{MessageType::SceneUpdate, 1, payload(700000)});
+  EXPECT_EQ(p.server->Receive().payload.size(), 700000u);
+  p.server->Send(Message{MessageType::FrameDone, 1, {}});
+  p.client->Receive();  // by now the pixels were acknowledged
+  const auto rate = p.client->DeliveryRate();
+  ASSERT_TRUE(rate);
+  EXPECT_GT(*rate, 1e6);  // loopback: far above 1 MB/s
+  p.client->Close();
+  EXPECT_FALSE(p.client->DeliveryRate());
+}
+
 TEST(Connection, connectToAClosedPortNamesThePeer) {
   std::uint16_t port;
   {

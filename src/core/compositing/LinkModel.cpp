@@ -1,0 +1,59 @@
+#include "core/compositing/LinkModel.h"
+
+#include <algorithm>
+
+namespace aura {
+namespace {
+
+// Smooths a speed over messages: one slow compression (a preempted thread)
+// moves the estimate by a quarter.
+void smooth(std::optional<double>& estimate, double sample) {
+  estimate = estimate ? 0.75 * *estimate + 0.25 * sample : sample;
+}
+
+double best(const std::array<double, LinkModel::kRateWindow>& rates) {
+  return *std::max_element(rates.begin(), rates.end());
+}
+
+}  // namespace
+
+bool LinkModel::ShouldCompress(int link, std::size_t bytes, std::optional<double> rate) {
+  Link& l = links_[link];
+  if (rate && *rate > 0) {
+    l.rates[l.next] = *rate;
+    l.next = (l.next + 1) % kRateWindow;
+  }
+  const double r = best(l.rates);
+  if (r <= 0 || bytes == 0) return false;
+  if (!l.ratio || !compressSpeed_ || ++l.sinceProbe >= kProbeEvery) return true;
+  const double b = double(bytes);
+  const double decompress = decompressSpeed_.value_or(*compressSpeed_);
+  const double dense = b / r;
+  const double compressed = b / *compressSpeed_ + *l.ratio * b / r + b / decompress;
+  return compressed < dense;
+}
+
+void LinkModel::Compressed(int link, std::size_t in, std::size_t out, double seconds) {
+  if (in == 0) return;
+  Link& l = links_[link];
+  l.ratio = double(out) / double(in);
+  l.sinceProbe = 0;
+  smooth(compressSpeed_, double(in) / std::max(seconds, 1e-7));
+}
+
+void LinkModel::Decompressed(std::size_t out, double seconds) {
+  if (out > 0) smooth(decompressSpeed_, double(out) / std::max(seconds, 1e-7));
+}
+
+std::optional<double> LinkModel::Rate(int link) const {
+  const auto it = links_.find(link);
+  if (it == links_.end() || best(it->second.rates) <= 0) return std::nullopt;
+  return best(it->second.rates);
+}
+
+std::optional<double> LinkModel::Ratio(int link) const {
+  const auto it = links_.find(link);
+  return it == links_.end() ? std::nullopt : it->second.ratio;
+}
+
+}  // namespace aura

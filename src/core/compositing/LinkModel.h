@@ -1,0 +1,54 @@
+// SortLast compress="auto": whether LZ4 pays for a message on a link. Per
+// message it weighs sending the bytes as they are against compressing them,
+// sending the smaller bytes and decompressing them, from the link's measured
+// rate and what this process measured compressing (docs/compositing/sparse.md).
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <map>
+#include <optional>
+
+namespace aura {
+
+// One per process and session, kept across frames; one thread at a time.
+// A link is a peer rank, or kDisplayLink. The rate is the link's bytes per
+// second as the kernel measured it (Communicator::LinkRate,
+// net::Connection::DeliveryRate): an unknown rate compresses nothing. The
+// link's best rate of its last kRateWindow samples counts, since a sample
+// taken while the sender had nothing to send reads low. A link's first
+// message and every kProbeEvery-th after one that was compressed are
+// compressed anyway, to learn (and refresh) the ratio; the receiver's
+// decompression is taken to be as fast as this process's.
+class LinkModel {
+ public:
+  static constexpr int kDisplayLink = -1;
+  static constexpr std::size_t kRateWindow = 8;
+  static constexpr int kProbeEvery = 16;
+
+  // Whether to compress `bytes` for `link`; counts the message.
+  bool ShouldCompress(int link, std::size_t bytes, std::optional<double> rate);
+  // What compressing `in` bytes for `link` gave and took.
+  void Compressed(int link, std::size_t in, std::size_t out, double seconds);
+  // What decompressing to `out` bytes took, here.
+  void Decompressed(std::size_t out, double seconds);
+
+  // The estimates, for reports and tests: nothing until measured.
+  std::optional<double> Rate(int link) const;
+  std::optional<double> Ratio(int link) const;
+  std::optional<double> CompressSpeed() const { return compressSpeed_; }
+  std::optional<double> DecompressSpeed() const { return decompressSpeed_; }
+
+ private:
+  struct Link {
+    std::array<double, kRateWindow> rates{};  // the last samples, 0: none
+    std::size_t next = 0;
+    std::optional<double> ratio;              // compressed / dense bytes, last probe
+    int sinceProbe = 0;
+  };
+  std::map<int, Link> links_;
+  std::optional<double> compressSpeed_;    // dense bytes per second, smoothed
+  std::optional<double> decompressSpeed_;  // dense bytes per second, smoothed
+};
+
+}  // namespace aura
