@@ -84,7 +84,7 @@ struct Config {
     std::string balance = "blocks";       // off | voxels | blocks: k-d cuts by voxel count or by work under the tf
     std::string compose = "cpu";          // cpu | gl
     Sparse sparse = Sparse::Rle;          // off | rect | rle: how ranks send mostly transparent images
-    Compress compress = Compress::Off;    // off | lz4 | auto: LZ4 on the pixel messages, also to the display
+    Compress compress = Compress::Auto;   // off | lz4 | auto: LZ4 on the pixel messages, also to the display
     std::string transport = "tcp";        // tcp | mpi: how the slaves reach each other (mpi: under mpirun)
     bool overlap = false;                 // frame N composites on a thread of its own while N+1 renders
   } sortLast;

@@ -11,19 +11,26 @@ void smooth(std::optional<double>& estimate, double sample) {
   estimate = estimate ? 0.75 * *estimate + 0.25 * sample : sample;
 }
 
-double best(const std::array<double, LinkModel::kRateWindow>& rates) {
-  return *std::max_element(rates.begin(), rates.end());
+// The median of the samples taken (0 if none); the upper one of an even count.
+double median(const std::array<double, LinkModel::kRateWindow>& rates) {
+  std::array<double, LinkModel::kRateWindow> taken{};
+  const auto end = std::copy_if(rates.begin(), rates.end(), taken.begin(), [](double r) { return r > 0; });
+  const auto count = std::size_t(end - taken.begin());
+  if (count == 0) return 0;
+  std::nth_element(taken.begin(), taken.begin() + count / 2, end);
+  return taken[count / 2];
 }
 
 }  // namespace
 
 bool LinkModel::ShouldCompress(int link, std::size_t bytes, std::optional<double> rate) {
   Link& l = links_[link];
-  if (rate && *rate > 0) {
+  if (rate && *rate > 0 && l.lastBytes >= sampleBytes_) {
     l.rates[l.next] = *rate;
     l.next = (l.next + 1) % kRateWindow;
   }
-  const double r = best(l.rates);
+  l.lastBytes = bytes;
+  const double r = median(l.rates);
   if (r <= 0 || bytes == 0) return false;
   if (!l.ratio || !compressSpeed_ || ++l.sinceProbe >= kProbeEvery) return true;
   const double b = double(bytes);
@@ -37,6 +44,7 @@ void LinkModel::Compressed(int link, std::size_t in, std::size_t out, double sec
   if (in == 0) return;
   Link& l = links_[link];
   l.ratio = double(out) / double(in);
+  l.lastBytes = std::min(in, out);  // the smaller goes out
   l.sinceProbe = 0;
   smooth(compressSpeed_, double(in) / std::max(seconds, 1e-7));
 }
@@ -47,8 +55,8 @@ void LinkModel::Decompressed(std::size_t out, double seconds) {
 
 std::optional<double> LinkModel::Rate(int link) const {
   const auto it = links_.find(link);
-  if (it == links_.end() || best(it->second.rates) <= 0) return std::nullopt;
-  return best(it->second.rates);
+  if (it == links_.end() || median(it->second.rates) <= 0) return std::nullopt;
+  return median(it->second.rates);
 }
 
 std::optional<double> LinkModel::Ratio(int link) const {

@@ -15,8 +15,11 @@ namespace aura {
 // A link is a peer rank, or kDisplayLink. The rate is the link's bytes per
 // second as the kernel measured it (Communicator::LinkRate,
 // net::Connection::DeliveryRate): an unknown rate compresses nothing. The
-// link's best rate of its last kRateWindow samples counts, since a sample
-// taken while the sender had nothing to send reads low. A link's first
+// kernel's samples scatter (on a 100 Mbit/s link, 1.6 to 62 MB/s), and
+// read far too high after a small message (a shaper lets a short burst
+// through at line rate), so a sample counts only after a message of at
+// least kSampleBytes (what was sent), and the link's rate is the median of its last
+// kRateWindow samples. A link's first
 // message and every kProbeEvery-th after one that was compressed are
 // compressed anyway, to learn (and refresh) the ratio; the receiver's
 // decompression is taken to be as fast as this process's.
@@ -24,7 +27,11 @@ class LinkModel {
  public:
   static constexpr int kDisplayLink = -1;
   static constexpr std::size_t kRateWindow = 8;
+  static constexpr std::size_t kSampleBytes = 64 << 10;
   static constexpr int kProbeEvery = 16;
+
+  // `sampleBytes`: kSampleBytes, or less for tests with small images.
+  explicit LinkModel(std::size_t sampleBytes = kSampleBytes) : sampleBytes_(sampleBytes) {}
 
   // Whether to compress `bytes` for `link`; counts the message.
   bool ShouldCompress(int link, std::size_t bytes, std::optional<double> rate);
@@ -43,9 +50,11 @@ class LinkModel {
   struct Link {
     std::array<double, kRateWindow> rates{};  // the last samples, 0: none
     std::size_t next = 0;
+    std::size_t lastBytes = 0;                // the message the kernel's next sample follows
     std::optional<double> ratio;              // compressed / dense bytes, last probe
     int sinceProbe = 0;
   };
+  std::size_t sampleBytes_;
   std::map<int, Link> links_;
   std::optional<double> compressSpeed_;    // dense bytes per second, smoothed
   std::optional<double> decompressSpeed_;  // dense bytes per second, smoothed

@@ -80,7 +80,7 @@ TEST(FramePackets, autoPacksDisplayTilesAsTheLinkModelDecides) {
     EXPECT_EQ(std::memcmp(q.tiles.at(0).pixels.Data(), p.tiles[0].pixels.Data(), p.tiles[0].pixels.ByteSize()), 0);
     return m.type;
   };
-  LinkModel unknown, slow, fast;
+  LinkModel unknown(0), slow(0), fast(0);  // a small piece: every rate sample counts
   EXPECT_EQ(typeOf(unknown, std::nullopt), net::MessageType::DisplayTiles);
   for (int frame = 0; frame < 3; ++frame) EXPECT_EQ(typeOf(slow, 1e6), net::MessageType::DisplayTilesLz4) << frame;
   EXPECT_EQ(typeOf(fast, 1e13), net::MessageType::DisplayTilesLz4);  // the probe

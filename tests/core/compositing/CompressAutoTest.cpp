@@ -78,7 +78,7 @@ Outcome runOn(const std::function<Communicator&(int)>& at, int n, const std::str
 Outcome run(const std::string& mode, int n, Sparse sparse, Compress compress, std::optional<double> rate) {
   InProcessGroup group(n);
   group.SetLinkRate(rate);
-  std::vector<LinkModel> models(static_cast<std::size_t>(n));
+  std::vector<LinkModel> models(static_cast<std::size_t>(n), LinkModel(0));  // small images
   return runOn([&](int r) -> Communicator& { return group.At(r); }, n, mode, sparse, compress, models);
 }
 
@@ -125,7 +125,7 @@ TEST(CompressAutoTcp, linksAreRatedByTheKernelOnceARankSentOnThem) {
   }
   for (auto& c : ranks) c->SetPeers(peers);
   EXPECT_FALSE(ranks[0]->LinkRate(1));
-  std::vector<LinkModel> models(n);
+  std::vector<LinkModel> models(n, LinkModel(0));
   const Outcome tcp = runOn([&](int r) -> Communicator& { return *ranks[std::size_t(r)]; }, n, "binaryswap",
                             Sparse::Rle, Compress::Auto, models);
   EXPECT_TRUE(same(tcp.final, run("binaryswap", n, Sparse::Rle, Compress::Off, std::nullopt).final));

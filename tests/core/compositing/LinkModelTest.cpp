@@ -11,11 +11,13 @@ namespace {
 constexpr double kMB = 1e6;
 constexpr std::size_t kBytes = 1 << 20;
 
-// A model that has compressed one message for `link`: 1 MiB to a third in
-// 2 ms (about 520 MB/s), decompressed in 0.5 ms.
+// A model that has sent one message for `link` before the kernel had a
+// rate, then compressed one: 1 MiB to a third in 2 ms (about 520 MB/s),
+// decompressed in 0.5 ms.
 LinkModel measured(int link, double rate) {
   LinkModel m;
-  EXPECT_TRUE(m.ShouldCompress(link, kBytes, rate));  // the first message is a probe
+  EXPECT_FALSE(m.ShouldCompress(link, kBytes, std::nullopt));
+  EXPECT_TRUE(m.ShouldCompress(link, kBytes, rate));  // the first message with a rate is a probe
   m.Compressed(link, kBytes, kBytes / 3, 0.002);
   m.Decompressed(kBytes, 0.0005);
   return m;
@@ -66,19 +68,40 @@ TEST(LinkModel, theCrossoverFollowsTheMeasuredSpeeds) {
   EXPECT_FALSE(incompressible.ShouldCompress(1, kBytes, 11.8 * kMB));
 }
 
-TEST(LinkModel, aLinkIsAsFastAsItsBestRecentSample) {
+TEST(LinkModel, aLinksRateIsTheMedianOfItsRecentSamples) {
   LinkModel m = measured(1, 10000 * kMB);
-  // Low samples (the sender had little to send) do not make it slow ...
-  for (std::size_t i = 0; i + 1 < LinkModel::kRateWindow; ++i) {
-    EXPECT_FALSE(m.ShouldCompress(1, kBytes, 5 * kMB)) << i;
-  }
+  // One low sample, then another, do not make the fast link slow ...
+  EXPECT_FALSE(m.ShouldCompress(1, kBytes, 5 * kMB));
+  EXPECT_DOUBLE_EQ(*m.Rate(1), 10000 * kMB);  // the upper median of two
+  EXPECT_FALSE(m.ShouldCompress(1, kBytes, 10000 * kMB));
+  EXPECT_FALSE(m.ShouldCompress(1, kBytes, 5 * kMB));
   EXPECT_DOUBLE_EQ(*m.Rate(1), 10000 * kMB);
-  // ... until they are all the window holds.
+  // ... but a majority of low samples does.
   EXPECT_TRUE(m.ShouldCompress(1, kBytes, 5 * kMB));
   EXPECT_DOUBLE_EQ(*m.Rate(1), 5 * kMB);
+  // Once the window has turned over, only the new samples count.
+  for (std::size_t i = 0; i < LinkModel::kRateWindow; ++i) {
+    m.ShouldCompress(1, kBytes, 7 * kMB);
+    m.Compressed(1, kBytes, kBytes / 3, 0.002);
+  }
+  EXPECT_DOUBLE_EQ(*m.Rate(1), 7 * kMB);
   // Links are apart: the display link has no rate yet.
   EXPECT_FALSE(m.Rate(LinkModel::kDisplayLink));
   EXPECT_FALSE(m.ShouldCompress(LinkModel::kDisplayLink, kBytes, std::nullopt));
+}
+
+TEST(LinkModel, aSampleAfterASmallMessageIsIgnored) {
+  // A shaper lets a short burst through at line rate: the kernel's sample
+  // after 16 KiB reads far above the link.
+  LinkModel m = measured(1, 11.8 * kMB);
+  m.Compressed(1, kBytes, 16 << 10, 0.002);  // what went out was small
+  EXPECT_TRUE(m.ShouldCompress(1, 16 << 10, 5000 * kMB));
+  EXPECT_DOUBLE_EQ(*m.Rate(1), 11.8 * kMB);  // not taken
+  EXPECT_TRUE(m.ShouldCompress(1, kBytes, 5000 * kMB));
+  EXPECT_DOUBLE_EQ(*m.Rate(1), 11.8 * kMB);  // after the 16 KiB message: not taken either
+  m.Compressed(1, kBytes, kBytes / 3, 0.002);
+  m.ShouldCompress(1, kBytes, 12 * kMB);  // after a third of a MiB: taken
+  EXPECT_DOUBLE_EQ(*m.Rate(1), 12 * kMB);
 }
 
 }  // namespace

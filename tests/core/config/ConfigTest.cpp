@@ -636,7 +636,7 @@ TEST(Config, addressesAndSparseFormsAreParsedOnce) {
   EXPECT_EQ(ParseConfig("<Aura><Server display=\"\"/></Aura>", "aura.cfg").server.display, std::nullopt);
   EXPECT_EQ(ParseConfig("<Aura><SortLast sparse=\"rect\"/></Aura>", "aura.cfg").sortLast.sparse, Sparse::Rect);
   EXPECT_EQ(Config().sortLast.sparse, Sparse::Rle);
-  EXPECT_EQ(Config().sortLast.compress, Compress::Off);
+  EXPECT_EQ(Config().sortLast.compress, Compress::Auto);
   EXPECT_EQ(ParseConfig("<Aura><SortLast compress=\"lz4\"/></Aura>", "aura.cfg").sortLast.compress, Compress::Lz4);
   EXPECT_EQ(ParseConfig("<Aura><SortLast compress=\"auto\"/></Aura>", "aura.cfg").sortLast.compress, Compress::Auto);
   EXPECT_EQ(Config().sortLast.transport, "tcp");
