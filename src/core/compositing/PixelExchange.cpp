@@ -4,7 +4,6 @@
 #include <string>
 
 #include "aura/Error.h"
-
 #include "core/base/Bytes.h"
 #include "core/base/Lz4.h"
 #include "core/compositing/CompositingStrategy.h"
@@ -102,8 +101,9 @@ void PixelExchange::Receive(int rank, std::uint32_t tag, const Region& region, S
     }
     const std::vector<std::byte> bytes = receive(rank, tag, region, dense);
     if (bytes.size() != dense)
-      bad(rank, "LZ4 message for region " + region.ToString() + ": " + std::to_string(bytes.size()) +
-                    " bytes, expected " + std::to_string(dense));
+      bad(rank, std::string(compress_ == Compress::Lz4 ? "LZ4 message" : "message") + " for region " +
+                    region.ToString() + ": " + std::to_string(bytes.size()) + " bytes, expected " +
+                    std::to_string(dense));
     compositor_.Over(image_, region, bytes, side);
     return;
   }

@@ -164,7 +164,7 @@ TEST(CompressAutoMarker, aBadMarkerIsRejectedNamingTheSender) {
                  "1, LZ4)");
   std::vector<std::byte> shortDense(21);
   shortDense.back() = kDenseMarker;
-  expectRejected(shortDense, "rank 0: rank 1 sent a bad LZ4 message for region 7x2+0+0: 20 bytes, expected 56");
+  expectRejected(shortDense, "rank 0: rank 1 sent a bad message for region 7x2+0+0: 20 bytes, expected 56");
 }
 
 }  // namespace
