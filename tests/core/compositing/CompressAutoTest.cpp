@@ -93,7 +93,8 @@ TEST_P(CompressAuto, slowLinksCompressFastAndUnknownOnesSendDense) {
   for (const int n : {2, 3, 4}) {
     SCOPED_TRACE(mode + " n=" + std::to_string(n) + " sparse " + std::to_string(int(sparse)));
     const Outcome off = run(mode, n, sparse, Compress::Off, std::nullopt);
-    const Outcome slow = run(mode, n, sparse, Compress::Auto, 11.8e6);      // 100 Mbit/s
+    // 10 kB/s: LZ4 pays even if a compression was preempted (2 cores, tests in parallel).
+    const Outcome slow = run(mode, n, sparse, Compress::Auto, 1e4);
     const Outcome fast = run(mode, n, sparse, Compress::Auto, 1e12);        // far beyond LZ4's speed
     const Outcome unknown = run(mode, n, sparse, Compress::Auto, std::nullopt);
     EXPECT_TRUE(same(slow.final, off.final));
