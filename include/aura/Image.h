@@ -3,6 +3,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -17,6 +18,9 @@ class Image {
 
   Image() = default;
   Image(Format format, unsigned width, unsigned height);  // zero-filled
+  // A copy of `pixels`, rows as Data()'s (no zero fill first); UsageError
+  // unless they are exactly width x height pixels of `format`.
+  Image(Format format, unsigned width, unsigned height, std::span<const std::byte> pixels);
 
   Format GetFormat() const { return format_; }
   unsigned Width() const { return width_; }

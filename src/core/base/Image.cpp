@@ -17,6 +17,13 @@ Image::Image(Format format, unsigned width, unsigned height)
     : format_(format), width_(width), height_(height),
       data_(std::size_t(width) * height * (format == Format::RGBA8 ? 4 : 16)) {}
 
+Image::Image(Format format, unsigned width, unsigned height, std::span<const std::byte> pixels)
+    : format_(format), width_(width), height_(height), data_(pixels.begin(), pixels.end()) {
+  AURA_ASSERT(data_.size() == std::size_t(width) * height * BytesPerPixel(),
+              "aura::Image(): " + std::to_string(pixels.size()) + " bytes for " + std::to_string(width) + "x" +
+                  std::to_string(height) + " pixels");
+}
+
 Color Image::At(unsigned x, unsigned y) const {
   AURA_ASSERT(x < width_ && y < height_, "aura::Image::At(): coordinates out of range");
   const std::byte* p = data_.data() + (std::size_t(y) * width_ + x) * BytesPerPixel();

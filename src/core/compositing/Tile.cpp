@@ -1,7 +1,6 @@
 #include "core/compositing/Tile.h"
 
 #include <algorithm>
-#include <cstring>
 #include <string>
 
 #include "aura/Error.h"
@@ -82,9 +81,9 @@ Tile ReadTile(ByteReader& r) {
   if (tile.region.Pixels() > r.Remaining() / bpp)
     r.Fail("pixels: " + SizeText(tile.region.w, tile.region.h) + " " + FormatName(f) + (depth ? "+depth" : "") +
            " pixels need more than the " + std::to_string(r.Remaining()) + " bytes left");
-  tile.pixels = Image(f, tile.region.w, tile.region.h);
-  const auto bytes = r.GetBytes(tile.pixels.ByteSize(), "pixels");
-  if (!bytes.empty()) std::memcpy(tile.pixels.Data(), bytes.data(), bytes.size());
+  // Straight from the message: no zero fill first (the display's and the gather's hot path).
+  tile.pixels = Image(f, tile.region.w, tile.region.h,
+                      r.GetBytes(std::size_t(tile.region.Pixels()) * BytesPerPixel(f), "pixels"));
   if (depth) {
     tile.depth.resize(tile.region.Pixels());
     r.GetArray(tile.depth.data(), tile.depth.size(), "depth");

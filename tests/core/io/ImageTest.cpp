@@ -3,6 +3,7 @@
 
 #include <cstring>
 #include <filesystem>
+#include <vector>
 
 #include "aura/Error.h"
 #include "aura/Image.h"
@@ -10,6 +11,22 @@
 
 namespace aura {
 namespace {
+
+TEST(Image, anImageFromBytesCopiesThemAndChecksTheirSize) {
+  std::vector<std::byte> bytes(2 * 3 * 4);
+  for (std::size_t i = 0; i < bytes.size(); ++i) bytes[i] = std::byte(i * 7);
+  const Image image(Image::Format::RGBA8, 2, 3, bytes);
+  ASSERT_EQ(image.ByteSize(), bytes.size());
+  EXPECT_EQ(std::memcmp(image.Data(), bytes.data(), bytes.size()), 0);
+  EXPECT_NE(image.Data(), bytes.data());
+  EXPECT_EQ(Image(Image::Format::RGBA32F, 1, 1, std::vector<std::byte>(16)).ByteSize(), 16u);
+  try {
+    Image(Image::Format::RGBA32F, 2, 3, bytes);
+    FAIL() << "accepted";
+  } catch (const UsageError& e) {
+    EXPECT_STREQ(e.what(), "aura::Image(): 24 bytes for 2x3 pixels");
+  }
+}
 
 TEST(Image, pngRoundTripKeepsPixelsAndOrientation) {
   Image img(Image::Format::RGBA8, 5, 3);
