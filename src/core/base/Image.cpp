@@ -19,9 +19,10 @@ Image::Image(Format format, unsigned width, unsigned height)
 
 Image::Image(Format format, unsigned width, unsigned height, std::span<const std::byte> pixels)
     : format_(format), width_(width), height_(height), data_(pixels.begin(), pixels.end()) {
-  AURA_ASSERT(data_.size() == std::size_t(width) * height * BytesPerPixel(),
-              "aura::Image(): " + std::to_string(pixels.size()) + " bytes for " + std::to_string(width) + "x" +
-                  std::to_string(height) + " pixels");
+  const std::size_t expected = std::size_t(width) * height * BytesPerPixel();
+  AURA_ASSERT(data_.size() == expected, "aura::Image(): " + std::to_string(pixels.size()) + " bytes for " +
+                                            std::to_string(width) + "x" + std::to_string(height) + " pixels (expected " +
+                                            std::to_string(expected) + ")");
 }
 
 Color Image::At(unsigned x, unsigned y) const {

@@ -55,8 +55,8 @@ void LinkModel::Decompressed(std::size_t out, double seconds) {
 
 std::optional<double> LinkModel::Rate(int link) const {
   const auto it = links_.find(link);
-  if (it == links_.end() || median(it->second.rates) <= 0) return std::nullopt;
-  return median(it->second.rates);
+  const double r = it == links_.end() ? 0 : median(it->second.rates);
+  return r > 0 ? std::optional(r) : std::nullopt;
 }
 
 std::optional<double> LinkModel::Ratio(int link) const {

@@ -14,15 +14,15 @@ namespace aura {
 // One per process and session, kept across frames; one thread at a time.
 // A link is a peer rank, or kDisplayLink. The rate is the link's bytes per
 // second as the kernel measured it (Communicator::LinkRate,
-// net::Connection::DeliveryRate): an unknown rate compresses nothing. The
-// kernel's samples scatter (on a 100 Mbit/s link, 1.6 to 62 MB/s), and
-// read far too high after a small message (a shaper lets a short burst
-// through at line rate), so a sample counts only after a message of at
-// least kSampleBytes (what was sent), and the link's rate is the median of its last
-// kRateWindow samples. A link's first
-// message and every kProbeEvery-th after one that was compressed are
-// compressed anyway, to learn (and refresh) the ratio; the receiver's
-// decompression is taken to be as fast as this process's.
+// net::Connection::DeliveryRate); an unknown rate compresses nothing. The
+// kernel's samples scatter (1.6 to 62 MB/s on a 100 Mbit/s link) and read
+// far too high after a small message (a shaper lets a short burst through
+// at line rate), so a sample counts only after a message of at least
+// kSampleBytes went out, and the link's rate is the median of its last
+// kRateWindow samples. A link's first message with a rate, and every
+// kProbeEvery-th message after its last compressed one, are compressed
+// anyway, to learn (and refresh) the ratio. The receiver's decompression is
+// taken to be as fast as this process's.
 class LinkModel {
  public:
   static constexpr int kDisplayLink = -1;

@@ -24,7 +24,7 @@ TEST(Image, anImageFromBytesCopiesThemAndChecksTheirSize) {
     Image(Image::Format::RGBA32F, 2, 3, bytes);
     FAIL() << "accepted";
   } catch (const UsageError& e) {
-    EXPECT_STREQ(e.what(), "aura::Image(): 24 bytes for 2x3 pixels");
+    EXPECT_STREQ(e.what(), "aura::Image(): 24 bytes for 2x3 pixels (expected 96)");
   }
 }
 
