@@ -1,7 +1,5 @@
 #include "core/cluster/FramePackets.h"
 
-#include <chrono>
-
 #include "core/base/Lz4.h"
 #include "core/compositing/Communicator.h"
 
@@ -139,13 +137,9 @@ net::Message PackDisplayTiles(const DisplayPiece& piece, std::uint64_t frame, Co
 
 net::Message PackDisplayTilesAuto(const DisplayPiece& piece, std::uint64_t frame, LinkModel& links,
                                   std::optional<double> rate) {
-  const std::size_t dense = DisplayTilesBytes(piece);
-  if (!links.ShouldCompress(LinkModel::kDisplayLink, dense, rate)) return PackDisplayTiles(piece, frame);
-  const auto start = std::chrono::steady_clock::now();
-  net::Message m = PackDisplayTiles(piece, frame, Compress::Lz4);
-  links.Compressed(LinkModel::kDisplayLink, dense, m.payload.size(),
-                   std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
-  return m;
+  net::Message dense = PackDisplayTiles(piece, frame);
+  if (!links.ShouldCompress(LinkModel::kDisplayLink, dense.payload.size(), rate)) return dense;
+  return net::Message{net::MessageType::DisplayTilesLz4, frame, links.Compress(LinkModel::kDisplayLink, dense.payload)};
 }
 
 DisplayPiece UnpackDisplayTiles(const net::Message& message, std::size_t maxBytes) {

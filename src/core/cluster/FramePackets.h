@@ -63,8 +63,7 @@ struct DisplayPiece {
 net::Message PackDisplayTiles(const DisplayPiece& piece, std::uint64_t frame, Compress compress = Compress::Off);
 // compress="auto" on the display link: dense, or DisplayTilesLz4 where
 // `links` finds that LZ4 pays at the link's `rate` (LinkModel::kDisplayLink;
-// the compression is timed with the packing's one copy, which the dense
-// message also makes, so it errs towards dense).
+// the same bytes as PackDisplayTiles with Compress::Lz4).
 net::Message PackDisplayTilesAuto(const DisplayPiece& piece, std::uint64_t frame, LinkModel& links,
                                   std::optional<double> rate);
 std::size_t DisplayTilesBytes(const DisplayPiece& piece);  // the dense payload's size

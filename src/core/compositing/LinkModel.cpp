@@ -1,9 +1,16 @@
 #include "core/compositing/LinkModel.h"
 
 #include <algorithm>
+#include <chrono>
+
+#include "core/base/Lz4.h"
 
 namespace aura {
 namespace {
+
+double secondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
 
 // Smooths a speed over messages: one slow compression (a preempted thread)
 // moves the estimate by a quarter.
@@ -38,6 +45,21 @@ bool LinkModel::ShouldCompress(int link, std::size_t bytes, std::optional<double
   const double dense = b / r;
   const double compressed = b / *compressSpeed_ + *l.ratio * b / r + b / decompress;
   return compressed < dense;
+}
+
+std::vector<std::byte> LinkModel::Compress(int link, std::span<const std::byte> bytes, std::size_t spareCapacity) {
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<std::byte> compressed = Lz4Compress(bytes, spareCapacity);
+  Compressed(link, bytes.size(), compressed.size(), secondsSince(start));
+  return compressed;
+}
+
+std::vector<std::byte> LinkModel::Decompress(std::span<const std::byte> compressed, std::size_t maxBytes,
+                                             const std::string& what) {
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<std::byte> bytes = Lz4Decompress(compressed, maxBytes, what);
+  Decompressed(bytes.size(), secondsSince(start));
+  return bytes;
 }
 
 void LinkModel::Compressed(int link, std::size_t in, std::size_t out, double seconds) {

@@ -8,6 +8,9 @@
 #include <cstddef>
 #include <map>
 #include <optional>
+#include <span>
+#include <string>
+#include <vector>
 
 namespace aura {
 
@@ -35,6 +38,11 @@ class LinkModel {
 
   // Whether to compress `bytes` for `link`; counts the message.
   bool ShouldCompress(int link, std::size_t bytes, std::optional<double> rate);
+  // Lz4Compress / Lz4Decompress (core/base/Lz4.h: the same arguments, bytes
+  // and errors), timed and told to Compressed / Decompressed.
+  std::vector<std::byte> Compress(int link, std::span<const std::byte> bytes, std::size_t spareCapacity = 0);
+  std::vector<std::byte> Decompress(std::span<const std::byte> compressed, std::size_t maxBytes,
+                                    const std::string& what);
   // What compressing `in` bytes for `link` gave and took.
   void Compressed(int link, std::size_t in, std::size_t out, double seconds);
   // What decompressing to `out` bytes took, here.

@@ -1,6 +1,5 @@
 #include "core/compositing/PixelExchange.h"
 
-#include <chrono>
 #include <string>
 
 #include "aura/Error.h"
@@ -12,13 +11,6 @@
 #include "core/net/Message.h"
 
 namespace aura {
-namespace {
-
-double secondsSince(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-
-}  // namespace
 
 std::vector<std::byte> ReceiveRegion(Communicator& comm, int from, std::uint32_t tag, const Region& region,
                                      Image::Format format) {
@@ -50,9 +42,7 @@ void PixelExchange::Send(int rank, std::uint32_t tag, const Region& region) {
   if (compress_ == Compress::Auto) {
     std::byte marker = kDenseMarker;
     if (links_->ShouldCompress(rank, bytes.size(), comm_.LinkRate(rank))) {
-      const auto start = std::chrono::steady_clock::now();
-      std::vector<std::byte> compressed = Lz4Compress(bytes, kSendSpare);
-      links_->Compressed(rank, bytes.size(), compressed.size(), secondsSince(start));
+      std::vector<std::byte> compressed = links_->Compress(rank, bytes, kSendSpare);
       // A probe that did not shrink the message sends it dense.
       if (compressed.size() < bytes.size()) {
         bytes = std::move(compressed);
@@ -83,10 +73,8 @@ std::vector<std::byte> PixelExchange::receive(int rank, std::uint32_t tag, const
                     std::to_string(unsigned(marker)) + " (expected 0, dense, or 1, LZ4)");
   }
   try {
-    const auto start = std::chrono::steady_clock::now();
-    std::vector<std::byte> bytes = Lz4Decompress(message, maxBytes, "LZ4 message for region " + region.ToString());
-    if (links_) links_->Decompressed(bytes.size(), secondsSince(start));
-    return bytes;
+    const std::string what = "LZ4 message for region " + region.ToString();
+    return links_ ? links_->Decompress(message, maxBytes, what) : Lz4Decompress(message, maxBytes, what);
   } catch (const DecodeError& e) {
     bad(rank, e.what());
   }
